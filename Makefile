@@ -1,0 +1,64 @@
+# Cognitive factory: set-up, build, demo, tests and benchmarks.
+# `make demo` and `make test` each run `setup` and `build` first.
+
+SHELL      := /bin/bash
+ROOT       := $(abspath .)
+VENV       := $(ROOT)/.venv
+PYTHON     := $(VENV)/bin/python
+WS         := $(ROOT)/catkin_ws
+JOBS       ?= 2
+export PATH := $(VENV)/bin:$(PATH)
+SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+APT_LIST   := $(ROOT)/apt-packages.txt
+OUT        ?= $(ROOT)/out
+SCENARIO   ?= $(ROOT)/config/scenarios/toy_factory.yaml
+
+CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=$(PYTHON) \
+              -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
+              -DCATKIN_ENABLE_TESTING=ON
+
+.PHONY: all setup apt venv build demo test bench lint clean
+
+all: build
+
+setup: apt venv
+
+# Install only the Debian packages that are missing, so a second run takes seconds.
+apt:
+	@missing=$$(grep -v '^\s*#' $(APT_LIST) | grep -v '^\s*$$' | while read -r pkg; do \
+	    dpkg-query -W -f='$${Status}\n' "$$pkg" 2>/dev/null | grep -q '^install ok installed' || echo "$$pkg"; \
+	  done); \
+	if [ -n "$$missing" ]; then \
+	  echo "setup: installing Debian packages:" $$missing; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q --no-install-recommends $$missing; \
+	else echo "setup: Debian packages present"; fi
+
+# The venv sees Debian's ROS Python (system site packages) and adds the pinned PyPI packages.
+venv: $(VENV)/.requirements.stamp
+
+$(VENV)/.requirements.stamp: requirements.txt
+	@[ -x $(PYTHON) ] || /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(PYTHON) -m pip install -q --disable-pip-version-check -r requirements.txt
+	@touch $@
+
+build: setup
+	@[ -e $(WS)/src/CMakeLists.txt ] || ln -s /usr/share/catkin/cmake/toplevel.cmake $(WS)/src/CMakeLists.txt
+	cd $(WS) && catkin_make -j$(JOBS) $(CMAKE_ARGS) 2>&1 | tail -n 40; exit $${PIPESTATUS[0]}
+
+demo: build
+	@mkdir -p $(OUT)
+	source $(WS)/devel/setup.bash && launch/scripts/demo $(SCENARIO) $(OUT)
+
+test: build
+	source $(WS)/devel/setup.bash && tests/scripts/run_all_tests
+
+bench: build
+	@mkdir -p $(OUT)
+	source $(WS)/devel/setup.bash && rosrun factory_planning cogfactory bench all --json $(OUT)/bench.json
+
+lint: build
+	source $(WS)/devel/setup.bash && catkin_lint -W2 --strict $(ROOT)/catkin_ws/src
+
+clean:
+	rm -rf $(WS)/build $(WS)/devel $(OUT)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.10)
+project(factory_config)
+find_package(catkin REQUIRED)
+catkin_package()
+install(DIRECTORY scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,13 @@
+<launch>
+  <!-- One team's workspace: static tf map -> <team>/workspace and the latched static obstacles.
+       The node gets only its team's share of the scenario (cogfactory view with the team name). -->
+  <arg name="scenario"/>                 <!-- scenario YAML file -->
+  <arg name="team"/>                     <!-- team name, also the namespace -->
+  <group ns="$(arg team)">
+    <node name="workspace_publisher" pkg="factory_planning" type="workspace_publisher"
+          output="screen" required="true">
+      <param name="scenario_yaml"
+             command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+    </node>
+  </group>
+</launch>

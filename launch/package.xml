@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>factory_bringup</name>
+  <version>0.1.0</version>
+  <description>Launch files of the cognitive factory: one include per team, the whole factory, replay.</description>
+  <maintainer email="dev@cogfactory.example">Cognitive Factory developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>factory_planning</exec_depend>
+  <exec_depend>factory_config</exec_depend>
+</package>

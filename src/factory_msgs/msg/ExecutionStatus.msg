@@ -1,0 +1,14 @@
+# Progress of one team's executor (published on <team>/execution/status).
+string IDLE = idle
+string RUNNING = running
+string WAITING = waiting              # waiting for a borrowed robot or the step barrier
+string REPLANNING = replanning
+string DONE = done
+string FAILED = failed
+Header header
+string team           # team name
+string state          # idle | running | waiting | replanning | done | failed
+int32 step            # current plan step
+int32 makespan        # makespan of the plan being executed
+string[] busy_robots  # robots whose task for this step is still running
+string detail         # human-readable reason of the last state change

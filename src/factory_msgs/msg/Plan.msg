@@ -1,0 +1,9 @@
+# A team's local plan (latched on <team>/plan), or one team's part of the global plan.
+Header header         # stamp: when the plan was computed
+string scenario       # factory name
+string team           # team the plan belongs to
+int32 makespan        # number of steps until every toy has every stage done
+Commitment[] commitments  # lend/borrow commitments the plan respects
+TimedAction[] actions # sorted by t, then robot
+string[] cost_names   # secondary costs reported, e.g. actions, early, fuel, time
+float64[] cost_values # value of each cost in cost_names (same order)

@@ -1,0 +1,3 @@
+# All robots localised in one camera frame.
+Header header         # frame_id: map
+RobotPose[] poses

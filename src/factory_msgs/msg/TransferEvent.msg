@@ -1,0 +1,12 @@
+# A step of a robot transfer between two teams, published by the mediator and the transport.
+string TRANSFER_OUT = transfer_out    # the lender released the robot at its pit stop
+string IN_TRANSIT = in_transit        # the transport is carrying the robot
+string ROBOT_ARRIVED = robot_arrived  # the robot stands at the borrower's pit stop
+Header header         # stamp: when the event happened
+string event          # transfer_out | in_transit | robot_arrived
+string robot          # real robot name
+string robot_type     # exchangeable robot type
+string from_team      # lender
+string to_team        # borrower
+string borrowed_as    # name in the borrower's plan, `borrowed:<type>:<k>`
+int32 step            # plan step of the event

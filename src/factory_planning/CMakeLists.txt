@@ -1,0 +1,16 @@
+cmake_minimum_required(VERSION 3.10)
+project(factory_planning)
+
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+
+get_filename_component(FACTORY_PYTHON_BIN "${PYTHON_EXECUTABLE}" DIRECTORY)
+catkin_add_env_hooks(50.factory_python SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
+
+# Devel-space relays get the workspace's Python (the venv) as interpreter; the sources stay
+# non-executable so rosrun finds exactly one program of each name.
+catkin_install_python(PROGRAMS
+  scripts/cogfactory
+  nodes/workspace_publisher
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

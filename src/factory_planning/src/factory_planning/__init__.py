@@ -1,0 +1,1 @@
+"""Cognitive factory planning: scenario model, team planner, mediator, validator (ROS-free)."""

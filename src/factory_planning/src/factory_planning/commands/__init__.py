@@ -1,0 +1,1 @@
+"""Sub-commands of `cogfactory`, one module each (see factory_planning.cli)."""

@@ -1,0 +1,1 @@
+"""Helpers shared by the ROS nodes of factory_planning (the only modules that import rospy)."""

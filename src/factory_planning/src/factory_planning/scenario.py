@@ -1,0 +1,589 @@
+"""Scenario model of DESIGN section 3: load, validate, and split into public/private views.
+
+The library is ROS-free. Every violation raises :class:`ScenarioError` with one line of the form
+``<file>: <yaml path>: <what was found and the rule>; <how to fix it>``.
+"""
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+from typing import Any, Dict, FrozenSet, List, Optional, Sequence, Tuple
+
+import yaml
+
+Cell = Tuple[int, int]
+
+NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
+SECONDARY_COSTS = ("actions", "early", "fuel", "time")
+HARDWARE_KINDS = ("mock", "youbot", "nxt")
+CHARGE = "charge"
+NO_TOOL = "none"
+BORROWED_PREFIX = "borrowed"
+
+# Geometry defaults of a robot type, used by feasibility checks and time estimates.
+DEFAULT_RADIUS_M = 0.15      # [m] footprint radius
+DEFAULT_MAX_SPEED = 0.25     # [m/s]
+DEFAULT_MAX_ACCEL = 0.5      # [m/s^2]
+
+
+class ScenarioError(Exception):
+    """A scenario violates DESIGN section 3; the message is one line meant for an operator."""
+
+
+@dataclass(frozen=True)
+class RobotType:
+    name: str
+    exchangeable: bool
+    can: FrozenSet[str]
+    radius_m: float = DEFAULT_RADIUS_M
+    max_speed: float = DEFAULT_MAX_SPEED      # [m/s]
+    max_accel: float = DEFAULT_MAX_ACCEL      # [m/s^2]
+
+    @property
+    def is_charger(self) -> bool:
+        return CHARGE in self.can
+
+    @property
+    def stages(self) -> FrozenSet[str]:
+        return self.can - {CHARGE}
+
+
+@dataclass(frozen=True)
+class DelayOverride:
+    from_team: str
+    to_team: str
+    type: str
+    steps: int
+
+
+@dataclass(frozen=True)
+class TransferSpec:
+    max_robots: Dict[str, int]
+    delay: int
+    delays: Tuple[DelayOverride, ...] = ()
+
+
+@dataclass(frozen=True)
+class Workspace:
+    width: int
+    height: int
+    pit_stop: Cell
+    obstacles: FrozenSet[Cell]
+    cell_size: float = 0.5                       # [m]
+    origin: Tuple[float, float, float] = (0.0, 0.0, 0.0)   # [m, m, rad] workspace frame in map
+
+    def inside(self, cell: Cell) -> bool:
+        return 1 <= cell[0] <= self.width and 1 <= cell[1] <= self.height
+
+    def free(self, cell: Cell) -> bool:
+        return self.inside(cell) and cell not in self.obstacles
+
+    def cells(self) -> List[Cell]:
+        return [(x, y) for y in range(1, self.height + 1) for x in range(1, self.width + 1)]
+
+    def line_cell(self, slot: int) -> Cell:
+        """Cell from which a worker processes the toy at line position `slot`."""
+        return (slot, self.height)
+
+
+@dataclass(frozen=True)
+class Toy:
+    id: str
+    slot: int
+
+
+@dataclass(frozen=True)
+class Robot:
+    name: str
+    type: str
+    start: Cell
+    tool: str = NO_TOOL
+    battery: Optional[int] = None
+    hardware: str = "mock"
+    tag: Optional[int] = None
+
+
+@dataclass(frozen=True)
+class Team:
+    name: str
+    stages: Tuple[str, ...]
+    optimize: Tuple[str, ...]
+    workspace: Workspace
+    toys: Tuple[Toy, ...]
+    robots: Tuple[Robot, ...]
+
+    @property
+    def secondary_cost(self) -> Optional[str]:
+        return self.optimize[1] if len(self.optimize) > 1 else None
+
+    def robot(self, name: str) -> Robot:
+        for robot in self.robots:
+            if robot.name == name:
+                return robot
+        raise KeyError(name)
+
+    def toy(self, toy_id: str) -> Toy:
+        for toy in self.toys:
+            if toy.id == toy_id:
+                return toy
+        raise KeyError(toy_id)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    max_makespan: int
+    step_duration: float                   # [s] execution time of one plan step
+    transfer: TransferSpec
+    robot_types: Dict[str, RobotType]
+    teams: Tuple[Team, ...]
+    source: str = "<memory>"               # file name used in messages
+    raw: Dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    def team(self, name: str) -> Team:
+        for team in self.teams:
+            if team.name == name:
+                return team
+        raise KeyError(name)
+
+    @property
+    def team_names(self) -> List[str]:
+        return [team.name for team in self.teams]
+
+    @property
+    def exchangeable_types(self) -> List[str]:
+        """Types that may move between teams, in the order of `transfer.max_robots`."""
+        return [x for x in self.transfer.max_robots if self.robot_types[x].exchangeable]
+
+    def delay(self, from_team: str, to_team: str, robot_type: str) -> int:
+        return transfer_delay(self.transfer, from_team, to_team, robot_type)
+
+    def robot_type_of(self, robot: Robot) -> RobotType:
+        return self.robot_types[robot.type]
+
+
+def transfer_delay(transfer: TransferSpec, from_team: str, to_team: str, robot_type: str) -> int:
+    """Delay(i, j, x) in steps: the override for the pair and type, else the default."""
+    for override in transfer.delays:
+        if (override.from_team, override.to_team, override.type) == (from_team, to_team, robot_type):
+            return override.steps
+    return transfer.delay
+
+
+# ---------------------------------------------------------------------------------------------
+# Public / private views (privacy, DESIGN section 3)
+# ---------------------------------------------------------------------------------------------
+
+def public_view(scenario: Scenario) -> Dict[str, Any]:
+    """What the mediator may see: the `factory:` section and the team names, nothing else."""
+    return {"factory": _deep_copy(scenario.raw["factory"]), "teams": list(scenario.team_names)}
+
+
+def team_view(scenario: Scenario, team_name: str) -> Dict[str, Any]:
+    """What one team may see: its own entry, the robot types and the factory limits.
+
+    The result is itself a valid scenario document with one team, so a team node loads it with
+    :func:`parse_scenario`. Other teams' names, workspaces and delays are left out.
+    """
+    raw_team = next(t for t in scenario.raw["teams"] if t["name"] == team_name)
+    factory = scenario.raw["factory"]
+    private_factory = {k: _deep_copy(factory[k]) for k in ("name", "max_makespan", "step_duration")
+                       if k in factory}
+    if "transfer" in factory and "max_robots" in factory["transfer"]:
+        private_factory["transfer"] = {"max_robots": _deep_copy(factory["transfer"]["max_robots"])}
+    return {"factory": private_factory,
+            "robot_types": _deep_copy(scenario.raw["robot_types"]),
+            "teams": [_deep_copy(raw_team)]}
+
+
+def _deep_copy(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _deep_copy(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_deep_copy(v) for v in value]
+    return value
+
+
+# ---------------------------------------------------------------------------------------------
+# Loading and validation
+# ---------------------------------------------------------------------------------------------
+
+def load_scenario(path: str) -> Scenario:
+    """Read and validate a scenario file; raises ScenarioError with a one-line message."""
+    source = os.path.basename(path)
+    try:
+        with open(path, encoding="utf-8") as stream:
+            text = stream.read()
+    except OSError as err:
+        raise ScenarioError(f"{path}: cannot read the scenario file ({err.strerror}); "
+                            "check the path") from None
+    return parse_scenario_text(text, source)
+
+
+def parse_scenario_text(text: str, source: str = "<memory>") -> Scenario:
+    try:
+        document = yaml.safe_load(text)
+    except yaml.MarkedYAMLError as err:
+        mark = err.problem_mark
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
+        raise ScenarioError(f"{source}: {where}: malformed YAML ({err.problem}); "
+                            "fix the YAML syntax") from None
+    except yaml.YAMLError as err:
+        raise ScenarioError(f"{source}: malformed YAML ({err}); fix the YAML syntax") from None
+    return parse_scenario(document, source)
+
+
+def parse_scenario(document: Any, source: str = "<memory>") -> Scenario:
+    return _Parser(source).scenario(document)
+
+
+class _Parser:
+    """Walks the YAML document, keeping the YAML path for messages."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    # -- error helpers -------------------------------------------------------------------------
+
+    def fail(self, path: str, problem: str, fix: str) -> None:
+        where = f"{path}: " if path else ""
+        raise ScenarioError(f"{self.source}: {where}{problem}; {fix}")
+
+    def mapping(self, value: Any, path: str, required: Sequence[str],
+                optional: Sequence[str] = ()) -> Dict[str, Any]:
+        if not isinstance(value, dict):
+            self.fail(path or "<top level>", f"expected a mapping, found {_describe(value)}",
+                      f"write it as keys: {', '.join(required)}")
+        for key in value:
+            if key not in required and key not in optional:
+                allowed = ", ".join(list(required) + list(optional))
+                self.fail(_join(path, str(key)), "unknown key",
+                          f"remove it or use one of: {allowed}")
+        for key in required:
+            if key not in value:
+                self.fail(_join(path, key), "missing required key", f"add `{key}:`")
+        return value
+
+    def integer(self, value: Any, path: str, minimum: Optional[int] = None,
+                maximum: Optional[int] = None, what: str = "") -> int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            self.fail(path, f"expected an integer, found {_describe(value)}", "write a whole number")
+        if minimum is not None and value < minimum:
+            self.fail(path, f"{value} is below {minimum}{what}",
+                      f"use a value of at least {minimum}")
+        if maximum is not None and value > maximum:
+            self.fail(path, f"{value} is above {maximum}{what}", f"use a value of at most {maximum}")
+        return value
+
+    def number(self, value: Any, path: str, positive: bool = False) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            self.fail(path, f"expected a number, found {_describe(value)}", "write a number")
+        if positive and value <= 0:
+            self.fail(path, f"{value} must be greater than 0", "use a positive value")
+        return float(value)
+
+    def boolean(self, value: Any, path: str) -> bool:
+        if not isinstance(value, bool):
+            self.fail(path, f"expected true or false, found {_describe(value)}",
+                      "write true or false")
+        return value
+
+    def name(self, value: Any, path: str, what: str) -> str:
+        if not isinstance(value, str) or not NAME_RE.match(value):
+            self.fail(path, f"{_describe(value)} is not a valid {what} name",
+                      "use lower-case letters, digits and _ , starting with a letter")
+        return value
+
+    def sequence(self, value: Any, path: str, what: str) -> List[Any]:
+        if not isinstance(value, list):
+            self.fail(path, f"expected a list of {what}, found {_describe(value)}",
+                      f"write a YAML list of {what}")
+        return value
+
+    def cell(self, value: Any, path: str, workspace_size: Optional[Cell] = None) -> Cell:
+        if (not isinstance(value, list) or len(value) != 2
+                or any(isinstance(v, bool) or not isinstance(v, int) for v in value)):
+            self.fail(path, f"expected a cell [x, y], found {_describe(value)}",
+                      "write two whole numbers, e.g. [1, 2]")
+        cell = (value[0], value[1])
+        if workspace_size is not None:
+            width, height = workspace_size
+            if not (1 <= cell[0] <= width and 1 <= cell[1] <= height):
+                self.fail(path, f"[{cell[0]}, {cell[1]}] is outside the {width}x{height} grid",
+                          f"use x in 1..{width} and y in 1..{height}")
+        return cell
+
+    # -- document ------------------------------------------------------------------------------
+
+    def scenario(self, document: Any) -> Scenario:
+        if document is None:
+            self.fail("", "the file is empty", "write the factory:, robot_types: and teams: sections")
+        top = self.mapping(document, "", ("factory", "robot_types", "teams"))
+        factory = self.mapping(top["factory"], "factory", ("name", "max_makespan"),
+                               ("step_duration", "transfer"))
+        name = self.name(factory["name"], "factory.name", "factory")
+        max_makespan = self.integer(factory["max_makespan"], "factory.max_makespan", minimum=1,
+                                    what=" (a plan needs at least one step)")
+        step_duration = self.number(factory.get("step_duration", 2.0), "factory.step_duration",
+                                    positive=True)
+        robot_types = self.robot_types(top["robot_types"])
+        teams_raw = self.sequence(top["teams"], "teams", "teams")
+        if not teams_raw:
+            self.fail("teams", "the factory has no team", "add at least one team")
+        team_names: Dict[str, str] = {}
+        for index, team in enumerate(teams_raw):
+            path = f"teams[{index}]"
+            team = self.mapping(team, path, ("name", "stages", "workspace", "robots"),
+                                ("optimize", "toys"))
+            team_name = self.name(team["name"], f"{path}.name", "team")
+            if team_name in team_names:
+                self.fail(f"{path}.name", f"team name {team_name} is already used by "
+                          f"{team_names[team_name]}", "give every team its own name")
+            team_names[team_name] = path
+        transfer = self.transfer(factory.get("transfer", {}), robot_types, team_names)
+        robot_names: Dict[str, str] = {}
+        tags: Dict[int, str] = {}
+        teams = tuple(self.team(raw, f"teams[{i}]", robot_types, robot_names, tags)
+                      for i, raw in enumerate(teams_raw))
+        return Scenario(name=name, max_makespan=max_makespan, step_duration=step_duration,
+                        transfer=transfer, robot_types=robot_types, teams=teams,
+                        source=self.source, raw=document)
+
+    def robot_types(self, value: Any) -> Dict[str, RobotType]:
+        if not isinstance(value, dict) or not value:
+            self.fail("robot_types", f"expected a mapping of robot types, found {_describe(value)}",
+                      "define at least one type, e.g. wet_worker: {exchangeable: true, can: [cut]}")
+        types: Dict[str, RobotType] = {}
+        for type_name, spec in value.items():
+            path = f"robot_types.{type_name}"
+            self.name(type_name, path, "robot type")
+            spec = self.mapping(spec, path, ("exchangeable", "can"),
+                                ("radius", "max_speed", "max_accel"))
+            exchangeable = self.boolean(spec["exchangeable"], f"{path}.exchangeable")
+            can = self.sequence(spec["can"], f"{path}.can", "stages")
+            if not can:
+                self.fail(f"{path}.can", "the type can do nothing",
+                          "list the stages it can do, or `charge`")
+            for i, capability in enumerate(can):
+                self.name(capability, f"{path}.can[{i}]", "stage")
+            capabilities = frozenset(can)
+            if CHARGE in capabilities and len(capabilities) > 1:
+                self.fail(f"{path}.can", "a charger type cannot also process stages",
+                          "split it into a charger type and a worker type")
+            if CHARGE in capabilities and exchangeable:
+                self.fail(f"{path}.exchangeable", "chargers are never exchanged between teams",
+                          "set exchangeable: false")
+            types[type_name] = RobotType(
+                name=type_name, exchangeable=exchangeable, can=capabilities,
+                radius_m=self.number(spec.get("radius", DEFAULT_RADIUS_M), f"{path}.radius",
+                                     positive=True),
+                max_speed=self.number(spec.get("max_speed", DEFAULT_MAX_SPEED),
+                                      f"{path}.max_speed", positive=True),
+                max_accel=self.number(spec.get("max_accel", DEFAULT_MAX_ACCEL),
+                                      f"{path}.max_accel", positive=True))
+        return types
+
+    def transfer(self, value: Any, robot_types: Dict[str, RobotType],
+                 team_names: Dict[str, str]) -> TransferSpec:
+        path = "factory.transfer"
+        spec = self.mapping(value, path, (), ("max_robots", "delay", "delays"))
+        max_robots_raw = spec.get("max_robots", {})
+        if not isinstance(max_robots_raw, dict):
+            self.fail(f"{path}.max_robots", f"expected a mapping type: count, found "
+                      f"{_describe(max_robots_raw)}", "write e.g. {wet_worker: 2}")
+        max_robots: Dict[str, int] = {}
+        for type_name, count in max_robots_raw.items():
+            type_path = f"{path}.max_robots.{type_name}"
+            self.known_type(type_name, type_path, robot_types)
+            if not robot_types[type_name].exchangeable:
+                self.fail(type_path, f"{type_name} is not exchangeable",
+                          "remove it, or set exchangeable: true in robot_types")
+            max_robots[type_name] = self.integer(count, type_path, minimum=0)
+        delay = self.integer(spec.get("delay", 0), f"{path}.delay", minimum=0,
+                             what=" (a transfer cannot arrive before it leaves)")
+        overrides = []
+        for i, raw in enumerate(self.sequence(spec.get("delays", []), f"{path}.delays",
+                                              "delay overrides")):
+            item_path = f"{path}.delays[{i}]"
+            raw = self.mapping(raw, item_path, ("from", "to", "type", "steps"))
+            for key in ("from", "to"):
+                if raw[key] not in team_names:
+                    self.fail(f"{item_path}.{key}", f"unknown team {raw[key]!r}",
+                              f"use one of: {', '.join(team_names)}")
+            if raw["from"] == raw["to"]:
+                self.fail(item_path, "a team cannot transfer robots to itself",
+                          "use two different teams")
+            self.known_type(raw["type"], f"{item_path}.type", robot_types)
+            if raw["type"] not in max_robots:
+                self.fail(f"{item_path}.type", f"{raw['type']} has no transfer bound",
+                          "add it to factory.transfer.max_robots")
+            steps = self.integer(raw["steps"], f"{item_path}.steps", minimum=0,
+                                 what=" (a transfer cannot arrive before it leaves)")
+            overrides.append(DelayOverride(raw["from"], raw["to"], raw["type"], steps))
+        return TransferSpec(max_robots=max_robots, delay=delay, delays=tuple(overrides))
+
+    def known_type(self, type_name: Any, path: str, robot_types: Dict[str, RobotType]) -> str:
+        if type_name not in robot_types:
+            self.fail(path, f"unknown robot type {type_name!r}",
+                      f"use one of: {', '.join(robot_types)}")
+        return type_name
+
+    def team(self, raw: Dict[str, Any], path: str, robot_types: Dict[str, RobotType],
+             robot_names: Dict[str, str], tags: Dict[int, str]) -> Team:
+        name = raw["name"]
+        stages_raw = self.sequence(raw["stages"], f"{path}.stages", "stages")
+        if not stages_raw:
+            self.fail(f"{path}.stages", "the team has no stage", "list the stages of its toys")
+        stages: List[str] = []
+        for i, stage in enumerate(stages_raw):
+            stage_path = f"{path}.stages[{i}]"
+            self.name(stage, stage_path, "stage")
+            if stage in stages:
+                self.fail(stage_path, f"stage {stage} is listed twice", "list each stage once")
+            if stage in (CHARGE, NO_TOOL):
+                self.fail(stage_path, f"{stage} is reserved", "rename the stage")
+            if not any(stage in t.stages for t in robot_types.values()):
+                self.fail(stage_path, f"no robot type can do stage {stage}",
+                          "add it to the `can` list of a robot type")
+            stages.append(stage)
+        optimize = self.optimize(raw.get("optimize", ["makespan", "actions"]), f"{path}.optimize")
+        workspace = self.workspace(raw["workspace"], f"{path}.workspace")
+        toys = self.toys(raw.get("toys", []), f"{path}.toys", workspace)
+        robots = self.robots(raw["robots"], f"{path}.robots", workspace, stages, robot_types,
+                             robot_names, tags)
+        return Team(name=name, stages=tuple(stages), optimize=optimize, workspace=workspace,
+                    toys=toys, robots=robots)
+
+    def optimize(self, value: Any, path: str) -> Tuple[str, ...]:
+        items = self.sequence(value, path, "criteria")
+        if not items or items[0] != "makespan":
+            self.fail(path, f"{_describe(value)} does not start with makespan",
+                      "write [makespan] or [makespan, actions|early|fuel|time]")
+        if len(items) > 2 or (len(items) == 2 and items[1] not in SECONDARY_COSTS):
+            self.fail(path, f"{_describe(value)} is not a known optimisation",
+                      f"write [makespan] or [makespan, one of {'|'.join(SECONDARY_COSTS)}]")
+        return tuple(items)
+
+    def workspace(self, value: Any, path: str) -> Workspace:
+        spec = self.mapping(value, path, ("size", "pit_stop"), ("obstacles", "cell_size", "origin"))
+        size = spec["size"]
+        if (not isinstance(size, list) or len(size) != 2
+                or any(isinstance(v, bool) or not isinstance(v, int) for v in size)):
+            self.fail(f"{path}.size", f"expected [columns, rows], found {_describe(size)}",
+                      "write two whole numbers, e.g. [5, 3]")
+        if size[0] <= 0 or size[1] <= 0:
+            self.fail(f"{path}.size", f"{size} has a size <= 0",
+                      "use at least one column and one row")
+        grid = (size[0], size[1])
+        obstacles: List[Cell] = []
+        for i, raw in enumerate(self.sequence(spec.get("obstacles", []), f"{path}.obstacles",
+                                              "cells")):
+            cell = self.cell(raw, f"{path}.obstacles[{i}]", grid)
+            if cell in obstacles:
+                self.fail(f"{path}.obstacles[{i}]", f"{list(cell)} is listed twice",
+                          "list each obstacle cell once")
+            obstacles.append(cell)
+        pit_stop = self.cell(spec["pit_stop"], f"{path}.pit_stop", grid)
+        if pit_stop in obstacles:
+            self.fail(f"{path}.pit_stop", f"{list(pit_stop)} is an obstacle cell",
+                      "move the pit stop or the obstacle")
+        cell_size = self.number(spec.get("cell_size", 0.5), f"{path}.cell_size", positive=True)
+        origin_raw = spec.get("origin", [0.0, 0.0, 0.0])
+        if (not isinstance(origin_raw, list) or len(origin_raw) != 3
+                or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in origin_raw)):
+            self.fail(f"{path}.origin", f"expected [x, y, yaw], found {_describe(origin_raw)}",
+                      "write three numbers in metres and radians, e.g. [0.0, 0.0, 0.0]")
+        origin = (float(origin_raw[0]), float(origin_raw[1]), float(origin_raw[2]))
+        return Workspace(width=grid[0], height=grid[1], pit_stop=pit_stop,
+                         obstacles=frozenset(obstacles), cell_size=cell_size, origin=origin)
+
+    def toys(self, value: Any, path: str, workspace: Workspace) -> Tuple[Toy, ...]:
+        toys: List[Toy] = []
+        for i, raw in enumerate(self.sequence(value, path, "toys")):
+            toy_path = f"{path}[{i}]"
+            raw = self.mapping(raw, toy_path, ("id", "slot"))
+            toy_id = self.name(raw["id"], f"{toy_path}.id", "toy")
+            if any(t.id == toy_id for t in toys):
+                self.fail(f"{toy_path}.id", f"toy id {toy_id} is already used",
+                          "give every toy of a team its own id")
+            slot = self.integer(raw["slot"], f"{toy_path}.slot")
+            if not 1 <= slot <= workspace.width:
+                self.fail(f"{toy_path}.slot", f"slot {slot} is outside the line 1..{workspace.width}",
+                          f"use a slot in 1..{workspace.width}")
+            line_cell = workspace.line_cell(slot)
+            if line_cell in workspace.obstacles:
+                self.fail(f"{toy_path}.slot", f"the cell {list(line_cell)} in front of slot {slot} "
+                          "is an obstacle", "move the toy or the obstacle")
+            toys.append(Toy(id=toy_id, slot=slot))
+        return tuple(toys)
+
+    def robots(self, value: Any, path: str, workspace: Workspace, stages: List[str],
+               robot_types: Dict[str, RobotType], robot_names: Dict[str, str],
+               tags: Dict[int, str]) -> Tuple[Robot, ...]:
+        robots: List[Robot] = []
+        occupied: Dict[Cell, str] = {}
+        for i, raw in enumerate(self.sequence(value, path, "robots")):
+            robot_path = f"{path}[{i}]"
+            raw = self.mapping(raw, robot_path, ("name", "type", "start"),
+                               ("tool", "battery", "hardware", "tag"))
+            name = self.name(raw["name"], f"{robot_path}.name", "robot")
+            if name.startswith(BORROWED_PREFIX):
+                self.fail(f"{robot_path}.name", f"{name} starts with the reserved word borrowed",
+                          "rename the robot")
+            if name in robot_names:
+                self.fail(f"{robot_path}.name", f"robot name {name} is already used by "
+                          f"{robot_names[name]}", "robot names must be unique in the factory")
+            robot_names[name] = robot_path
+            type_name = self.known_type(raw["type"], f"{robot_path}.type", robot_types)
+            robot_type = robot_types[type_name]
+            start = self.cell(raw["start"], f"{robot_path}.start", (workspace.width,
+                                                                    workspace.height))
+            if start in workspace.obstacles:
+                self.fail(f"{robot_path}.start", f"{list(start)} is an obstacle cell",
+                          "move the robot or the obstacle")
+            if start in occupied and start != workspace.pit_stop:
+                self.fail(f"{robot_path}.start", f"{list(start)} is already taken by "
+                          f"{occupied[start]}", "only the pit stop may hold several robots")
+            occupied[start] = name
+            tool = raw.get("tool", NO_TOOL)
+            if tool != NO_TOOL:
+                if robot_type.is_charger:
+                    self.fail(f"{robot_path}.tool", "a charger holds no tool",
+                              "remove the tool or write tool: none")
+                if tool not in stages:
+                    self.fail(f"{robot_path}.tool", f"unknown tool {tool!r}",
+                              f"use none or one of the team's stages: {', '.join(stages)}")
+            battery = raw.get("battery")
+            if battery is not None:
+                battery = self.integer(battery, f"{robot_path}.battery", minimum=1)
+            hardware = raw.get("hardware", "mock")
+            if hardware not in HARDWARE_KINDS:
+                self.fail(f"{robot_path}.hardware", f"unknown hardware {hardware!r}",
+                          f"use one of: {', '.join(HARDWARE_KINDS)}")
+            tag = raw.get("tag")
+            if tag is not None:
+                tag = self.integer(tag, f"{robot_path}.tag", minimum=0, maximum=586,
+                                   what=" (tag36h11 has ids 0..586)")
+                if tag in tags:
+                    self.fail(f"{robot_path}.tag", f"tag {tag} is already used by {tags[tag]}",
+                              "give every robot its own AprilTag id")
+                tags[tag] = name
+            robots.append(Robot(name=name, type=type_name, start=start, tool=tool,
+                                battery=battery, hardware=hardware, tag=tag))
+        return tuple(robots)
+
+
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key
+
+
+def _describe(value: Any) -> str:
+    if value is None:
+        return "nothing"
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, (dict, list)):
+        text = yaml.safe_dump(value, default_flow_style=True, width=10_000).strip()
+        return text if len(text) <= 60 else text[:57] + "..."
+    return str(value)

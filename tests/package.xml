@@ -1,0 +1,15 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>factory_tests</name>
+  <version>0.1.0</version>
+  <description>Integration suites (rostest) of the cognitive factory with mocked hardware, bad-input fixtures and the test runner.</description>
+  <maintainer email="dev@cogfactory.example">Cognitive Factory developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>tf2_ros</test_depend>
+  <test_depend>factory_msgs</test_depend>
+  <test_depend>factory_planning</test_depend>
+  <test_depend>factory_bringup</test_depend>
+</package>
