@@ -3,11 +3,20 @@ project(factory_tests)
 find_package(catkin REQUIRED)
 catkin_package()
 
+install(PROGRAMS scripts/run_all_tests scripts/summarize_results
+        DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Test nodes get devel-space relays running the workspace's Python (the venv).
   catkin_install_python(PROGRAMS
+    test/mediator_check
+    test/mediator_unreachable_check
+    test/team_planner_check
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_rostest(test/mediator.test)
+  add_rostest(test/mediator_unreachable.test)
+  add_rostest(test/team_planner.test)
   add_rostest(test/workspace_publisher.test)
 endif()

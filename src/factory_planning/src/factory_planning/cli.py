@@ -18,8 +18,11 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_NO_SOLUTION = 0, 1, 2, 3
 # Sub-command modules, in the order `cogfactory --help` lists them.
 COMMAND_MODULES = (
     "factory_planning.commands.check_scenario",
+    "factory_planning.commands.collaborate",
     "factory_planning.commands.validate",
     "factory_planning.commands.view",
+    "factory_planning.commands.plan_team",
+    "factory_planning.commands.bench",
 )
 
 

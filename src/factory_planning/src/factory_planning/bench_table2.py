@@ -1,0 +1,223 @@
+"""Benchmark `table2`: T_coord, the time to solve FINDCOLLABORATION_n (seed Table II).
+
+Cells: 2/4/8/16 teams x m̄ = 2/4 x n = 1, 2, 4 robot types; n = 2 and n = 4 are also pooled
+into the seed's "n > 1" column. Each cell solves 4·m̄·n generated instances (the seed asks for at
+least m̄·n) with fixed seeds. T_coord is the CPU time of one `collaboration.solve` call:
+translation, grounding and solving.
+
+Two instance families: "generated" (collaboration.generate_instance, shaped like real query
+answers) and "tight" (collaboration.generate_tight_instance: time never binds and total supply
+equals total demand, so only the split among types decides; the hard core of the problem).
+
+    python -m factory_planning.bench_table2 [--json FILE] [--png FILE]
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+from typing import Any, Dict, List, Optional, Sequence, TextIO, Tuple
+
+from factory_planning.collaboration import generate_instance, generate_tight_instance, solve
+
+TEAMS = (2, 4, 8, 16)
+MAX_ROBOTS = (2, 4)
+TYPES = (1, 2, 4)
+INSTANCES_PER_MN = 4          # instances per cell = 4·m̄·n
+FAMILIES = {"generated": generate_instance, "tight": generate_tight_instance}
+
+# Seed Table II, CPU seconds on a 16-core server: (teams, m̄) -> (n = 1, n > 1).
+# 0.0 stands for the seed's "< 1e-6".
+SEED_TABLE2: Dict[Tuple[int, int], Tuple[float, float]] = {
+    (2, 2): (0.0, 0.0), (2, 4): (0.0, 0.005),
+    (4, 2): (0.0, 0.014), (4, 4): (0.023, 0.245),
+    (8, 2): (0.005, 0.061), (8, 4): (2.92, 3.61),
+    (16, 2): (0.080, 0.432), (16, 4): (6.63, 14.9),
+}
+
+
+def instance_seed(teams: int, max_robots: int, types: int, k: int) -> int:
+    """Fixed, distinct seed per instance, so a cell can be rerun alone."""
+    return teams * 100_000 + max_robots * 10_000 + types * 1_000 + k
+
+
+def run_cell(teams: int, max_robots: int, types: int, instances: int,
+             family: str = "generated") -> Dict[str, Any]:
+    cpu: List[float] = []
+    wall: List[float] = []
+    found = 0
+    for k in range(instances):
+        inst = FAMILIES[family](teams, types, max_robots,
+                                instance_seed(teams, max_robots, types, k))
+        start = time.process_time()
+        result = solve(inst)
+        cpu.append(time.process_time() - start)
+        wall.append(result.seconds)
+        found += result.exists
+    return _record(family, teams, max_robots, str(types), cpu, wall, found)
+
+
+def _record(family: str, teams: int, max_robots: int, n: str, cpu: Sequence[float],
+            wall: Sequence[float], found: int) -> Dict[str, Any]:
+    seed = SEED_TABLE2.get((teams, max_robots))
+    seed_s = None if seed is None or n not in ("1", ">1") else seed[0 if n == "1" else 1]
+    return {"family": family, "teams": teams, "max_robots": max_robots, "n": n,
+            "instances": len(cpu),
+            "collaborations": found,
+            "mean_s": statistics.fmean(cpu), "max_s": max(cpu),
+            "mean_wall_s": statistics.fmean(wall), "max_wall_s": max(wall),
+            "seed_mean_s": seed_s}
+
+
+def run_table2(json_path: Optional[str] = None, progress: TextIO = sys.stderr,
+               png_path: Optional[str] = None, teams: Sequence[int] = TEAMS,
+               max_robots: Sequence[int] = MAX_ROBOTS,
+               families: Sequence[str] = tuple(FAMILIES)) -> List[Dict[str, Any]]:
+    """Run every cell, print the tables to stdout, write JSON (and the PNG chart) if asked.
+
+    Returns one record per cell: n is "1", "2", "4", or ">1" (n = 2 and 4 pooled).
+    """
+    records: List[Dict[str, Any]] = []
+    for family in families:
+        for t in teams:
+            for mb in max_robots:
+                pooled: List[Dict[str, Any]] = []
+                for n in TYPES:
+                    count = INSTANCES_PER_MN * mb * n
+                    rec = run_cell(t, mb, n, count, family)
+                    records.append(rec)
+                    if n > 1:
+                        pooled.append(rec)
+                    print(f"table2 {family}: teams {t:2d}, m̄ {mb}, n {n}: {count} instances, "
+                          f"mean {rec['mean_s']:.4f} s, max {rec['max_s']:.4f} s, "
+                          f"{rec['collaborations']} with a collaboration", file=progress,
+                          flush=True)
+                records.append(_pool(family, t, mb, pooled))
+    for family in families:
+        print(f"\nT_coord [CPU s], {family} instances\n")
+        print(format_table([r for r in records if r["family"] == family]))
+    if json_path:
+        with open(json_path, "w", encoding="utf-8") as stream:
+            json.dump({"benchmark": "table2", "machine": machine(), "cells": records}, stream,
+                      indent=1)
+        print(f"table2: wrote {json_path}", file=progress)
+        png_path = png_path or os.path.splitext(json_path)[0] + ".png"
+    if png_path:
+        plot(records, png_path)
+        print(f"table2: wrote {png_path}", file=progress)
+    return records
+
+
+def _pool(family: str, teams: int, max_robots: int,
+          cells: List[Dict[str, Any]]) -> Dict[str, Any]:
+    """The seed's n > 1 column: n = 2 and n = 4 instances together."""
+    total = sum(c["instances"] for c in cells)
+    mean = sum(c["mean_s"] * c["instances"] for c in cells) / total
+    mean_wall = sum(c["mean_wall_s"] * c["instances"] for c in cells) / total
+    rec = _record(family, teams, max_robots, ">1", [0.0], [0.0], 0)
+    rec.update(instances=total, collaborations=sum(c["collaborations"] for c in cells),
+               mean_s=mean, max_s=max(c["max_s"] for c in cells), mean_wall_s=mean_wall,
+               max_wall_s=max(c["max_wall_s"] for c in cells))
+    return rec
+
+
+def machine() -> Dict[str, Any]:
+    return {"cores": os.cpu_count(), "processor": _cpu_model(), "python": platform.python_version(),
+            "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
+
+
+def _cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as stream:
+            for line in stream:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def _seed_text(value: Optional[float]) -> str:
+    if value is None:
+        return ""
+    return "< 1e-6" if value == 0.0 else f"{value:g}"
+
+
+def format_table(records: List[Dict[str, Any]]) -> str:
+    """Markdown: per (teams, m̄), mean / max CPU seconds for n = 1, 2, 4, > 1, and the seed's."""
+    by_key = {(r["teams"], r["max_robots"], r["n"]): r for r in records}
+    lines = ["| teams | m̄ | n = 1 mean / max | n = 2 mean / max | n = 4 mean / max "
+             "| n > 1 mean / max | seed n = 1 | seed n > 1 | with collaboration |",
+             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for t, mb in sorted({(r["teams"], r["max_robots"]) for r in records}):
+        cells = [by_key.get((t, mb, n)) for n in ("1", "2", "4", ">1")]
+        shown = [f"{c['mean_s']:.4f} / {c['max_s']:.4f}" if c else "" for c in cells]
+        seed = SEED_TABLE2.get((t, mb), (None, None))
+        sat = " + ".join(f"{c['collaborations']}/{c['instances']}" for c in cells[:3] if c)
+        lines.append(f"| {t} | {mb} | " + " | ".join(shown) +
+                     f" | {_seed_text(seed[0])} | {_seed_text(seed[1])} | {sat} |")
+    return "\n".join(lines)
+
+
+def plot(records: List[Dict[str, Any]], png_path: str) -> None:
+    """Mean T_coord against teams, ours (solid) and the seed's (dashed), one panel per m̄.
+
+    Generated instances are drawn in full; tight ones as their n > 1 mean (green)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    floor = 1e-6        # the seed's "< 1e-6" and zero times are drawn here on the log axis
+    panels = sorted({r["max_robots"] for r in records})
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), squeeze=False)
+    for ax, mb in zip(axes[0], panels):
+        for n, colour in (("1", "tab:blue"), (">1", "tab:red")):
+            mine = sorted((r["teams"], r["mean_s"], r["max_s"]) for r in records
+                          if r["max_robots"] == mb and r["n"] == n
+                          and r["family"] == "generated")
+            if not mine:
+                continue
+            xs = [m[0] for m in mine]
+            ax.plot(xs, [max(m[1], floor) for m in mine], "o-", color=colour,
+                    label=f"this machine, n {'= 1' if n == '1' else '> 1'} (mean)")
+            ax.plot(xs, [max(m[2], floor) for m in mine], "v:", color=colour, alpha=0.6,
+                    label=f"this machine, n {'= 1' if n == '1' else '> 1'} (max)")
+            seed = [(t, SEED_TABLE2[(t, mb)][0 if n == "1" else 1]) for t in xs
+                    if (t, mb) in SEED_TABLE2]
+            ax.plot([s[0] for s in seed], [max(s[1], floor) for s in seed], "s--",
+                    color=colour, alpha=0.5, label=f"seed, n {'= 1' if n == '1' else '> 1'}")
+        tight = sorted((r["teams"], r["mean_s"]) for r in records
+                       if r["max_robots"] == mb and r["n"] == ">1" and r["family"] == "tight")
+        if tight:
+            ax.plot([t[0] for t in tight], [max(t[1], floor) for t in tight], "D-",
+                    color="tab:green", label="this machine, tight, n > 1 (mean)")
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        ax.set_xticks(list(TEAMS))
+        ax.set_xticklabels([str(t) for t in TEAMS])
+        ax.set_xlabel("teams")
+        ax.set_ylabel("T_coord [s, CPU]")
+        ax.set_title(f"FINDCOLLABORATION_n, m̄ = {mb}")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", help="write one record per cell to this file")
+    parser.add_argument("--png", help="chart path (default: next to --json)")
+    args = parser.parse_args(argv)
+    run_table2(args.json, png_path=args.png)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

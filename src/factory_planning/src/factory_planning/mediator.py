@@ -1,0 +1,381 @@
+"""The neutral mediator (DESIGN §1.2, §4): finds the robot transfers giving the minimum global
+makespan from the teams' yes/no answers alone, then collects the local plans.
+
+It knows the public factory parameters (`cogfactory view --public`) and the team names, nothing
+about any workspace. Teams are reached through :class:`TeamClient` (in-process planners, worker
+processes or ROS services). Search:
+
+1. each team's own minimum makespan, by a binary search on Q1;
+2. from the worst of them downwards, one global makespan L at a time (monotone: if teams can
+   collaborate within L they can within L + 1, so the first L that fails ends the search):
+   teams that finish alone are lenders, the others borrowers; earliest lend / latest borrow
+   steps by binary searches on Q2 / Q3, run side by side so each round is one batch per team;
+   then FINDCOLLABORATION_n;
+3. each team is told only its own commitments and answers with its local plan.
+
+Answers are cached per team and extended by monotonicity (:func:`implied_answer`), so no
+question is asked twice and many are never asked.
+"""
+from __future__ import annotations
+
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tuple
+
+from factory_planning.collaboration import CollaborationInstance, solve
+from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, Commitment, Query, implied_answer
+from factory_planning.scenario import DelayOverride, TransferSpec, transfer_delay
+from factory_planning.validator import borrowed_arrivals
+
+Progress = Callable[[str], None]
+
+
+class TeamClient(Protocol):
+    """How the mediator reaches one team."""
+
+    name: str
+
+    def answer_batch(self, queries: Sequence[Query]) -> List[bool]:
+        """Answers to yes/no questions, in order."""
+
+    def assign(self, commitments: Sequence[Commitment], horizon: int) -> Dict[str, Any]:
+        """The team's optimal local plan under its commitments within `horizon` steps, as the
+        `teams.<name>` entry of DESIGN §5."""
+
+
+class MediatorError(Exception):
+    """A team failed to answer or the inputs are inconsistent; one line for the operator."""
+
+
+class NoCollaboration(Exception):
+    """No global plan within the factory's horizon; `own` holds each team's own best makespan
+    (None where the team cannot finish alone)."""
+
+    def __init__(self, horizon: int, own: Dict[str, Optional[int]]):
+        alone = ", ".join(f"{team} {'cannot finish alone' if m is None else f'alone in {m}'}"
+                          for team, m in own.items())
+        super().__init__(f"no global plan within max_makespan {horizon}, even with transfers "
+                         f"({alone}); raise max_makespan or add robots")
+        self.horizon = horizon
+        self.own = own
+
+
+@dataclass
+class PublicFactory:
+    """The mediator's whole knowledge: DESIGN §3 `factory:` section and the team names."""
+    name: str
+    max_makespan: int
+    transfer: TransferSpec
+    teams: List[str]
+
+    @classmethod
+    def from_view(cls, view: Dict[str, Any]) -> "PublicFactory":
+        """Reads `cogfactory view --public` (already validated by the scenario loader)."""
+        try:
+            factory, teams = view["factory"], list(view["teams"])
+            transfer = factory.get("transfer", {})
+            delays = tuple(DelayOverride(d["from"], d["to"], d["type"], int(d["steps"]))
+                           for d in transfer.get("delays", []))
+            spec = TransferSpec(max_robots={x: int(m) for x, m in
+                                            transfer.get("max_robots", {}).items()},
+                                delay=int(transfer.get("delay", 0)), delays=delays)
+            return cls(name=str(factory["name"]), max_makespan=int(factory["max_makespan"]),
+                       transfer=spec, teams=teams)
+        except (KeyError, TypeError, ValueError) as err:
+            raise MediatorError(f"public factory parameters are incomplete ({err}); pass the "
+                                "output of `cogfactory view SCENARIO --public`") from None
+
+    @property
+    def types(self) -> List[str]:
+        return [x for x, m in self.transfer.max_robots.items() if m > 0]
+
+    def delay(self, lender: str, borrower: str, robot_type: str) -> int:
+        return transfer_delay(self.transfer, lender, borrower, robot_type)
+
+
+@dataclass
+class MediatorStats:
+    queries: Dict[str, int] = field(default_factory=dict)     # questions asked, per team
+    inferred: int = 0                                          # answered by monotonicity
+    t_query_s: float = 0.0
+    t_coord_s: float = 0.0
+    t_local_s: float = 0.0
+    horizons: List[int] = field(default_factory=list)          # global makespans examined
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"queries": sum(self.queries.values()), "queries_per_team": dict(self.queries),
+                "inferred": self.inferred, "t_query_s": round(self.t_query_s, 3),
+                "t_coord_s": round(self.t_coord_s, 3), "t_local_s": round(self.t_local_s, 3),
+                "horizons": list(self.horizons)}
+
+
+@dataclass
+class Coordination:
+    """The outcome of the search: the global makespan and the transfers f(i, j, l, u, x)."""
+    makespan: int
+    own: Dict[str, Optional[int]]
+    transfers: List[Tuple[str, str, int, int, str]]    # (lender, borrower, lend step, count, type)
+
+    def commitments(self, factory: PublicFactory) -> Dict[str, List[Commitment]]:
+        result: Dict[str, List[Commitment]] = {team: [] for team in factory.teams}
+        for lender, borrower, step, count, robot_type in self.transfers:
+            result[lender].append(Commitment(LEND, robot_type, count, step))
+            arrival = step + factory.delay(lender, borrower, robot_type)
+            result[borrower].append(Commitment(BORROW, robot_type, count, arrival))
+        return {team: sorted(c) for team, c in result.items()}
+
+
+class _AnswerBook:
+    """One team's answers so far; asks the team only what monotonicity does not settle."""
+
+    def __init__(self, client: TeamClient, stats: MediatorStats):
+        self.client = client
+        self.stats = stats
+        self.known: Dict[Query, bool] = {}
+        stats.queries.setdefault(client.name, 0)
+
+    def lookup(self, query: Query) -> Optional[bool]:
+        if query in self.known:
+            return self.known[query]
+        for known, answer in self.known.items():
+            implied = implied_answer(known, answer, query)
+            if implied is not None:
+                return implied
+        return None
+
+    def ask(self, queries: Sequence[Query]) -> List[bool]:
+        pending = []
+        for query in dict.fromkeys(queries):
+            if self.lookup(query) is None:
+                pending.append(query)
+            else:
+                self.stats.inferred += 1
+        if pending:
+            try:
+                answers = self.client.answer_batch(pending)
+            except Exception as err:  # any transport failure names the team
+                raise MediatorError(f"team {self.client.name} did not answer "
+                                    f"{len(pending)} question(s): {err}") from None
+            if len(answers) != len(pending):
+                raise MediatorError(f"team {self.client.name} gave {len(answers)} answers to "
+                                    f"{len(pending)} questions")
+            self.stats.queries[self.client.name] += len(pending)
+            self.known.update(zip(pending, answers))
+        return [self.lookup(q) for q in queries]
+
+
+@dataclass
+class _Search:
+    """A binary search for the boundary of a monotone yes/no function of the step l."""
+    make: Callable[[int], Query]
+    lo: int            # smallest candidate step
+    hi: int            # largest candidate step
+    want_min: bool     # True: smallest l answered yes (Q2); False: largest l answered yes (Q3)
+    found: Optional[int] = None
+    probes: int = 0
+
+    def probe(self) -> Optional[int]:
+        if self.lo > self.hi:
+            return None
+        self.probes += 1
+        if self.probes == 1:
+            # The easiest step first: if even that is a no, there is nothing to search.
+            return self.hi if self.want_min else self.lo
+        return (self.lo + self.hi) // 2 if self.want_min else (self.lo + self.hi + 1) // 2
+
+    def update(self, step: int, yes: bool) -> None:
+        if yes:
+            self.found = step
+            if self.want_min:
+                self.hi = step - 1
+            else:
+                self.lo = step + 1
+        elif self.want_min:
+            self.lo = step + 1
+        else:
+            self.hi = step - 1
+
+
+class Mediator:
+    def __init__(self, factory: PublicFactory, clients: Sequence[TeamClient],
+                 progress: Optional[Progress] = None):
+        names = [c.name for c in clients]
+        if sorted(names) != sorted(factory.teams):
+            raise MediatorError(f"teams {', '.join(factory.teams)} expected, clients for "
+                                f"{', '.join(names)} given")
+        self.factory = factory
+        self.clients = {c.name: c for c in clients}
+        self.stats = MediatorStats()
+        self.books = {c.name: _AnswerBook(c, self.stats) for c in clients}
+        self.progress = progress or (lambda message: None)
+        self.pool = ThreadPoolExecutor(max_workers=max(1, len(clients)))
+
+    # -- answering in parallel across teams ----------------------------------------------------
+
+    def _parallel(self, work: Dict[str, Callable[[], Any]]) -> Dict[str, Any]:
+        futures = {team: self.pool.submit(job) for team, job in work.items()}
+        return {team: future.result() for team, future in futures.items()}
+
+    def _run_searches(self, searches: Dict[str, List[_Search]]) -> None:
+        """Advance every team's searches round by round; one batch per team per round."""
+        while True:
+            batches: Dict[str, List[Tuple[_Search, int]]] = {}
+            for team, team_searches in searches.items():
+                probes = [(s, s.probe()) for s in team_searches]
+                probes = [(s, step) for s, step in probes if step is not None]
+                if probes:
+                    batches[team] = probes
+            if not batches:
+                return
+            answers = self._parallel({
+                team: (lambda b=batch, t=team: self.books[t].ask([s.make(step) for s, step in b]))
+                for team, batch in batches.items()})
+            for team, batch in batches.items():
+                for (search, step), yes in zip(batch, answers[team]):
+                    search.update(step, yes)
+
+    # -- the search ----------------------------------------------------------------------------
+
+    def own_makespans(self) -> Dict[str, Optional[int]]:
+        k = self.factory.max_makespan
+        searches = {team: [_Search(lambda L: Query(Q1, L), 1, k, want_min=True)]
+                    for team in self.factory.teams}
+        self._run_searches(searches)
+        return {team: s[0].found for team, s in searches.items()}
+
+    def coordinate(self) -> Coordination:
+        started = time.monotonic()
+        own = self.own_makespans()
+        k = self.factory.max_makespan
+        self.progress("own makespans: " + ", ".join(
+            f"{t} {m if m is not None else f'> {k}'}" for t, m in own.items()))
+        alone = [m for m in own.values() if m is not None]
+        best = Coordination(max(alone), own, []) if len(alone) == len(own) else None
+        start = best.makespan - 1 if best else k
+        lower = min(alone) if alone else start + 1     # below every team's own: no lender
+        for horizon in range(start, lower - 1, -1):
+            self.stats.horizons.append(horizon)
+            transfers = self._collaboration_at(horizon, own)
+            if transfers is None:
+                break
+            best = Coordination(horizon, own, transfers)
+            self.progress(f"L = {horizon}: collaboration with {len(transfers)} transfer(s)")
+        self.stats.t_query_s = time.monotonic() - started - self.stats.t_coord_s
+        if best is None:
+            raise NoCollaboration(k, own)
+        return best
+
+    def _collaboration_at(self, horizon: int, own: Dict[str, Optional[int]]
+                          ) -> Optional[List[Tuple[str, str, int, int, str]]]:
+        lenders = [t for t, m in own.items() if m is not None and m <= horizon]
+        borrowers = [t for t in self.factory.teams if t not in lenders]
+        if not lenders or not borrowers:
+            return None
+        types = self.factory.types
+        bounds = self.factory.transfer.max_robots
+        lend_searches: Dict[str, List[_Search]] = {}
+        borrow_searches: Dict[str, List[_Search]] = {}
+        for team in lenders:
+            lend_searches[team] = [
+                _Search(lambda l, m=m, x=x: Query(Q2, horizon, x, m, l), 0, horizon,
+                        want_min=True) for x in types for m in range(1, bounds[x] + 1)]
+        for team in borrowers:
+            borrow_searches[team] = [
+                _Search(lambda l, m=m, x=x: Query(Q3, horizon, x, m, l), 0, horizon,
+                        want_min=False) for x in types for m in range(1, bounds[x] + 1)]
+        self.progress(f"L = {horizon}: asking {len(lenders)} lender(s), "
+                      f"{len(borrowers)} borrower(s)")
+        self._run_searches({**lend_searches, **borrow_searches})
+        keys = [(x, m) for x in types for m in range(1, bounds[x] + 1)]
+        lend_earliest = [(team, m, x, s.found) for team, ss in lend_searches.items()
+                         for (x, m), s in zip(keys, ss) if s.found is not None]
+        borrow_latest = [(team, m, x, s.found) for team, ss in borrow_searches.items()
+                         for (x, m), s in zip(keys, ss) if s.found is not None]
+        if {row[0] for row in borrow_latest} != set(borrowers):
+            return None                  # a borrower cannot finish with any help
+        delays = [(i, j, x, self.factory.delay(i, j, x))
+                  for i in lenders for j in borrowers for x in types]
+        instance = CollaborationInstance(types=types, max_robots={x: bounds[x] for x in types},
+                                         horizon=horizon, delay=delays,
+                                         lend_earliest=lend_earliest, borrow_latest=borrow_latest,
+                                         teams=list(self.factory.teams), source=f"L={horizon}")
+        result = solve(instance)
+        self.stats.t_coord_s += result.seconds
+        if not result.exists:
+            return None
+        return sorted((str(i), str(j), int(l), int(u), str(x)) for i, j, l, u, x in result.f)
+
+    # -- local plans ---------------------------------------------------------------------------
+
+    def global_plan(self, coordination: Coordination) -> Dict[str, Any]:
+        """Tell each team its own commitments, gather the local plans, bind borrowed robots."""
+        started = time.monotonic()
+        commitments = coordination.commitments(self.factory)
+        self.progress(f"assigning: global makespan {coordination.makespan}")
+
+        def assign(team: str) -> Dict[str, Any]:
+            try:
+                return self.clients[team].assign(commitments[team], coordination.makespan)
+            except Exception as err:
+                raise MediatorError(f"team {team} could not plan its commitments "
+                                    f"{'; '.join(map(str, commitments[team])) or 'none'}: "
+                                    f"{err}") from None
+
+        plans = self._parallel({team: (lambda t=team: assign(t)) for team in self.factory.teams})
+        self.stats.t_local_s = time.monotonic() - started
+        transfers = bind_transfers(self.factory, coordination, plans)
+        return {"scenario": self.factory.name,
+                "makespan": max(p["makespan"] for p in plans.values()),
+                "transfers": transfers,
+                "teams": plans,
+                "stats": self.stats.to_dict()}
+
+    def close(self) -> None:
+        self.pool.shutdown(wait=True)
+
+
+def bind_transfers(factory: PublicFactory, coordination: Coordination,
+                   plans: Dict[str, Dict[str, Any]]) -> List[Dict[str, Any]]:
+    """Pick the lenders' robots for each transfer and rename the borrowers' borrowed robots.
+
+    A lender lends one type only, so its `lend` actions at a step are the robots of the
+    transfers leaving at that step. Borrowed robots are numbered per type by arrival step
+    (:func:`borrowed_arrivals`), transfers of one step by lender name.
+    """
+    leaving: Dict[Tuple[str, int], List[Dict[str, Any]]] = {}
+    for team, plan in plans.items():
+        for action in plan["actions"]:
+            if action["action"] == "lend":
+                leaving.setdefault((team, action["t"]), []).append(action)
+    for actions in leaving.values():
+        actions.sort(key=lambda a: a["robot"])
+    transfers: List[Dict[str, Any]] = []
+    renames: Dict[str, Dict[str, str]] = {team: {} for team in plans}
+    by_borrower: Dict[str, List[Tuple[int, str, Dict[str, Any]]]] = {}
+    for lender, borrower, step, count, robot_type in coordination.transfers:
+        actions = leaving.get((lender, step), [])
+        if len(actions) < count:
+            raise MediatorError(f"team {lender} plans {len(actions)} lend(s) at step {step}, "
+                                f"committed to {count}")
+        chosen, leaving[(lender, step)] = actions[:count], actions[count:]
+        for action in chosen:
+            action["to"] = borrower
+        arrival = step + factory.delay(lender, borrower, robot_type)
+        transfer = {"from": lender, "to": borrower, "type": robot_type, "count": count,
+                    "lend_step": step, "arrive_step": arrival,
+                    "robots": [a["robot"] for a in chosen]}
+        transfers.append(transfer)
+        by_borrower.setdefault(borrower, []).append((arrival, lender, transfer))
+    for borrower, incoming in by_borrower.items():
+        incoming.sort(key=lambda item: (item[0], item[2]["type"], item[1]))
+        names = [a.robot for a in borrowed_arrivals(
+            [Commitment(BORROW, t["type"], t["count"], arrival) for arrival, _, t in incoming])]
+        real = [robot for _, _, t in incoming for robot in t["robots"]]
+        renames[borrower] = dict(zip(names, real))
+    for team, plan in plans.items():
+        for action in plan["actions"]:
+            for key in ("robot", "target"):
+                if key in action and action[key] in renames[team]:
+                    action[key] = renames[team][action[key]]
+    return transfers

@@ -1,0 +1,49 @@
+"""Where the ASP encodings live, found without ROS.
+
+Order: the environment variable FACTORY_ENCODINGS (a directory holding team/ and mediator/), the
+repository's encodings/ directory next to this source tree, then the installed factory_encodings
+catkin package (through rospkg, only if it is importable).
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import List
+
+ENV_VAR = "FACTORY_ENCODINGS"
+
+
+class EncodingsNotFound(Exception):
+    """No directory with the team encodings was found; the message says where we looked."""
+
+
+def _candidates() -> List[Path]:
+    found: List[Path] = []
+    if os.environ.get(ENV_VAR):
+        found.append(Path(os.environ[ENV_VAR]))
+    # src/factory_planning/src/factory_planning/paths.py -> repository root is parents[4]
+    here = Path(__file__).resolve()
+    if len(here.parents) > 4:
+        found.append(here.parents[4] / "encodings")
+    try:
+        import rospkg  # optional: only present in a ROS environment
+        found.append(Path(rospkg.RosPack().get_path("factory_encodings")))
+    except Exception:  # noqa: BLE001 - rospkg missing or package not on the path
+        pass
+    return found
+
+
+def encodings_dir() -> Path:
+    """The directory holding team/ and mediator/ encodings."""
+    candidates = _candidates()
+    for candidate in candidates:
+        if (candidate / "team" / "team.lp").is_file():
+            return candidate
+    where = ", ".join(str(c) for c in candidates) or "nowhere"
+    raise EncodingsNotFound(f"team encodings not found (looked in {where}); "
+                            f"set {ENV_VAR} to the encodings/ directory")
+
+
+def team_encoding(name: str) -> Path:
+    """Path of encodings/team/<name> (e.g. 'team.lp', 'optimize-fuel.lp')."""
+    return encodings_dir() / "team" / name

@@ -1,0 +1,319 @@
+"""The team planner: ROS-free library API used by the team node and the mediator.
+
+    planner = TeamPlanner(scenario, "team1", jobs=2)
+    planner.answer(Query("Q2", 20, "wet_worker", 1, 5))      # -> bool
+    planner.min_makespan()                                     # -> int or None
+    planner.plan([Commitment("lend", "wet_worker", 1, 5)])     # -> TeamPlan (DESIGN §5 actions)
+
+Queries are answered by one long-lived clingo Control (see factory_planning.solver); with
+jobs > 1 batches run on that many engines in worker processes.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+from factory_planning.instance import (Instance, RobotState, TeamState, borrowed_name,
+                                       borrowed_term, parse_borrowed, shortest_paths,
+                                       allowed_moves, team_facts)
+from factory_planning.paths import team_encoding
+from factory_planning.plan_io import TeamPlan
+from factory_planning.scenario import Scenario, Team
+from factory_planning.solver import (NON_MOVE_TIME_S, TIME_SCALE, EnginePool, EngineStats,
+                                     Query, QueryEngine, QueryError, TeamSolver, plan_actions,
+                                     plan_costs, time_estimate)
+
+__all__ = ["TeamPlanner", "Query", "QueryError", "Commitment", "PlanningError", "TeamPlan",
+           "TeamState", "RobotState"]
+
+DEFAULT_OPTIMIZE_TIMEOUT_S = 60.0
+
+
+class PlanningError(Exception):
+    """No plan exists under the given commitments and horizon, or bad commitments (one line)."""
+
+
+@dataclass(frozen=True)
+class Commitment:
+    """A team's own transfer commitment: lend `count` robots of `robot_type` at `step`, or
+    borrow `count` robots arriving at `step` (DESIGN §4)."""
+    kind: str
+    robot_type: str
+    count: int
+    step: int
+
+
+class TeamPlanner:
+    """Planner of one team: answers queries and computes optimal plans."""
+
+    def __init__(self, scenario: Scenario, team_name: str, jobs: int = 1,
+                 options: Sequence[str] = ("--config=handy",),
+                 progress: Optional[Callable[[str], None]] = None):
+        try:
+            self.team: Team = scenario.team(team_name)
+        except KeyError:
+            raise PlanningError(f"{scenario.source}: no team {team_name!r}; teams: "
+                                f"{', '.join(scenario.team_names)}") from None
+        team_encoding("team.lp")          # fail early if the encodings are missing
+        self.scenario = scenario
+        self.jobs = max(1, jobs)
+        self.options = tuple(options)
+        self.progress = progress or (lambda message: None)
+        self.k = scenario.max_makespan
+        self.max_borrow = {x: n for x, n in scenario.transfer.max_robots.items()
+                           if scenario.robot_types[x].exchangeable}
+        self.lendable = {x: sum(1 for r in self.team.robots if r.type == x)
+                         for x, rt in scenario.robot_types.items() if rt.exchangeable}
+        self.lendable = {x: n for x, n in self.lendable.items() if n}
+        instance = team_facts(self.team, scenario.robot_types, self.k,
+                              borrowable={x: n for x, n in self.max_borrow.items() if n})
+        self.lower_bound = lower_bound(self.team, scenario)
+        self._engine_args = (instance, self.max_borrow, self.lendable, self.options, 1,
+                             self.lower_bound)
+        self.engine = QueryEngine(*self._engine_args)
+        self._pool: Optional[EnginePool] = None
+
+    # -- queries --------------------------------------------------------------------------------
+
+    @property
+    def stats(self) -> EngineStats:
+        return self.engine.stats
+
+    def answer(self, query: Query) -> bool:
+        return self.engine.answer(query)
+
+    def answer_batch(self, queries: Sequence[Query]) -> List[bool]:
+        for query in queries:
+            self.engine.check(query)
+        return self.run([("answer", q) for q in queries])
+
+    def min_makespan(self) -> Optional[int]:
+        return self.run([("min_makespan",)])[0]
+
+    def earliest_lend(self, horizon: int, count: int, robot_type: str) -> Optional[int]:
+        self.engine.check(Query("Q2", horizon, robot_type, count, 0))
+        return self.run([("earliest_lend", horizon, count, robot_type)])[0]
+
+    def latest_borrow(self, horizon: int, count: int, robot_type: str) -> Optional[int]:
+        self.engine.check(Query("Q3", horizon, robot_type, count, 0))
+        return self.run([("latest_borrow", horizon, count, robot_type)])[0]
+
+    def run(self, tasks: Sequence[Tuple[Any, ...]],
+            on_result: Optional[Callable[[Tuple[Any, ...], Any], None]] = None) -> List[Any]:
+        """Run search tasks ('answer', q) / ('min_makespan',) / ('earliest_lend', L, m, x) /
+        ('latest_borrow', L, m, x): in this process if jobs == 1, else on the worker pool."""
+        if self.jobs == 1 or len(tasks) == 1 and self._pool is None:
+            results = []
+            for task in tasks:
+                results.append(self.engine.run_task(task))
+                if on_result:
+                    on_result(task, results[-1])
+            return results
+        if self._pool is None:
+            self._pool = EnginePool(self._engine_args, self.jobs, self.engine.cache,
+                                    self.engine.stats)
+        return self._pool.run(tasks, on_result)
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.close()
+            self._pool = None
+
+    def __enter__(self) -> "TeamPlanner":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    # -- plans ----------------------------------------------------------------------------------
+
+    def check_commitments(self, commitments: Sequence[Commitment], horizon: int,
+                          from_step: int = 0) -> None:
+        lent: Dict[str, int] = {}
+        for c in commitments:
+            where = f"{self.team.name}: commitment {c.kind} {c.count} {c.robot_type} at {c.step}"
+            if c.kind not in ("lend", "borrow"):
+                raise PlanningError(f"{where}: kind must be lend or borrow")
+            rt = self.scenario.robot_types.get(c.robot_type)
+            if rt is None or not rt.exchangeable:
+                raise PlanningError(f"{where}: {c.robot_type!r} is not an exchangeable type")
+            if c.count <= 0:
+                raise PlanningError(f"{where}: count must be at least 1")
+            if not from_step <= c.step <= horizon:
+                raise PlanningError(f"{where}: step outside {from_step}..{horizon}")
+            if c.kind == "lend":
+                lent[c.robot_type] = lent.get(c.robot_type, 0) + c.count
+        for x, n in lent.items():
+            if n > self.lendable.get(x, 0):
+                raise PlanningError(f"{self.team.name}: commitments lend {n} {x}, the team has "
+                                    f"{self.lendable.get(x, 0)}")
+
+    def plan(self, commitments: Sequence[Commitment] = (), horizon: Optional[int] = None,
+             optimize: Optional[str] = None,
+             timeout_s: Optional[float] = DEFAULT_OPTIMIZE_TIMEOUT_S) -> TeamPlan:
+        """Minimum-makespan plan (makespan <= horizon, default k) under the commitments, then
+        re-optimised for `optimize` (default: the team's secondary criterion; 'makespan' for
+        none)."""
+        horizon = self.k if horizon is None else horizon
+        if not 0 <= horizon <= self.k:
+            raise PlanningError(f"{self.team.name}: horizon {horizon} outside 0..{self.k}")
+        self.check_commitments(commitments, horizon)
+        return self._plan(commitments, horizon, optimize, timeout_s, state=None, offset=0)
+
+    def replan(self, from_step: int, state: TeamState, commitments: Sequence[Commitment] = (),
+               optimize: Optional[str] = None,
+               timeout_s: Optional[float] = DEFAULT_OPTIMIZE_TIMEOUT_S) -> TeamPlan:
+        """Plan from `state` at step `from_step` (absolute steps in and out); commitments before
+        from_step are history and ignored."""
+        if not 0 <= from_step <= self.k:
+            raise PlanningError(f"{self.team.name}: replan step {from_step} outside 0..{self.k}")
+        for name in state.robots:
+            if parse_borrowed(name) is None and name not in {r.name for r in self.team.robots}:
+                raise PlanningError(f"{self.team.name}: state names unknown robot {name!r}")
+        future = [c for c in commitments
+                  if c.step > from_step or (c.step == from_step and c.kind == "lend")]
+        self.check_commitments(future, self.k, from_step)
+        shifted = [Commitment(c.kind, c.robot_type, c.count, c.step - from_step) for c in future]
+        return self._plan(shifted, self.k - from_step, optimize, timeout_s, state=state,
+                          offset=from_step)
+
+    def _plan(self, commitments: Sequence[Commitment], horizon: int, optimize: Optional[str],
+              timeout_s: Optional[float], state: Optional[TeamState], offset: int) -> TeamPlan:
+        started = time.perf_counter()
+        criterion = optimize if optimize is not None else (self.team.secondary_cost or
+                                                           "makespan")
+        if criterion not in ("makespan", "actions", "early", "fuel", "time"):
+            raise PlanningError(f"unknown optimisation {criterion!r}; use makespan, actions, "
+                                "early, fuel or time")
+        instance, extra = self._plan_instance(commitments, horizon, state)
+        lo = max([0] + [c.step + 1 for c in commitments if c.kind == "lend"])
+        if state is None and not any(c.kind == "borrow" for c in commitments):
+            lo = max(lo, self.lower_bound)
+        makespan: Optional[int] = None
+        if state is None and not commitments and horizon == self.k:
+            makespan = self.min_makespan()
+        elif state is None and len(commitments) == 1 and horizon == self.k:
+            c = commitments[0]
+            kind = "Q2" if c.kind == "lend" else "Q3"
+            makespan = self._min_with(lambda L: self.answer(Query(kind, L, c.robot_type,
+                                                                 c.count, c.step)),
+                                      max(lo, c.step), horizon)
+        else:
+            solver = TeamSolver(instance, extra, self.options)
+            makespan = self._min_with(lambda L: solver.solve(L) is not None, lo, horizon)
+        if makespan is None:
+            raise PlanningError(f"{self.team.name}: no plan within {horizon + offset} steps "
+                                "under the commitments")
+        self.progress(f"{self.team.name}: minimum makespan {makespan + offset}")
+        # a fresh Control grounded for exactly the makespan for the final (optimised) plan
+        instance, extra = self._plan_instance(commitments, makespan, state)
+        solver = TeamSolver(instance, extra, self.options)
+        if criterion == "makespan":
+            model = solver.solve(makespan)
+        else:
+            program = (team_encoding(f"optimize-{criterion}.lp").read_text()
+                       + f"\naction_time({round(TIME_SCALE * NON_MOVE_TIME_S)}).\n")
+            model = solver.optimize(makespan, program, timeout_s)
+        if model is None:
+            raise PlanningError(f"{self.team.name}: no plan found in time for makespan "
+                                f"{makespan + offset}")
+        actions = plan_actions(model, instance)
+        for action in actions:
+            action["t"] += offset
+        types = {name: self.scenario.robot_types[x] for name, x in instance.robot_type.items()}
+        start = {name: cell for name, cell in instance.start.items()}
+        costs = plan_costs(actions, start, types, self.team.workspace.cell_size,
+                           self.team.workspace.pit_stop)
+        shown = criterion if criterion != "makespan" else "actions"
+        return TeamPlan(team=self.team.name, makespan=makespan + offset,
+                        cost={shown: costs[shown]}, actions=actions,
+                        optimal=criterion == "makespan" or model.optimal, all_costs=costs,
+                        stats={"criterion": criterion,
+                               "seconds": round(time.perf_counter() - started, 3)})
+
+    @staticmethod
+    def _min_with(feasible: Callable[[int], bool], lo: int, hi: int) -> Optional[int]:
+        """Smallest L in lo..hi with feasible(L) (monotone), None if not feasible(hi)."""
+        if lo > hi or not feasible(hi):
+            return None
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if feasible(mid):
+                hi = mid
+            else:
+                lo = mid + 1
+        return hi
+
+    def _plan_instance(self, commitments: Sequence[Commitment], horizon: int,
+                       state: Optional[TeamState]) -> Tuple[Instance, str]:
+        """Instance facts for a plan: commitments become lend/3 and arrive/2 facts."""
+        borrow_total: Dict[str, int] = {}
+        for c in commitments:
+            if c.kind == "borrow":
+                borrow_total[c.robot_type] = borrow_total.get(c.robot_type, 0) + c.count
+        instance = team_facts(self.team, self.scenario.robot_types, horizon,
+                              borrowable=borrow_total, state=state,
+                              time_estimate=time_estimate())
+        taken: Dict[str, int] = {}
+        for name in (state.robots if state is not None else {}):
+            parsed = parse_borrowed(name)
+            if parsed:
+                taken[parsed[0]] = max(taken.get(parsed[0], 0), parsed[1])
+        facts = ["% commitments"]
+        lends: Dict[Tuple[str, int], int] = {}
+        for c in commitments:
+            if c.kind == "lend":
+                lends[(c.robot_type, c.step)] = lends.get((c.robot_type, c.step), 0) + c.count
+        for (x, step), count in sorted(lends.items()):
+            facts.append(f"lend({x},{count},{step}).")
+        counters = dict(taken)
+        for c in sorted((c for c in commitments if c.kind == "borrow"),
+                        key=lambda c: (c.step, c.robot_type)):
+            for _ in range(c.count):
+                counters[c.robot_type] = counters.get(c.robot_type, 0) + 1
+                facts.append(f"arrive({borrowed_term(c.robot_type, counters[c.robot_type])},"
+                             f"{c.step}).")
+        facts.append(f"limit({horizon}).")
+        return instance, "\n".join(facts) + "\n"
+
+
+def lower_bound(team: Team, scenario: Scenario) -> int:
+    """A cheap lower bound on the makespan: per toy, the earliest step each stage can start
+    (a capable robot reaching the toy's cell with the tool, via the pit stop if needed) plus
+    one step per stage; per slot, the first start plus one step per stage of its toys."""
+    ws = team.workspace
+    cells = [c for c in ws.cells() if ws.free(c)]
+    dist = shortest_paths(cells, allowed_moves(ws))
+    inf = 10 ** 6
+    pit = ws.pit_stop
+
+    def ready(stage: str, cell: Tuple[int, int]) -> int:
+        best = inf
+        for robot in team.robots:
+            if stage not in scenario.robot_types[robot.type].stages:
+                continue
+            if robot.tool == stage:
+                best = min(best, dist[robot.start].get(cell, inf))
+            else:
+                best = min(best, dist[robot.start].get(pit, inf) + 1 + dist[pit].get(cell, inf))
+        return best
+
+    bound = 0
+    per_slot: Dict[int, int] = {}
+    for toy in team.toys:
+        cell = ws.line_cell(toy.slot)
+        t = -1
+        for stage in team.stages:
+            t = max(t + 1, ready(stage, cell))
+        if t >= inf:
+            return 0            # some stage needs a borrowed robot: no useful bound
+        bound = max(bound, t + 1)
+        per_slot[toy.slot] = per_slot.get(toy.slot, 0) + len(team.stages)
+    for slot, work in per_slot.items():
+        cell = ws.line_cell(slot)
+        if cell == pit:
+            continue
+        first = min(ready(s, cell) for s in team.stages)
+        bound = max(bound, first + work)
+    return bound

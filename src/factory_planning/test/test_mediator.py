@@ -1,0 +1,243 @@
+"""Mediator search against brute force, on teams whose answers come from a workload model.
+
+A model team has `robots[x]` robots of each type and `work` robot-steps to do, which only the
+types in `useful` can do. It finishes in L steps if its useful robots present over the steps
+0..L-1 give at least `work` robot-steps. The brute force tries every transfer choice allowed by
+DESIGN §4 and judges each team with that team's own answers, as the mediator must.
+"""
+from __future__ import annotations
+
+import itertools
+import random
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence
+
+import pytest
+
+from factory_planning.mediator import (Mediator, MediatorError, NoCollaboration, PublicFactory,
+                                       bind_transfers)
+from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, Commitment, Query, implied_answer
+from factory_planning.scenario import TransferSpec
+from factory_planning.validator import borrowed_arrivals
+
+
+@dataclass
+class ModelTeam:
+    name: str
+    robots: Dict[str, int]
+    work: int
+    useful: Sequence[str]
+    batches: List[List[Query]] = field(default_factory=list)
+    assigned: Optional[List[Commitment]] = None
+
+    def capacity(self, horizon: int) -> int:
+        return sum(n * horizon for x, n in self.robots.items() if x in self.useful)
+
+    def answer(self, q: Query) -> bool:
+        base = self.capacity(q.horizon)
+        if q.kind == Q1:
+            return base >= self.work
+        helps = q.robot_type in self.useful
+        if q.kind == Q2:
+            if self.robots.get(q.robot_type, 0) < q.count or q.step > q.horizon:
+                return False
+            return base - (q.count * (q.horizon - q.step) if helps else 0) >= self.work
+        return base + (q.count * (q.horizon - q.step) if helps else 0) >= self.work
+
+    def answer_batch(self, queries):
+        self.batches.append(list(queries))
+        return [self.answer(q) for q in queries]
+
+    def assign(self, commitments, horizon):
+        self.assigned = list(commitments)
+        actions = []
+        for c in commitments:
+            if c.kind == LEND:
+                for k in range(c.count):
+                    actions.append({"t": c.step, "robot": f"{self.name}_{c.robot_type}_{k}",
+                                    "action": "lend", "to": None})
+        for arrival in borrowed_arrivals(commitments):
+            actions.append({"t": arrival.step, "robot": arrival.robot, "action": "move",
+                            "to": [1, 2]})
+        return {"makespan": horizon, "actions": actions}
+
+
+def factory(teams, max_robots, horizon, delay=1):
+    return PublicFactory(name="model", max_makespan=horizon,
+                         transfer=TransferSpec(max_robots=dict(max_robots), delay=delay),
+                         teams=[t.name for t in teams])
+
+
+def brute_force(teams: List[ModelTeam], max_robots: Dict[str, int], horizon: int,
+                delay: int) -> Optional[int]:
+    """Smallest L <= horizon for which some transfer choice satisfies every team."""
+    names = [t.name for t in teams]
+    by_name = {t.name: t for t in teams}
+    types = [x for x, m in max_robots.items() if m > 0]
+    for L in range(1, horizon + 1):
+        # Lenders are the teams that finish alone, borrowers the others (DESIGN §4).
+        alone = {n for n in names if by_name[n].answer(Query(Q1, L))}
+        pairs = [(i, j) for i in names for j in names if i in alone and j not in alone]
+        options = [None] + [(x, u, l) for x in types for u in range(1, max_robots[x] + 1)
+                            for l in range(0, L + 1)]
+        for choice in itertools.product(options, repeat=len(pairs)):
+            f = {p: c for p, c in zip(pairs, choice) if c is not None}
+            if satisfied(by_name, f, L, delay, max_robots):
+                return L
+    return None
+
+
+def satisfied(teams, f, L, delay, max_robots) -> bool:
+    for name, team in teams.items():
+        out = [(j, c) for (i, j), c in f.items() if i == name]
+        inc = [(i, c) for (i, j), c in f.items() if j == name]
+        if out and inc:
+            return False                       # a team either lends or borrows
+        if out:
+            types = {c[0] for _, c in out}
+            if len(types) != 1:
+                return False
+            x = types.pop()
+            total = sum(c[1] for _, c in out)
+            if total > max_robots[x]:
+                return False                   # Definition 1 (b): m <= m̄_x
+            if not team.answer(Query(Q2, L, x, total,
+                                     min(c[2] for _, c in out))):
+                return False
+        elif inc:
+            types = {c[0] for _, c in inc}
+            if len(types) != 1:
+                return False
+            x = types.pop()
+            arrival = max(c[2] + delay for _, c in inc)
+            # Definition 1 (a): some m <= m̄_x, at most the robots received, suffices.
+            most = min(sum(c[1] for _, c in inc), max_robots[x])
+            if arrival > L or not any(team.answer(Query(Q3, L, x, m, arrival))
+                                      for m in range(1, most + 1)):
+                return False
+        elif not team.answer(Query(Q1, L)):
+            return False
+    return True
+
+
+def random_teams(rng: random.Random, types: List[str]) -> List[ModelTeam]:
+    teams = []
+    for index in range(3):
+        robots = {x: rng.randint(0, 2) for x in types}
+        if not any(robots.values()):
+            robots[types[0]] = 1
+        useful = [x for x in types if rng.random() < 0.8] or [types[0]]
+        teams.append(ModelTeam(f"team{index + 1}", robots, rng.randint(2, 14), useful))
+    return teams
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_global_makespan_matches_brute_force(seed):
+    rng = random.Random(seed)
+    types = ["wet", "dry"][:rng.randint(1, 2)]
+    max_robots = {x: rng.randint(1, 2) for x in types}
+    horizon, delay = rng.randint(4, 7), rng.randint(0, 2)
+    teams = random_teams(rng, types)
+    expected = brute_force(teams, max_robots, horizon, delay)
+    mediator = Mediator(factory(teams, max_robots, horizon, delay), teams)
+    try:
+        if expected is None:
+            with pytest.raises(NoCollaboration):
+                mediator.coordinate()
+            return
+        coordination = mediator.coordinate()
+        assert coordination.makespan == expected
+        plan = mediator.global_plan(coordination)
+    finally:
+        mediator.close()
+    # Each team was told only its own commitments, and they satisfy it.
+    f = {}
+    for lender, borrower, step, count, x in coordination.transfers:
+        f[(lender, borrower)] = (x, count, step)
+    assert satisfied({t.name: t for t in teams}, f, expected, delay, max_robots)
+    for team in teams:
+        mine = coordination.commitments(mediator.factory)[team.name]
+        assert team.assigned == mine
+    # Borrowed robots are bound to the lenders' robots.
+    for transfer in plan["transfers"]:
+        borrower_robots = {a["robot"] for a in plan["teams"][transfer["to"]]["actions"]}
+        assert set(transfer["robots"]) <= borrower_robots
+        assert all(r.startswith(transfer["from"]) for r in transfer["robots"])
+
+
+def test_mediator_asks_no_question_twice_and_uses_monotonicity():
+    teams = [ModelTeam("team1", {"wet": 1}, 12, ["wet"]),
+             ModelTeam("team2", {"wet": 3}, 6, ["wet"])]
+    mediator = Mediator(factory(teams, {"wet": 2}, 12, delay=1), teams)
+    coordination = mediator.coordinate()
+    mediator.close()
+    assert coordination.makespan < 12               # team1 alone needs 12 steps
+    assert coordination.transfers[0][:2] == ("team2", "team1")
+    for team in teams:
+        asked = [q for batch in team.batches for q in batch]
+        assert len(asked) == len(set(asked))
+        # No question was asked whose answer the answers of earlier batches implied.
+        for n, batch in enumerate(team.batches):
+            for earlier in (q for b in team.batches[:n] for q in b):
+                for query in batch:
+                    assert implied_answer(earlier, team.answer(earlier), query) is None
+    assert mediator.stats.inferred > 0
+
+
+def test_no_help_possible_keeps_own_makespans():
+    teams = [ModelTeam("team1", {"wet": 2}, 8, ["wet"]), ModelTeam("team2", {"wet": 2}, 8, ["wet"])]
+    mediator = Mediator(factory(teams, {"wet": 1}, 10, delay=3), teams)
+    coordination = mediator.coordinate()
+    mediator.close()
+    assert (coordination.makespan, coordination.transfers) == (4, [])
+
+
+def test_infeasible_factory_names_each_team():
+    teams = [ModelTeam("team1", {"wet": 1}, 50, ["wet"]), ModelTeam("team2", {"wet": 1}, 3, ["wet"])]
+    mediator = Mediator(factory(teams, {"wet": 1}, 6), teams)
+    with pytest.raises(NoCollaboration) as err:
+        mediator.coordinate()
+    mediator.close()
+    assert "team1 cannot finish alone, team2 alone in 3" in str(err.value)
+
+
+class Silent(ModelTeam):
+    def answer_batch(self, queries):
+        raise TimeoutError("no answer in 5.0 s")
+
+
+def test_unreachable_team_is_named():
+    teams = [ModelTeam("team1", {"wet": 1}, 4, ["wet"]), Silent("team2", {"wet": 1}, 4, ["wet"])]
+    mediator = Mediator(factory(teams, {"wet": 1}, 6), teams)
+    with pytest.raises(MediatorError, match="team team2 did not answer .* no answer in 5.0 s"):
+        mediator.coordinate()
+    mediator.close()
+
+
+def test_public_factory_from_view_and_delays():
+    view = {"factory": {"name": "toy", "max_makespan": 9,
+                        "transfer": {"max_robots": {"wet": 2, "dry": 0}, "delay": 2,
+                                     "delays": [{"from": "a", "to": "b", "type": "wet",
+                                                 "steps": 5}]}},
+            "teams": ["a", "b"]}
+    public = PublicFactory.from_view(view)
+    assert public.types == ["wet"]
+    assert public.delay("a", "b", "wet") == 5 and public.delay("b", "a", "wet") == 2
+    with pytest.raises(MediatorError, match="public factory parameters are incomplete"):
+        PublicFactory.from_view({"teams": ["a"]})
+
+
+def test_bind_transfers_renames_borrowed_robots_in_arrival_order():
+    public = PublicFactory("toy", 10, TransferSpec({"wet": 2}, 1), ["a", "b", "c"])
+    from factory_planning.mediator import Coordination
+    coordination = Coordination(6, {"a": 3, "b": 4, "c": None},
+                                [("a", "c", 3, 1, "wet"), ("b", "c", 1, 1, "wet")])
+    plans = {"a": {"makespan": 4, "actions": [{"t": 3, "robot": "wa", "action": "lend", "to": None}]},
+             "b": {"makespan": 4, "actions": [{"t": 1, "robot": "wb", "action": "lend", "to": None}]},
+             "c": {"makespan": 6, "actions": [
+                 {"t": 2, "robot": "borrowed:wet:1", "action": "move", "to": [1, 2]},
+                 {"t": 4, "robot": "borrowed:wet:2", "action": "move", "to": [1, 2]}]}}
+    transfers = bind_transfers(public, coordination, plans)
+    assert [t["robots"] for t in transfers] == [["wa"], ["wb"]]
+    assert [a["robot"] for a in plans["c"]["actions"]] == ["wb", "wa"]   # wb arrives at 2
+    assert plans["a"]["actions"][0]["to"] == "c"
