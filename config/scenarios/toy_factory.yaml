@@ -6,7 +6,7 @@
 # origin = pose of <team>/workspace in map as [x, y, yaw] (m, m, rad), steps of step_duration s.
 factory:
   name: toy_factory
-  max_makespan: 20
+  max_makespan: 28
   step_duration: 2.0
   transfer:
     max_robots: {wet_worker: 2, dry_worker: 2}

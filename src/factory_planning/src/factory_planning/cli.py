@@ -19,6 +19,7 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_NO_SOLUTION = 0, 1, 2, 3
 COMMAND_MODULES = (
     "factory_planning.commands.check_scenario",
     "factory_planning.commands.collaborate",
+    "factory_planning.commands.plan",
     "factory_planning.commands.validate",
     "factory_planning.commands.view",
     "factory_planning.commands.plan_team",

@@ -1,0 +1,91 @@
+"""Teams as worker processes on this machine: what `cogfactory plan` and the benchmarks use in
+place of ROS services. Each worker is given only its team's share of the scenario (the same
+text a team node receives), so the privacy split holds in one process tree too."""
+from __future__ import annotations
+
+import multiprocessing
+import traceback
+from typing import Any, Dict, List, Optional, Sequence
+
+import yaml
+
+from factory_planning.plan_io import team_plan_to_json
+from factory_planning.protocol import Commitment, Query
+from factory_planning.scenario import Scenario, parse_scenario_text, team_view
+
+
+class TeamWorkerError(Exception):
+    """The team's worker failed; the message names the team and the reason (one line)."""
+
+
+def _serve(team_text: str, team_name: str, jobs: int, optimize: Optional[str],
+           connection) -> None:
+    from factory_planning.team_planner import TeamPlanner   # imported in the worker only
+    try:
+        planner = TeamPlanner(parse_scenario_text(team_text, f"{team_name} share"), team_name,
+                              jobs=jobs)
+    except Exception as err:                                  # reported to the parent
+        connection.send(("error", f"{type(err).__name__}: {err}"))
+        return
+    connection.send(("ready", None))
+    while True:
+        request = connection.recv()
+        if request[0] == "close":
+            planner.close()
+            connection.send(("closed", None))
+            return
+        try:
+            if request[0] == "answer_batch":
+                result: Any = planner.answer_batch(request[1])
+            else:
+                commitments, horizon = request[1], request[2]
+                result = team_plan_to_json(planner.plan(commitments, horizon=horizon,
+                                                        optimize=optimize))
+            connection.send(("ok", result))
+        except Exception as err:
+            connection.send(("error", f"{type(err).__name__}: {err}".splitlines()[0]
+                             if str(err) else traceback.format_exc().splitlines()[-1]))
+
+
+class ProcessTeamClient:
+    """A TeamClient (see factory_planning.mediator) whose team planner runs in its own process."""
+
+    def __init__(self, scenario: Scenario, team_name: str, jobs: int = 1,
+                 optimize: Optional[str] = None):
+        self.name = team_name
+        share = yaml.safe_dump(team_view(scenario, team_name), sort_keys=False)
+        context = multiprocessing.get_context("spawn")
+        self.connection, child = context.Pipe()
+        self.process = context.Process(target=_serve, name=f"team-{team_name}", daemon=True,
+                                       args=(share, team_name, jobs, optimize, child))
+        self.process.start()
+        self._reply()                                          # wait until grounded
+
+    def _reply(self) -> Any:
+        try:
+            status, value = self.connection.recv()
+        except EOFError:
+            raise TeamWorkerError(f"team {self.name}: planner process ended unexpectedly "
+                                  f"(exit code {self.process.exitcode})") from None
+        if status == "error":
+            raise TeamWorkerError(f"team {self.name}: {value}")
+        return value
+
+    def answer_batch(self, queries: Sequence[Query]) -> List[bool]:
+        self.connection.send(("answer_batch", list(queries)))
+        return self._reply()
+
+    def assign(self, commitments: Sequence[Commitment], horizon: int) -> Dict[str, Any]:
+        self.connection.send(("assign", list(commitments), horizon))
+        return self._reply()
+
+    def close(self) -> None:
+        if self.process.is_alive():
+            try:
+                self.connection.send(("close",))
+                self._reply()
+            except (OSError, TeamWorkerError):
+                pass
+        self.process.join(timeout=10.0)
+        if self.process.is_alive():
+            self.process.terminate()
