@@ -252,15 +252,21 @@ class Mediator:
             f"{t} {m if m is not None else f'> {k}'}" for t, m in own.items()))
         alone = [m for m in own.values() if m is not None]
         best = Coordination(max(alone), own, []) if len(alone) == len(own) else None
-        start = best.makespan - 1 if best else k
-        lower = min(alone) if alone else start + 1     # below every team's own: no lender
-        for horizon in range(start, lower - 1, -1):
+        # The smallest L with a collaboration, by bisection (collaborating within L implies
+        # collaborating within L + 1). Below every team's own makespan there is no lender.
+        lo = min(alone) if alone else k + 1
+        hi = best.makespan - 1 if best else k
+        while lo <= hi:
+            horizon = (lo + hi) // 2
             self.stats.horizons.append(horizon)
             transfers = self._collaboration_at(horizon, own)
             if transfers is None:
-                break
-            best = Coordination(horizon, own, transfers)
-            self.progress(f"L = {horizon}: collaboration with {len(transfers)} transfer(s)")
+                self.progress(f"L = {horizon}: no collaboration")
+                lo = horizon + 1
+            else:
+                self.progress(f"L = {horizon}: collaboration with {len(transfers)} transfer(s)")
+                best = Coordination(horizon, own, transfers)
+                hi = horizon - 1
         self.stats.t_query_s = time.monotonic() - started - self.stats.t_coord_s
         if best is None:
             raise NoCollaboration(k, own)
@@ -274,26 +280,16 @@ class Mediator:
             return None
         types = self.factory.types
         bounds = self.factory.transfer.max_robots
-        lend_searches: Dict[str, List[_Search]] = {}
-        borrow_searches: Dict[str, List[_Search]] = {}
-        for team in lenders:
-            lend_searches[team] = [
-                _Search(lambda l, m=m, x=x: Query(Q2, horizon, x, m, l), 0, horizon,
-                        want_min=True) for x in types for m in range(1, bounds[x] + 1)]
-        for team in borrowers:
-            borrow_searches[team] = [
-                _Search(lambda l, m=m, x=x: Query(Q3, horizon, x, m, l), 0, horizon,
-                        want_min=False) for x in types for m in range(1, bounds[x] + 1)]
-        self.progress(f"L = {horizon}: asking {len(lenders)} lender(s), "
-                      f"{len(borrowers)} borrower(s)")
-        self._run_searches({**lend_searches, **borrow_searches})
         keys = [(x, m) for x in types for m in range(1, bounds[x] + 1)]
-        lend_earliest = [(team, m, x, s.found) for team, ss in lend_searches.items()
-                         for (x, m), s in zip(keys, ss) if s.found is not None]
-        borrow_latest = [(team, m, x, s.found) for team, ss in borrow_searches.items()
-                         for (x, m), s in zip(keys, ss) if s.found is not None]
+        self.progress(f"L = {horizon}: asking {len(borrowers)} borrower(s), then "
+                      f"{len(lenders)} lender(s)")
+        # Borrowers first: lenders are asked only about types some borrower can use.
+        borrow_latest = self._boundaries(borrowers, keys, Q3, horizon, want_min=False)
         if {row[0] for row in borrow_latest} != set(borrowers):
             return None                  # a borrower cannot finish with any help
+        needed = {row[2] for row in borrow_latest}
+        lend_earliest = self._boundaries(lenders, [key for key in keys if key[0] in needed], Q2,
+                                         horizon, want_min=True)
         delays = [(i, j, x, self.factory.delay(i, j, x))
                   for i in lenders for j in borrowers for x in types]
         instance = CollaborationInstance(types=types, max_robots={x: bounds[x] for x in types},
@@ -305,6 +301,17 @@ class Mediator:
         if not result.exists:
             return None
         return sorted((str(i), str(j), int(l), int(u), str(x)) for i, j, l, u, x in result.f)
+
+    def _boundaries(self, teams: List[str], keys: List[Tuple[str, int]], kind: str,
+                    horizon: int, want_min: bool) -> List[Tuple[str, int, str, int]]:
+        """Earliest lend (Q2, want_min) or latest borrow (Q3) step per team, type and count:
+        rows (team, m, x, l) for the searches that found a step."""
+        searches = {team: [_Search(lambda l, m=m, x=x: Query(kind, horizon, x, m, l), 0,
+                                   horizon, want_min=want_min) for x, m in keys]
+                    for team in teams}
+        self._run_searches(searches)
+        return [(team, m, x, s.found) for team, ss in searches.items()
+                for (x, m), s in zip(keys, ss) if s.found is not None]
 
     # -- local plans ---------------------------------------------------------------------------
 

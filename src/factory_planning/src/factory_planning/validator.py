@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
+from factory_planning.protocol import Commitment
 from factory_planning.scenario import (BORROWED_PREFIX, NO_TOOL, Cell, Scenario, Team,
                                        transfer_delay)
 
@@ -35,15 +36,6 @@ class Violation:
         if self.robot:
             where += f" {self.robot}"
         return f"{self.rule}: {where}: {self.detail}"
-
-
-@dataclass(frozen=True)
-class Commitment:
-    """A team's own lend/borrow commitment (kind 'lend' or 'borrow')."""
-    kind: str
-    robot_type: str
-    count: int
-    step: int
 
 
 @dataclass(frozen=True)

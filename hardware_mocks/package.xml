@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>factory_hardware_mocks</name>
+  <version>0.1.0</version>
+  <description>
+    Hardware mocks of the cognitive factory that sit at the hardware boundary:
+    mock_youbot (the standard youBot topics), mock_nxt_brick (a LEGO NXT
+    answering direct commands on a pseudo-terminal; also runs without a
+    roscore) and mock_transport (carries lent robots between pit stops), each
+    with fault injection from params.
+  </description>
+  <maintainer email="dev@cogfactory.example">Cognitive Factory developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <buildtool_depend>python3-setuptools</buildtool_depend>
+
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>brics_actuator</exec_depend>
+  <exec_depend>factory_msgs</exec_depend>
+</package>

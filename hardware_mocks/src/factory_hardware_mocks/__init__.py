@@ -1,0 +1,1 @@
+"""Hardware mocks of the cognitive factory (ROS-free cores; nodes in nodes/)."""

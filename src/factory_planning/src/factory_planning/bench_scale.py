@@ -1,0 +1,103 @@
+"""Benchmark `scale`: the whole pipeline (every team's queries, the coordination and the local
+plans) for a large factory: 16 teams of 9 robots of 4 exchangeable types on 8x3 grids, k = 29,
+at most 2 robots of a type between two teams, so up to 32 transfers.
+
+The factory is generated deterministically. Teams alternate between the two seed workflows
+(cut > carve > assemble; paint_black > paint_color > stamp). Every 4th team is loaded with many
+toys and robots that suit its stages badly (a borrower); the others have few toys (lenders).
+The seed projects about 57 s for such a factory on 16 team computers (its Table I 9-robot
+figure plus its Table II 16-team figure); here all 16 teams share this machine.
+"""
+from __future__ import annotations
+
+import os
+import platform
+import time
+from typing import Any, Callable, Dict, List
+
+from factory_planning.scenario import Scenario, parse_scenario
+
+TYPES = {
+    "wet_worker": ["cut", "carve", "assemble", "paint_black", "paint_color", "stamp"],
+    "dry_worker": ["carve", "assemble", "stamp"],
+    "cutter": ["cut", "carve"],
+    "painter": ["paint_black", "paint_color"],
+}
+WORKFLOWS = (["cut", "carve", "assemble"], ["paint_black", "paint_color", "stamp"])
+WIDTH, HEIGHT, HORIZON = 8, 3, 29
+OBSTACLES = ([3, 2], [6, 2])
+# Robot mixes: a lender's 9 robots suit its stages; a borrower's do not all.
+LENDER_MIX = {0: ["wet_worker"] * 3 + ["dry_worker"] * 2 + ["cutter"] * 2 + ["painter"] * 2,
+              1: ["wet_worker"] * 3 + ["dry_worker"] * 2 + ["painter"] * 2 + ["cutter"] * 2}
+BORROWER_MIX = {0: ["painter"] * 5 + ["dry_worker"] * 3 + ["wet_worker"],
+                1: ["cutter"] * 5 + ["dry_worker"] * 3 + ["wet_worker"]}
+SEED_PROJECTION_S = 57.0
+
+
+def scale_document(teams: int = 16, robots: int = 9) -> Dict[str, Any]:
+    starts = [(x, y) for y in (1, 2, 3) for x in range(WIDTH, 0, -1)
+              if [x, y] not in OBSTACLES and (x, y) not in {(1, 1), (1, 2), (2, 1), (2, 2)}]
+    team_docs = []
+    for index in range(teams):
+        workflow = index % 2
+        borrower = index % 4 == 3
+        mix = (BORROWER_MIX if borrower else LENDER_MIX)[workflow][:robots]
+        toys = 6 if borrower else 2
+        team_docs.append({
+            "name": f"team{index + 1:02d}",
+            "stages": WORKFLOWS[workflow],
+            "workspace": {"size": [WIDTH, HEIGHT], "pit_stop": [1, 1],
+                          "obstacles": [list(c) for c in OBSTACLES]},
+            "toys": [{"id": f"t{i + 1}", "slot": WIDTH - i % WIDTH} for i in range(toys)],
+            "robots": [{"name": f"r{index + 1:02d}_{i + 1}", "type": kind,
+                        "start": list(starts[i])} for i, kind in enumerate(mix)],
+        })
+    return {
+        "factory": {"name": f"scale_{teams}x{robots}", "max_makespan": HORIZON,
+                    "transfer": {"max_robots": {x: 2 for x in TYPES}, "delay": 2}},
+        "robot_types": {x: {"exchangeable": True, "can": list(can)} for x, can in TYPES.items()},
+        "teams": team_docs,
+    }
+
+
+def scale_scenario(teams: int = 16, robots: int = 9) -> Scenario:
+    return parse_scenario(scale_document(teams, robots), f"scale_{teams}x{robots}")
+
+
+def run_scale(teams: int = 16, robots: int = 9, jobs: int = 1,
+              log: Callable[[str], None] = print) -> List[Dict[str, Any]]:
+    from factory_planning.commands.plan import global_plan
+    from factory_planning.validator import validate_plan
+    scenario = scale_scenario(teams, robots)
+    log(f"scale: {teams} teams x {robots} robots, {len(TYPES)} exchangeable types, "
+        f"k = {HORIZON}")
+    started = time.perf_counter()
+    plan = global_plan(scenario, jobs=jobs)
+    seconds = time.perf_counter() - started
+    violations = validate_plan(scenario, plan)
+    own = plan["stats"]["own_makespans"]
+    record = {
+        "teams": teams, "robots_per_team": robots, "types": len(TYPES), "k": HORIZON,
+        "transfers": len(plan["transfers"]),
+        "robots_moved": sum(t["count"] for t in plan["transfers"]),
+        "global_makespan": plan["makespan"],
+        "worst_alone": None if None in own.values() else max(own.values()),
+        "queries": plan["stats"]["queries"], "t_query_s": plan["stats"]["t_query_s"],
+        "t_coord_s": plan["stats"]["t_coord_s"], "t_local_s": plan["stats"]["t_local_s"],
+        "seconds": round(seconds, 2), "valid": not violations,
+        "seed_projection_s": SEED_PROJECTION_S,
+        "machine": f"{os.cpu_count()} cores, {platform.processor() or platform.machine()}",
+        "date": time.strftime("%Y-%m-%d"),
+    }
+    return [record]
+
+
+def format_record(record: Dict[str, Any]) -> str:
+    worst = record["worst_alone"] if record["worst_alone"] is not None else "impossible"
+    return (f"{record['teams']} teams x {record['robots_per_team']} robots: global makespan "
+            f"{record['global_makespan']} (worst alone {worst}), {record['transfers']} transfers "
+            f"moving {record['robots_moved']} robots, {record['queries']} questions; "
+            f"T_query {record['t_query_s']:.1f} s, T_coord {record['t_coord_s']:.2f} s, local "
+            f"plans {record['t_local_s']:.1f} s, total {record['seconds']:.1f} s "
+            f"(seed projection {record['seed_projection_s']:.0f} s on 16 computers); "
+            f"plan {'valid' if record['valid'] else 'INVALID'}")
