@@ -12,17 +12,19 @@ idle(T) :- limit(L), step(T), T >= L.
 :- idle(T), act(_,T).
 % DESIGN §4: every toy has every stage done at the end.
 :- toy(Y), nstages(N), last(K), not prog(Y,N,K).
-% redundant: stage J of every toy is done by L-(N-J).
-:- limit(L), toy(Y), stage(J,_), nstages(N), L-N+J >= 0, not prog(Y,J,L-N+J).
-% redundant: the stages left at a slot fit into the steps left (one robot per line cell and
-% one process per step; the slot's cell is not the pit stop).
+% redundant: stage J of toy Y is done by L-G*(N-J) (later stages G steps apart).
+:- limit(L), todo(Y,J), nstages(N), gap(Y,G), not prog(Y,J,L-G*(N-J)).
+% sundone(S,J,T): some toy at slot S still needs stage J at T.
+sundone(S,J,T) :- slot(Y,S), todo(Y,J), step(T), not prog(Y,J,T).
+% redundant: the work left at a slot fits into the steps left: one process per step (one
+% robot per line cell) plus one step at each change of stage (another robot has to come in).
 lslot(S) :- slot(_,S), height(H), not pit((S,H)).
 :- lslot(S), step(T), last(K), T < K,
-   #count{ Y,J : slot(Y,S), todo(Y,J), not prog(Y,J,T) ; idle,T2 : idle(T2), T2 >= T, T2 < K }
-   > K-T.
+   #sum{ 1,p(Y,J) : slot(Y,S), todo(Y,J), not prog(Y,J,T) ; 1,sw(J) : sundone(S,J,T) ;
+         1,i(T2) : idle(T2), T2 >= T, T2 < K } > K-T+1.
 % redundant: the same per toy where the line cell is the pit stop.
 :- toy(Y), slot(Y,S), height(H), pit((S,H)), step(T), last(K), T < K,
-   #count{ J : todo(Y,J), not prog(Y,J,T) ; idle,T2 : idle(T2), T2 >= T, T2 < K } > K-T.
+   #count{ p(J) : todo(Y,J), not prog(Y,J,T) ; i(T2) : idle(T2), T2 >= T, T2 < K } > K-T.
 % redundant: toys on one slot with equal progress are interchangeable: the first (by name)
 % is never behind the second.
 sym(Y1,Y2) :- slot(Y1,S), slot(Y2,S), Y1 < Y2, done0(Y1,N), done0(Y2,N),

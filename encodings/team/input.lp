@@ -3,7 +3,7 @@
 %      exchangeable/1, charger_type/1, toy/1, slot/2, done/2, robot/1, type/2, start/2, tool/2,
 %      battery/2, capacity/2, borrowed/1, arrived/1
 % out: step/1, last/1, nstages/1, charger/1, worker/1, own/1, line/2, adj/2, inrange/2,
-%      usable/2, origin/2, reach/3, ready/4, todo/2, lb/3
+%      usable/2, origin/2, reach/3, ready/4, todo/2, gap/2, lb/3
 
 % step(T): a time point 0..k.                      last(K): the last time point k.
 step(0..K) :- horizon(K).
@@ -45,8 +45,13 @@ ready(R,S,C,D1+1+D2) :- usable(R,S), not tool(R,S), origin(R,O), pit(P), lcell(C
 done0(Y,N) :- done(Y,N).
 done0(Y,0) :- toy(Y), not done(Y,_).
 todo(Y,J) :- toy(Y), stage(J,_), done0(Y,N), J > N.
+% gap(Y,G): consecutive stages of toy Y are processed at least G steps apart: 2 at a line cell
+% that is not the pit stop (the next stage needs another tool, so another robot, which can
+% enter the cell only after the first one left), else 1.
+gap(Y,2) :- line(Y,C), not pit(C).
+gap(Y,1) :- line(Y,C), pit(C).
 % lb(Y,J,E): stage J of toy Y cannot be processed before step E.
 rdy(Y,J,E) :- todo(Y,J), stage(J,S), line(Y,C), E = #min{ E1,R : ready(R,S,C,E1) }, E < #sup.
 lb(Y,J,E) :- rdy(Y,J,E), done0(Y,J-1).
-lb(Y,J,E1) :- rdy(Y,J,E1), lb(Y,J-1,E2), E1 > E2.
-lb(Y,J,E2+1) :- rdy(Y,J,E1), lb(Y,J-1,E2), E1 <= E2.
+lb(Y,J,E1) :- rdy(Y,J,E1), lb(Y,J-1,E2), gap(Y,G), E1 > E2+G-1.
+lb(Y,J,E2+G) :- rdy(Y,J,E1), lb(Y,J-1,E2), gap(Y,G), E1 <= E2+G-1.

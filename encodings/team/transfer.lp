@@ -23,3 +23,12 @@ does(R,lend,L) :- leave(R,L).
 :- lendable(R,_), #count{ L : leave(R,L) } > 1.
 % DESIGN §4: lent robots are at the pit stop at the lend step.
 :- leave(R,L), pit(P), not at(R,P,L).
+% redundant: a robot that arrived at L is at most T-L moves away from the pit stop at T, and
+% processes only after a tool change.
+:- arrive(R,L), at(R,C,T), pit(P), dist(P,C,D), T < L+D.
+:- arrive(R,L), proc(R,Y,_,T), line(Y,C), pit(P), dist(P,C,D), T < L+D+1.
+% redundant: borrowed robots arriving together are interchangeable: the one with the smaller
+% number leaves the pit stop first.
+out(R,T) :- borrowed(R), at(R,C,T), not pit(C).
+out(R,T+1) :- out(R,T), step(T+1).
+:- arrive(b(X,I),L), arrive(b(X,I+1),L), out(b(X,I+1),T), not out(b(X,I),T).

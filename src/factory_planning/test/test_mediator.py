@@ -16,7 +16,7 @@ import pytest
 
 from factory_planning.mediator import (Mediator, MediatorError, NoCollaboration, PublicFactory,
                                        bind_transfers)
-from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, Commitment, Query, implied_answer
+from factory_planning.protocol import LEND, Q1, Q2, Q3, Commitment, Query, implied_answer
 from factory_planning.scenario import TransferSpec
 from factory_planning.validator import borrowed_arrivals
 
@@ -241,3 +241,39 @@ def test_bind_transfers_renames_borrowed_robots_in_arrival_order():
     assert [t["robots"] for t in transfers] == [["wa"], ["wb"]]
     assert [a["robot"] for a in plans["c"]["actions"]] == ["wb", "wa"]   # wb arrives at 2
     assert plans["a"]["actions"][0]["to"] == "c"
+
+
+class PlannerTeam:
+    """A real team planner with the ModelTeam interface the brute force uses."""
+
+    def __init__(self, scenario, name):
+        from factory_planning.team_planner import TeamPlanner
+        self.name = name
+        self.planner = TeamPlanner(scenario, name)
+
+    def answer(self, query):
+        return self.planner.answer(query)
+
+    def answer_batch(self, queries):
+        return self.planner.answer_batch(queries)
+
+    def assign(self, commitments, horizon):
+        from factory_planning.plan_io import team_plan_to_json
+        return team_plan_to_json(self.planner.plan(commitments, horizon=horizon))
+
+
+def test_global_makespan_of_real_planners_matches_brute_force():
+    from factory_planning.scenario import load_scenario, public_view
+    from factory_planning.validator import validate_plan
+    from scenario_builder import REPO
+    scenario = load_scenario(str(REPO / "tests" / "scenarios" / "tiny_two_teams.yaml"))
+    teams = [PlannerTeam(scenario, name) for name in scenario.team_names]
+    expected = brute_force(teams, scenario.transfer.max_robots, scenario.max_makespan,
+                           scenario.transfer.delay)
+    mediator = Mediator(PublicFactory.from_view(public_view(scenario)), teams)
+    coordination = mediator.coordinate()
+    plan = mediator.global_plan(coordination)
+    mediator.close()
+    assert coordination.makespan == expected
+    assert plan["makespan"] == expected
+    assert validate_plan(scenario, plan) == []

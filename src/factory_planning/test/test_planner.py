@@ -2,11 +2,10 @@
 queries, commitments and secondary optimisations. Tiny instances only (no roscore)."""
 from __future__ import annotations
 
-import copy
 import itertools
 import json
 from collections import deque
-from typing import Dict, List, Optional, Tuple
+from typing import Optional
 
 import pytest
 
@@ -42,7 +41,9 @@ def check_valid(sc: Scenario, plan, commitments=()) -> dict:
 # Breadth-first search over joint states (no battery, no charger): the reference optimum
 # ---------------------------------------------------------------------------------------------
 
-def bfs_makespan(sc: Scenario, limit: int = 20) -> Optional[int]:
+def bfs_makespan(sc: Scenario, limit: int = 20, state=None) -> Optional[int]:
+    """Minimum makespan by breadth-first search; `state` = (cells, tools, done) overrides the
+    scenario's start (robots in scenario order, toys in scenario order)."""
     team = sc.teams[0]
     ws = team.workspace
     robots = team.robots
@@ -75,7 +76,7 @@ def bfs_makespan(sc: Scenario, limit: int = 20) -> Optional[int]:
         return opts
 
     start = (tuple(r.start for r in robots), tuple(r.tool for r in robots),
-             tuple(0 for _ in toys))
+             tuple(0 for _ in toys)) if state is None else state
     seen = {start}
     frontier = deque([(start, 0)])
     while frontier:
@@ -286,18 +287,18 @@ def test_bad_queries_raise_query_error(query, message):
     assert isinstance(err.value, ValueError)
 
 
-def test_replan_from_a_state():
-    sc = scenario(**LENDER)
+def test_replan_from_a_state_equals_breadth_first_search():
+    sc = scenario(**BFS_CASES["tools-held"])
     planner = TeamPlanner(sc, "team1")
-    state = TeamState(robots={"w1": RobotState((2, 2), "cut"), "w2": RobotState((4, 2)),
-                              "d1": RobotState((1, 1), "carve")},
-                      done={"t1": 0, "t2": 1})
-    plan = planner.replan(5, state)
-    assert min(a["t"] for a in plan.actions) >= 5
-    assert plan.makespan == 5 + 6 or plan.makespan < 5 + 6      # bounded by a simple schedule
-    first = [a for a in plan.actions if a["t"] == 5 and a["robot"] == "w1"]
-    assert first and first[0] == {"t": 5, "robot": "w1", "action": "process", "toy": "t1",
-                                  "stage": "cut"} or plan.makespan > 5
+    cells, tools, done = ((2, 2), (3, 1)), ("none", "carve"), (1, 0)
+    state = TeamState(robots={"w1": RobotState(cells[0], tools[0]),
+                              "d1": RobotState(cells[1], tools[1])},
+                      done={"t1": done[0], "t2": done[1]})
+    plan = planner.replan(4, state, optimize="makespan")
+    assert plan.makespan == 4 + bfs_makespan(sc, state=(cells, tools, done))
+    assert min(a["t"] for a in plan.actions) >= 4
+    processes = sorted((a["toy"], a["stage"]) for a in plan.actions if a["action"] == "process")
+    assert processes == [("t1", "carve"), ("t2", "carve"), ("t2", "cut")]
 
 
 # ---------------------------------------------------------------------------------------------

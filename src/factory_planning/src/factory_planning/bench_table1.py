@@ -4,10 +4,12 @@ the seed's Table I families (5x3 grid with k = 34 and 2/3/4/6 robots; 8x3 grid w
 
 The seed does not publish its instances, so the families are generated here, deterministically:
 team stages cut > carve > assemble, pit stop at (1,1), obstacles as in `GRIDS`, wet and dry
-workers alternating (wet first) on distinct start cells of the two southern rows, tool none, no
+workers alternating (wet first) on distinct start cells of the two southern rows (from the
+east, the pit stop's neighbours left free; any further robots in the pit stop), tool none, no
 battery, no charger, toys spread over the line slots from east to west. The number of toys per
-family (`TOYS`) is fixed and chosen so that the optimum lies in the upper part of the horizon,
-leaving room for the earliest-lend questions at opt + 2 (see docs/benchmarks.md).
+family (`TOYS`) is fixed; it was chosen by measurement (docs/benchmarks.md): the largest count
+tried for which the whole batch stays in the range of the seed's times on this machine. The
+optima lie between about half of k and k - 7, leaving room for the questions at opt + 2.
 
 The query batch is what the mediator asks one team: the minimum makespan by binary search over
 Q1, then the earliest lend time (binary search over Q2) for L in {opt, opt+2} and the latest
@@ -30,10 +32,13 @@ GRIDS: Dict[str, Tuple[int, int, int, Tuple[Tuple[int, int], ...]]] = {
     "8x3": (8, 3, 29, ((3, 2), (6, 2))),
 }
 
+# grid -> where the toys fill the line from ("east": far from the pit stop; "west": next to it)
+SLOTS_FROM: Dict[str, str] = {"5x3": "east", "8x3": "west"}
+
 # (grid, robots) -> toys
 TOYS: Dict[Tuple[str, int], int] = {
-    ("5x3", 2): 5, ("5x3", 3): 6, ("5x3", 4): 7, ("5x3", 6): 8,
-    ("8x3", 3): 6, ("8x3", 6): 8, ("8x3", 9): 8,
+    ("5x3", 2): 4, ("5x3", 3): 5, ("5x3", 4): 5, ("5x3", 6): 5,
+    ("8x3", 3): 5, ("8x3", 6): 4, ("8x3", 9): 4,
 }
 
 # Table I of the seed (16-core server): (grid, robots) -> (queries, seconds)
@@ -55,12 +60,16 @@ def family_document(grid: str, robots: int, toys: Optional[int] = None) -> Dict[
     pit_exits = {(1, 2), (2, 1), (2, 2)}
     starts = [(x, y) for y in (1, 2) for x in range(width, 0, -1)
               if (x, y) not in obstacles and (x, y) != (1, 1) and (x, y) not in pit_exits]
+    starts += [(1, 1)] * max(0, robots - len(starts))       # the rest wait in the pit stop
     robot_list = []
     for i in range(robots):
         kind = WET if i % 2 == 0 else DRY
         robot_list.append({"name": f"{'w' if kind == WET else 'd'}{i + 1}", "type": kind,
                            "start": list(starts[i])})
-    slots = [width - (i % width) for i in range(toys)]
+    if SLOTS_FROM[grid] == "east":
+        slots = [width - (i % width) for i in range(toys)]
+    else:
+        slots = [1 + (i % width) for i in range(toys)]
     return {
         "factory": {"name": f"table1_{grid}_{robots}", "max_makespan": k,
                     "transfer": {"max_robots": {WET: 2, DRY: 2}, "delay": 2}},

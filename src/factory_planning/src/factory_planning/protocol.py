@@ -43,36 +43,43 @@ class Commitment:
         return f"{self.kind} {self.count} {self.robot_type} at step {self.step}"
 
 
-def implied_answer(known: Query, answer: bool, query: Query) -> Optional[bool]:
-    """The answer to `query` that follows from `known` by monotonicity, or None.
+def yes_implies(known: Query, query: Query) -> bool:
+    """A yes to `known` implies a yes to `query` (monotonicity, DESIGN §4).
 
     A larger horizon always helps; lending fewer robots or leaving later helps (Q2); borrowing
-    more robots or receiving them earlier helps (Q3). Borrowed robots can stay idle at the pit
-    stop and a robot not lent can stay there too, so Q1 lies between Q2 and Q3.
+    more robots or receiving them earlier helps (Q3). A robot not lent can wait at the pit stop
+    and a borrowed one can stay idle there, so Q2 is never easier than Q1, nor Q1 than Q3.
     """
-    if query.kind == known.kind and query.robot_type == known.robot_type:
-        if query.kind == Q1:
-            easier = query.horizon >= known.horizon
-        elif query.kind == Q2:
-            easier = (query.horizon >= known.horizon and query.count <= known.count
-                      and query.step >= known.step)
-        else:
-            easier = (query.horizon >= known.horizon and query.count >= known.count
-                      and query.step <= known.step)
-        harder = (query.horizon <= known.horizon and (
-            query.kind == Q1
-            or (query.kind == Q2 and query.count >= known.count and query.step <= known.step)
-            or (query.kind == Q3 and query.count <= known.count and query.step >= known.step)))
-        if answer and easier:
-            return True
-        if not answer and harder:
-            return False
-        return None
-    # Across kinds: lending only makes things harder and borrowing only easier than Q1.
-    if query.horizon >= known.horizon and answer and (
-            (known.kind == Q1 and query.kind == Q3) or (known.kind == Q2 and query.kind == Q1)):
+    if known.horizon > query.horizon:
+        return False
+    if query.kind == Q1:
+        return known.kind in (Q1, Q2)
+    if query.kind == Q2:
+        return (known.kind == Q2 and known.robot_type == query.robot_type
+                and known.count >= query.count and known.step <= query.step)
+    return known.kind in (Q1, Q2) or (
+        known.kind == Q3 and known.robot_type == query.robot_type
+        and known.count <= query.count and known.step >= query.step)
+
+
+def no_implies(known: Query, query: Query) -> bool:
+    """A no to `known` implies a no to `query` (the converse of :func:`yes_implies`)."""
+    if known.horizon < query.horizon:
+        return False
+    if query.kind == Q1:
+        return known.kind in (Q1, Q3)
+    if query.kind == Q2:
+        return known.kind in (Q1, Q3) or (
+            known.kind == Q2 and known.robot_type == query.robot_type
+            and known.count <= query.count and known.step >= query.step)
+    return (known.kind == Q3 and known.robot_type == query.robot_type
+            and known.count >= query.count and known.step <= query.step)
+
+
+def implied_answer(known: Query, answer: bool, query: Query) -> Optional[bool]:
+    """The answer to `query` that follows from answering `known` with `answer`, or None."""
+    if answer and yes_implies(known, query):
         return True
-    if query.horizon <= known.horizon and not answer and (
-            (known.kind == Q1 and query.kind == Q2) or (known.kind == Q3 and query.kind == Q1)):
+    if not answer and no_implies(known, query):
         return False
     return None

@@ -19,7 +19,7 @@ import multiprocessing
 import os
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
 import clingo
@@ -27,6 +27,7 @@ import clingo
 from factory_planning.instance import (FUEL_SCALE, TIME_SCALE, Instance, MoveTimeEstimate,
                                        move_length_cells)
 from factory_planning.paths import team_encoding
+from factory_planning.protocol import Query, no_implies, yes_implies
 from factory_planning.scenario import RobotType
 
 DEFAULT_OPTIONS = ("--config=handy",)
@@ -100,22 +101,6 @@ def plan_costs(actions: Sequence[Dict[str, Any]], start: Dict[str, Tuple[int, in
 
 class QueryError(ValueError):
     """A query the team cannot even consider (one line, meant for the mediator's log)."""
-
-
-@dataclass(frozen=True)
-class Query:
-    """Q1(horizon); Q2(horizon, count, robot_type, step): lend count robots by step;
-    Q3(horizon, count, robot_type, step): borrow count robots arriving at step."""
-    kind: str
-    horizon: int
-    robot_type: Optional[str] = None
-    count: int = 0
-    step: int = 0
-
-    def __str__(self) -> str:
-        if self.kind == "Q1":
-            return f"Q1(L={self.horizon})"
-        return f"{self.kind}(L={self.horizon}, m={self.count}, {self.robot_type}, l={self.step})"
 
 
 def _q1(horizon: int) -> Query:
@@ -193,8 +178,7 @@ class TeamSolver:
         self.ctl.ground([("base", [])])
         self.stats.ground_s = time.perf_counter() - started
         if DEBUG:
-            log(f"      ground {self.stats.ground_s:.2f} s, "
-                f"{int(self.ctl.statistics.get('problem', {}).get('lp', {}).get('atoms', 0)) if False else ''}")
+            log(f"      ground {self.stats.ground_s:.2f} s")
         self._true: List[clingo.Symbol] = []
         self._optimizing = False
 
@@ -289,48 +273,22 @@ class AnswerCache:
         for q in no:
             self.add(q, False)
 
-    @staticmethod
-    def _yes_implies(known: Query, q: Query) -> bool:
-        if known.horizon > q.horizon:
-            return False
-        if q.kind == "Q1":
-            return known.kind in ("Q1", "Q2")
-        if q.kind == "Q2":
-            return (known.kind == "Q2" and known.robot_type == q.robot_type
-                    and known.count >= q.count and known.step <= q.step)
-        return known.kind in ("Q1", "Q2") or (
-            known.kind == "Q3" and known.robot_type == q.robot_type
-            and known.count <= q.count and known.step >= q.step)
-
-    @staticmethod
-    def _no_implies(known: Query, q: Query) -> bool:
-        if known.horizon < q.horizon:
-            return False
-        if q.kind == "Q1":
-            return known.kind in ("Q1", "Q3")
-        if q.kind == "Q2":
-            return known.kind in ("Q1", "Q3") or (
-                known.kind == "Q2" and known.robot_type == q.robot_type
-                and known.count <= q.count and known.step >= q.step)
-        return (known.kind == "Q3" and known.robot_type == q.robot_type
-                and known.count >= q.count and known.step <= q.step)
-
     def lookup(self, q: Query) -> Optional[bool]:
-        if any(self._yes_implies(k, q) for k in self.yes):
+        if any(yes_implies(k, q) for k in self.yes):
             return True
-        if any(self._no_implies(k, q) for k in self.no):
+        if any(no_implies(k, q) for k in self.no):
             return False
         return None
 
     def add(self, q: Query, answer: bool) -> None:
         if answer:
-            if any(self._yes_implies(k, q) for k in self.yes):
+            if any(yes_implies(k, q) for k in self.yes):
                 return
-            self.yes = [k for k in self.yes if not self._yes_implies(q, k)] + [q]
+            self.yes = [k for k in self.yes if not yes_implies(q, k)] + [q]
         else:
-            if any(self._no_implies(k, q) for k in self.no):
+            if any(no_implies(k, q) for k in self.no):
                 return
-            self.no = [k for k in self.no if not self._no_implies(q, k)] + [q]
+            self.no = [k for k in self.no if not no_implies(q, k)] + [q]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -479,14 +437,26 @@ class QueryEngine:
     # -- searches -------------------------------------------------------------------------------
 
     def min_makespan(self) -> Optional[int]:
-        """Smallest L <= k with Q1(L) yes (binary search), None if none."""
+        """Smallest L <= k with Q1(L) yes, None if none.
+
+        Galloping upwards from the lower bound (lb, lb+1, lb+3, lb+7, ...), then a binary search
+        between the last no and the first yes: questions far below the optimum are cheap
+        (the redundant bounds refute them), loose yes-questions high above it are not."""
         k = self.instance.horizon
-        if not self.answer(_q1(k)):
-            return None
-        lo, hi = self.lower_bound, k        # Q1(hi) yes; answer in lo..hi
+        lo, step, hi = self.lower_bound, 1, None
+        while hi is None:
+            probe = min(lo, k)
+            if self.answer(_q1(probe)):
+                hi = probe
+            elif probe >= k:
+                return None
+            else:
+                lo, step = probe + step, step * 2
+                lo = min(lo, k)
+        lo = max([self.lower_bound] + [q.horizon + 1 for q in self.cache.no
+                                       if q.kind in ("Q1", "Q3")])
         while lo < hi:
-            known = [q.horizon for q in self.cache.yes if q.kind in ("Q1", "Q2")]
-            hi = min([hi] + known)
+            hi = min([hi] + [q.horizon for q in self.cache.yes if q.kind in ("Q1", "Q2")])
             if lo >= hi:
                 break
             mid = (lo + hi) // 2

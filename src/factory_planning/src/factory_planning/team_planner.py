@@ -11,14 +11,14 @@ jobs > 1 batches run on that many engines in worker processes.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
-from factory_planning.instance import (Instance, RobotState, TeamState, borrowed_name,
+from factory_planning.instance import (Instance, RobotState, TeamState,
                                        borrowed_term, parse_borrowed, shortest_paths,
                                        allowed_moves, team_facts)
 from factory_planning.paths import team_encoding
 from factory_planning.plan_io import TeamPlan
+from factory_planning.protocol import Commitment
 from factory_planning.scenario import Scenario, Team
 from factory_planning.solver import (NON_MOVE_TIME_S, TIME_SCALE, EnginePool, EngineStats,
                                      Query, QueryEngine, QueryError, TeamSolver, plan_actions,
@@ -32,16 +32,6 @@ DEFAULT_OPTIMIZE_TIMEOUT_S = 60.0
 
 class PlanningError(Exception):
     """No plan exists under the given commitments and horizon, or bad commitments (one line)."""
-
-
-@dataclass(frozen=True)
-class Commitment:
-    """A team's own transfer commitment: lend `count` robots of `robot_type` at `step`, or
-    borrow `count` robots arriving at `step` (DESIGN §4)."""
-    kind: str
-    robot_type: str
-    count: int
-    step: int
 
 
 class TeamPlanner:
