@@ -2,10 +2,17 @@
 <package format="2">
   <name>factory_bringup</name>
   <version>0.1.0</version>
-  <description>Launch files of the cognitive factory: one include per team, the whole factory, replay.</description>
+  <description>Launch files of the cognitive factory: one include per team, the whole factory, recording, replay; team_launcher and the demo script.</description>
   <maintainer email="dev@cogfactory.example">Cognitive Factory developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
   <exec_depend>factory_planning</exec_depend>
   <exec_depend>factory_config</exec_depend>
+  <exec_depend>factory_monitoring</exec_depend>
 </package>

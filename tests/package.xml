@@ -12,4 +12,9 @@
   <test_depend>factory_msgs</test_depend>
   <test_depend>factory_planning</test_depend>
   <test_depend>factory_bringup</test_depend>
+  <test_depend>factory_monitoring</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>std_msgs</test_depend>
+  <test_depend>visualization_msgs</test_depend>
 </package>

@@ -50,3 +50,17 @@ def test_no_plan_within_the_horizon_exits_3(tmp_path, capsys):
     assert "no global plan within max_makespan 2" in err
     assert "busy cannot finish alone" in err and "Traceback" not in err
     assert not (tmp_path / "p.json").exists()
+
+
+def test_a_dead_team_worker_is_reported_not_waited_for():
+    from factory_planning.local_teams import ProcessTeamClient, TeamWorkerError
+    from factory_planning.protocol import Query
+    client = ProcessTeamClient(load_scenario(str(TINY)), "busy")
+    try:
+        assert client.answer_batch([Query("Q1", 14)]) == [True]
+        client.process.kill()
+        client.process.join()
+        with pytest.raises(TeamWorkerError, match="team busy: planner process ended"):
+            client.answer_batch([Query("Q1", 13)])
+    finally:
+        client.close()

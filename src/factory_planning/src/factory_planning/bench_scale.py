@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 import platform
 import time
-from typing import Any, Callable, Dict, List
+from typing import Any, Callable, Dict, List, Optional
 
 from factory_planning.scenario import Scenario, parse_scenario
 
@@ -64,7 +64,7 @@ def scale_scenario(teams: int = 16, robots: int = 9) -> Scenario:
     return parse_scenario(scale_document(teams, robots), f"scale_{teams}x{robots}")
 
 
-def run_scale(teams: int = 16, robots: int = 9, jobs: int = 1,
+def run_scale(teams: int = 16, robots: int = 9, jobs: int = 1, optimize: Optional[str] = None,
               log: Callable[[str], None] = print) -> List[Dict[str, Any]]:
     from factory_planning.commands.plan import global_plan
     from factory_planning.validator import validate_plan
@@ -72,12 +72,13 @@ def run_scale(teams: int = 16, robots: int = 9, jobs: int = 1,
     log(f"scale: {teams} teams x {robots} robots, {len(TYPES)} exchangeable types, "
         f"k = {HORIZON}")
     started = time.perf_counter()
-    plan = global_plan(scenario, jobs=jobs)
+    plan = global_plan(scenario, jobs=jobs, optimize=optimize)
     seconds = time.perf_counter() - started
     violations = validate_plan(scenario, plan)
     own = plan["stats"]["own_makespans"]
     record = {
         "teams": teams, "robots_per_team": robots, "types": len(TYPES), "k": HORIZON,
+        "optimize": optimize or "each team's own",
         "transfers": len(plan["transfers"]),
         "robots_moved": sum(t["count"] for t in plan["transfers"]),
         "global_makespan": plan["makespan"],

@@ -59,32 +59,41 @@ class ProcessTeamClient:
         self.process = context.Process(target=_serve, name=f"team-{team_name}", daemon=True,
                                        args=(share, team_name, jobs, optimize, child))
         self.process.start()
+        child.close()          # so that a dead worker shows as end-of-file, not as silence
         self._reply()                                          # wait until grounded
+
+    def _request(self, *request: Any) -> Any:
+        try:
+            self.connection.send(request)
+        except OSError:
+            raise self._ended() from None
+        return self._reply()
+
+    def _ended(self) -> TeamWorkerError:
+        self.process.join(timeout=1.0)
+        return TeamWorkerError(f"team {self.name}: planner process ended unexpectedly "
+                               f"(exit code {self.process.exitcode})")
 
     def _reply(self) -> Any:
         try:
             status, value = self.connection.recv()
-        except EOFError:
-            raise TeamWorkerError(f"team {self.name}: planner process ended unexpectedly "
-                                  f"(exit code {self.process.exitcode})") from None
+        except (EOFError, OSError):
+            raise self._ended() from None
         if status == "error":
             raise TeamWorkerError(f"team {self.name}: {value}")
         return value
 
     def answer_batch(self, queries: Sequence[Query]) -> List[bool]:
-        self.connection.send(("answer_batch", list(queries)))
-        return self._reply()
+        return self._request("answer_batch", list(queries))
 
     def assign(self, commitments: Sequence[Commitment], horizon: int) -> Dict[str, Any]:
-        self.connection.send(("assign", list(commitments), horizon))
-        return self._reply()
+        return self._request("assign", list(commitments), horizon)
 
     def close(self) -> None:
         if self.process.is_alive():
             try:
-                self.connection.send(("close",))
-                self._reply()
-            except (OSError, TeamWorkerError):
+                self._request("close")
+            except TeamWorkerError:
                 pass
         self.process.join(timeout=10.0)
         if self.process.is_alive():

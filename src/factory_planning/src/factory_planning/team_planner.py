@@ -181,9 +181,12 @@ class TeamPlanner:
         if state is None and not any(c.kind == "borrow" for c in commitments):
             lo = max(lo, self.lower_bound)
         makespan: Optional[int] = None
-        if state is None and not commitments and horizon == self.k:
+        # The long-lived query engine (grounded for k) settles these without a new grounding.
+        if state is None and not commitments:
             makespan = self.min_makespan()
-        elif state is None and len(commitments) == 1 and horizon == self.k:
+            if makespan is not None and makespan > horizon:
+                makespan = None
+        elif state is None and len(commitments) == 1:
             c = commitments[0]
             kind = "Q2" if c.kind == "lend" else "Q3"
             makespan = self._min_with(lambda L: self.answer(Query(kind, L, c.robot_type,

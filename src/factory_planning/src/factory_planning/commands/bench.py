@@ -45,7 +45,17 @@ def run_table2(args: argparse.Namespace) -> List[Dict[str, Any]]:
     return table2.run_table2(png_path=png, progress=sys.stderr)
 
 
+def run_scale(args: argparse.Namespace) -> List[Dict[str, Any]]:
+    from factory_planning import bench_scale as scale
+    records = scale.run_scale(jobs=args.jobs, optimize=args.optimize, log=_log)
+    print("Scale (16 teams x 9 robots of 4 types, whole pipeline)")
+    for record in records:
+        print(scale.format_record(record))
+    return records
+
+
 RUNNERS: Dict[str, Runner] = {
+    "scale": run_scale,
     "table1": run_table1,
     "table2": run_table2,
 }
@@ -60,6 +70,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--jobs", type=int, default=1, help="solver processes per team")
     parser.add_argument("--family", nargs="*", metavar="GRID:ROBOTS",
                         help="table1 only: run these families (e.g. 8x3:9)")
+    parser.add_argument("--optimize", choices=("makespan", "actions", "early", "fuel", "time"),
+                        help="scale only: secondary cost of every team's local plan "
+                             "(default: each team's own)")
     for add in OPTION_ADDERS:
         add(parser)
     parser.set_defaults(func=run)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Optional
 
 from factory_planning.cli import EXIT_CHECK_FAILED, EXIT_NO_SOLUTION, CommandError
 from factory_planning.local_teams import ProcessTeamClient, TeamWorkerError
@@ -32,7 +32,8 @@ def progress(message: str) -> None:
     print(f"[{time.strftime('%H:%M:%S')}] {message}", file=sys.stderr, flush=True)
 
 
-def global_plan(scenario: Scenario, jobs: int = 1, optimize: str = None) -> Dict[str, Any]:
+def global_plan(scenario: Scenario, jobs: int = 1,
+                optimize: Optional[str] = None) -> Dict[str, Any]:
     """Plan the whole factory; raises NoCollaboration, MediatorError or TeamWorkerError."""
     progress(f"grounding {len(scenario.teams)} team planner(s)")
     clients: List[ProcessTeamClient] = []

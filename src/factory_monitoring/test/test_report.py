@@ -1,0 +1,276 @@
+"""factory_monitoring.report and the factory_report CLI on small bags written with the rosbag
+Python API (no roscore)."""
+import json
+import os
+import subprocess
+import sys
+
+import genpy
+import pytest
+import rosbag
+from std_msgs.msg import String
+
+from factory_msgs.msg import ExecutionStatus, Plan, TimedAction
+from factory_monitoring.report import (ReportError, ThrottledProgress, read_bag, require_plan,
+                                       summary, write_report)
+from factory_planning.scenario import parse_scenario_text
+from factory_planning.validator import validate_plan
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CLI = os.path.join(HERE, "..", "scripts", "factory_report")
+T0 = 100.0        # [s] bag time of the first message
+
+# One team, one toy: change tool at the pit stop, move west, cut. Valid in 3 steps.
+SCENARIO = """
+factory: {name: solo_factory, max_makespan: 6, step_duration: 1.0,
+          transfer: {max_robots: {wet_worker: 1}, delay: 1}}
+robot_types:
+  wet_worker: {exchangeable: true, can: [cut]}
+teams:
+  - name: solo
+    stages: [cut]
+    optimize: [makespan, actions]
+    workspace: {size: [2, 1], pit_stop: [2, 1], obstacles: [], cell_size: 0.5,
+                origin: [0.0, 0.0, 0.0]}
+    toys: [{id: t1, slot: 1}]
+    robots: [{name: w1, type: wet_worker, start: [2, 1], hardware: mock, tag: 1}]
+"""
+SOLO_ACTIONS = [{"t": 0, "robot": "w1", "action": "change_tool", "tool": "cut"},
+                {"t": 1, "robot": "w1", "action": "move", "to": [1, 1]},
+                {"t": 2, "robot": "w1", "action": "process", "toy": "t1", "stage": "cut"}]
+SOLO_PLAN = {"scenario": "solo_factory", "makespan": 3, "transfers": [],
+             "teams": {"solo": {"makespan": 3, "cost": {"actions": 3},
+                                "actions": SOLO_ACTIONS}},
+             "stats": {"queries": 2}}
+
+TWO_TEAMS_PLAN = {
+    "scenario": "toy_factory", "makespan": 12,
+    "transfers": [{"from": "team1", "to": "team2", "type": "wet_worker", "count": 1,
+                   "lend_step": 4, "arrive_step": 6, "robots": ["w2"]}],
+    "teams": {
+        "team1": {"makespan": 11, "cost": {"actions": 2},
+                  "actions": [{"t": 0, "robot": "w1", "action": "change_tool", "tool": "cut"},
+                              {"t": 4, "robot": "w2", "action": "lend", "to": "team2"}]},
+        "team2": {"makespan": 12, "cost": {"early": 9},
+                  "actions": [{"t": 6, "robot": "w2", "action": "move", "to": [2, 1]},
+                              {"t": 7, "robot": "w2", "action": "process", "toy": "u1",
+                               "stage": "paint"}]}},
+    "stats": {"queries": 57}}
+
+
+def team_plan(team, makespan, n_actions):
+    actions = [TimedAction(t=i, robot="r", action="change_tool", tool="none")
+               for i in range(n_actions)]
+    return Plan(scenario="toy_factory", team=team, makespan=makespan, actions=actions,
+                cost_names=["actions"], cost_values=[float(n_actions)])
+
+
+def write_bag(path, entries):
+    """entries: (seconds after T0, topic, message)."""
+    with rosbag.Bag(path, "w") as bag:
+        for dt, topic, msg in entries:
+            bag.write(topic, msg, t=genpy.Time.from_sec(T0 + dt))
+    return path
+
+
+def factory_bag(path, plan=TWO_TEAMS_PLAN, extra=()):
+    return write_bag(path, [
+        (0.0, "/mediator/status", String(data="coordinating")),
+        (2.0, "/team1/plan", team_plan("team1", 11, 2)),
+        (2.5, "/team2/plan", team_plan("team2", 12, 2)),
+        (3.0, "/mediator/plan", String(data=json.dumps(plan))),
+        (3.1, "/mediator/status",
+         String(data=f"done: global makespan {plan['makespan']}, "
+                     f"{len(plan['transfers'])} transfer(s)")),
+        (3.5, "/tf_static", String(data="not read by the report")),
+    ] + list(extra))
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, CLI, *args], capture_output=True, text=True,
+                          check=False)
+
+
+def test_report_reads_global_plan_team_plans_and_timeline(tmp_path):
+    report = read_bag(factory_bag(str(tmp_path / "f.bag")))
+    assert report.global_plan == TWO_TEAMS_PLAN
+    assert {t: (p.makespan, p.actions, p.updates) for t, p in report.team_plans.items()} == \
+        {"team1": (11, 2, 1), "team2": (12, 2, 1)}
+    assert [(e.time_s, e.source, e.text) for e in report.events] == [
+        (0.0, "mediator", "coordinating"),
+        (2.0, "team1", "plan published, makespan 11"),
+        (2.5, "team2", "plan published, makespan 12"),
+        (3.0, "mediator", "global plan published"),
+        (3.1, "mediator", "done: global makespan 12, 1 transfer(s)")]
+    assert report.messages == 6
+    assert report.duration_s == pytest.approx(3.5)
+
+
+def test_summary_gives_makespans_transfers_and_status_times(tmp_path):
+    report = read_bag(factory_bag(str(tmp_path / "f.bag")))
+    lines = summary(report, require_plan(report)).splitlines()
+    assert lines[1] == "toy_factory: global makespan 12, 1 transfer(s)"
+    assert lines[2] == ("  transfer: team1 lends 1 wet_worker (w2) at step 4, arriving at "
+                        "team2 at step 6")
+    assert lines[3] == "  team1: makespan 11, 2 actions, actions 2"
+    assert lines[4] == "  team2: makespan 12, 2 actions, early 9"
+    assert lines[5].startswith("status timeline")
+    assert lines[6].split() == ["0.0", "mediator:", "coordinating"]
+    assert lines[-1].split()[:3] == ["3.1", "mediator:", "done:"]
+
+
+def test_replans_and_mismatching_team_plans_are_pointed_out(tmp_path):
+    bag = factory_bag(str(tmp_path / "f.bag"), extra=[
+        (5.0, "/team2/plan", team_plan("team2", 14, 3)),
+        (5.5, "/team2/execution/status",
+         ExecutionStatus(team="team2", state="replanning", step=5, makespan=12,
+                         detail="w2 blocked"))])
+    report = read_bag(bag)
+    text = summary(report, require_plan(report))
+    assert "team2: makespan 12, 2 actions, early 9; /team2/plan: makespan 14, 2 plan(s) " \
+           "published" in text
+    assert "team2: execution replanning, step 5/12 (w2 blocked)" in text
+
+
+def test_team_without_recorded_plan_is_named(tmp_path):
+    bag = write_bag(str(tmp_path / "f.bag"),
+                    [(0.0, "/mediator/plan", String(data=json.dumps(TWO_TEAMS_PLAN)))])
+    report = read_bag(bag)
+    assert "no plan recorded on /team1/plan" in summary(report, require_plan(report))
+
+
+def test_write_report_draws_the_gantt_chart_and_keeps_the_plan(tmp_path):
+    report = read_bag(factory_bag(str(tmp_path / "run.bag")))
+    text, files = write_report(report, str(tmp_path / "out"))
+    assert files["gantt"] == str(tmp_path / "out" / "run_gantt.png")
+    with open(files["gantt"], "rb") as stream:
+        assert stream.read(8) == b"\x89PNG\r\n\x1a\n"
+    with open(files["plan"], encoding="utf-8") as stream:
+        assert json.load(stream) == TWO_TEAMS_PLAN
+    with open(files["summary"], encoding="utf-8") as stream:
+        assert stream.read() == text + "\n"
+
+
+def test_bag_without_plan_gives_the_last_mediator_status(tmp_path):
+    bag = write_bag(str(tmp_path / "f.bag"), [
+        (0.0, "/mediator/status", String(data="coordinating")),
+        (1.0, "/mediator/status", String(data="error: team idle does not answer"))])
+    with pytest.raises(ReportError, match=r"no global plan on /mediator/plan \(last mediator "
+                                          r"status: error: team idle does not answer\)"):
+        require_plan(read_bag(bag))
+
+
+def test_bag_with_nothing_from_the_mediator(tmp_path):
+    bag = write_bag(str(tmp_path / "f.bag"), [(0.0, "/team1/plan", team_plan("team1", 3, 1))])
+    with pytest.raises(ReportError, match="nothing on /mediator/status either"):
+        require_plan(read_bag(bag))
+
+
+def test_plan_that_is_not_json_is_rejected_with_its_time(tmp_path):
+    bag = write_bag(str(tmp_path / "f.bag"), [
+        (0.0, "/mediator/status", String(data="coordinating")),
+        (1.5, "/mediator/plan", String(data="{not json"))])
+    with pytest.raises(ReportError, match=r"/mediator/plan at 1.5 s is not a JSON plan"):
+        read_bag(bag)
+
+
+def test_json_that_is_not_a_plan_is_rejected(tmp_path):
+    bag = write_bag(str(tmp_path / "f.bag"), [(0.0, "/mediator/plan", String(data="[1, 2]"))])
+    with pytest.raises(ReportError, match="is not a plan document"):
+        read_bag(bag)
+
+
+def test_missing_bag(tmp_path):
+    with pytest.raises(ReportError, match="no such bag file"):
+        read_bag(str(tmp_path / "none.bag"))
+
+
+def test_interrupted_recording_suggests_reindex(tmp_path):
+    (tmp_path / "f.bag.active").write_bytes(b"#ROSBAG V2.0\n")
+    with pytest.raises(ReportError, match="rosbag reindex"):
+        read_bag(str(tmp_path / "f.bag"))
+
+
+@pytest.mark.parametrize("content", [b"", b"hello, not a bag\n" * 20,
+                                     b"#ROSBAG V2.0\n" + b"\x00\xff" * 300])
+def test_corrupt_bag_is_one_report_error(tmp_path, content):
+    path = tmp_path / "f.bag"
+    path.write_bytes(content)
+    with pytest.raises(ReportError) as info:
+        read_bag(str(path))
+    assert str(info.value).startswith(f"{path}: ")
+    assert "\n" not in str(info.value)
+
+
+def test_truncated_bag_is_one_report_error(tmp_path):
+    good = factory_bag(str(tmp_path / "good.bag"))
+    data = open(good, "rb").read()
+    path = tmp_path / "cut.bag"
+    path.write_bytes(data[:len(data) // 2])
+    with pytest.raises(ReportError):
+        require_plan(read_bag(str(path)))
+
+
+def test_progress_only_for_long_bags():
+    lines = []
+    quiet = ThrottledProgress(lines.append, period_s=0.0, minimum=100)
+    quiet(10, 10)
+    assert lines == []
+    loud = ThrottledProgress(lines.append, period_s=0.0, minimum=100)
+    loud(50, 200)
+    loud(200, 200)
+    assert lines == ["reading bag: 50/200 messages (25 %)",
+                     "reading bag: 200/200 messages (100 %)"]
+
+
+def test_the_solo_plan_fixture_is_valid():
+    # Guards the CLI tests below: the fixture itself must satisfy the validator.
+    assert validate_plan(parse_scenario_text(SCENARIO, "solo.yaml"), SOLO_PLAN) == []
+
+
+def test_cli_writes_report_and_validates(tmp_path):
+    scenario = tmp_path / "solo.yaml"
+    scenario.write_text(SCENARIO)
+    bag = factory_bag(str(tmp_path / "solo.bag"), plan=SOLO_PLAN)
+    result = run_cli(bag, "--out", str(tmp_path / "out"), "--scenario", str(scenario))
+    assert result.returncode == 0, result.stderr
+    assert "solo_factory: global makespan 3, 0 transfer(s)" in result.stdout
+    assert "validation: the global plan satisfies every rule" in result.stdout
+    assert f"gantt: {tmp_path / 'out' / 'solo_gantt.png'}" in result.stdout
+    assert os.path.getsize(tmp_path / "out" / "solo_gantt.png") > 0
+
+
+def test_cli_exits_1_when_the_recorded_plan_breaks_a_rule(tmp_path):
+    scenario = tmp_path / "solo.yaml"
+    scenario.write_text(SCENARIO)
+    broken = json.loads(json.dumps(SOLO_PLAN))
+    broken["teams"]["solo"]["actions"][1]["to"] = [1, 2]      # outside the 2x1 grid
+    bag = factory_bag(str(tmp_path / "solo.bag"), plan=broken)
+    result = run_cli(bag, "--scenario", str(scenario))
+    assert result.returncode == 1, result.stderr
+    assert "validation: FAILED:" in result.stdout
+
+
+@pytest.mark.parametrize("setup, message", [
+    ("missing", "no such bag file"),
+    ("corrupt", "not a readable bag"),
+    ("no_plan", "no global plan on /mediator/plan"),
+])
+def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, setup, message):
+    path = tmp_path / "f.bag"
+    if setup == "corrupt":
+        path.write_bytes(b"garbage" * 50)
+    elif setup == "no_plan":
+        write_bag(str(path), [(0.0, "/mediator/status", String(data="coordinating"))])
+    result = run_cli(str(path), "--out", str(tmp_path))
+    assert result.returncode == 2
+    assert result.stdout == ""
+    assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert result.stderr.startswith("factory_report: ") and message in result.stderr
+
+
+def test_cli_bad_scenario_is_exit_2(tmp_path):
+    bag = factory_bag(str(tmp_path / "f.bag"))
+    result = run_cli(bag, "--scenario", str(tmp_path / "nope.yaml"))
+    assert result.returncode == 2
+    assert "cannot read the scenario file" in result.stderr and "Traceback" not in result.stderr
