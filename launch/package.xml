@@ -12,7 +12,12 @@
   <exec_depend>rosgraph</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>factory_msgs</exec_depend>
   <exec_depend>factory_planning</exec_depend>
   <exec_depend>factory_config</exec_depend>
   <exec_depend>factory_monitoring</exec_depend>
+  <exec_depend>factory_execution</exec_depend>
+  <exec_depend>factory_drivers</exec_depend>
+  <exec_depend>factory_hardware_mocks</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 </package>

@@ -10,12 +10,16 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Test nodes get devel-space relays running the workspace's Python (the venv).
   catkin_install_python(PROGRAMS
+    test/execution_check
+    test/execution_failure_check
     test/factory_launch_check
     test/mediator_check
     test/mediator_unreachable_check
     test/team_planner_check
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_rostest(test/execution.test)
+  add_rostest(test/execution_failure.test)
   add_rostest(test/factory_launch.test)
   add_rostest(test/mediator.test)
   add_rostest(test/mediator_unreachable.test)

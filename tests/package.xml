@@ -13,6 +13,10 @@
   <test_depend>factory_planning</test_depend>
   <test_depend>factory_bringup</test_depend>
   <test_depend>factory_monitoring</test_depend>
+  <test_depend>factory_execution</test_depend>
+  <test_depend>factory_drivers</test_depend>
+  <test_depend>factory_hardware_mocks</test_depend>
+  <test_depend>nav_msgs</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>rosgraph</test_depend>
   <test_depend>std_msgs</test_depend>

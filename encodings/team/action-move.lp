@@ -11,7 +11,9 @@ at(R,P,L) :- arrive(R,L), pit(P).
 mv(R,C1,C2,T) :- at(R,C1,T), at(R,C2,T+1), edge(C1,C2).
 % moving(R,T): R moves at T.
 moving(R,T) :- mv(R,_,_,T).
-does(R,move(C2),T) :- mv(R,_,C2,T).
+% (one does/3 atom per robot and step: the target cell is in mv/4; exactly one position per
+% step allows one move at most)
+does(R,move,T) :- moving(R,T).
 
 % - Constraints -------------------------------------------------------------------------------
 % near(R,C,T): C is R's cell at T or one allowed move away.

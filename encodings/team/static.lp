@@ -16,3 +16,12 @@ act(R,T) :- does(R,_,T).
 :- edge((X,Y),(X+1,Y+1)), edge((X+1,Y),(X,Y+1)), step(T+1),
    #count{ R : mv(R,(X,Y),(X+1,Y+1),T) ; R : mv(R,(X+1,Y+1),(X,Y),T) ;
            R : mv(R,(X+1,Y),(X,Y+1),T) ; R : mv(R,(X,Y+1),(X+1,Y),T) } > 1.
+
+% redundant: own workers of one type (not arrived, no battery) in the same state - both in the
+% pit stop with the same tool - are interchangeable from then on: the first by name acts
+% first (if neither acts they are in the same state one step later; sorting the futures of
+% robots in one state, step by step, never breaks an earlier step's order).
+same(R1,R2,T) :- own(R1), own(R2), R1 < R2, worker(R1), worker(R2), type(R1,X), type(R2,X),
+                 not arrived(R1), not arrived(R2), not capacity(R1,_), not capacity(R2,_),
+                 pit(P), at(R1,P,T), at(R2,P,T), holds(R1,S,T), holds(R2,S,T).
+:- same(R1,R2,T), act(R2,T), not act(R1,T).

@@ -13,4 +13,5 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>factory_feasibility</test_depend>
 </package>

@@ -1,11 +1,17 @@
 <launch>
-  <!-- One team: its workspace (static tf, static obstacles) and its planner, in namespace
-       /<team>. Every node gets only the team's share of the scenario. -->
+  <!-- One team: its workspace (static tf, static obstacles), its planner and (execute:=true)
+       its executor, in namespace /<team>. Every node gets only the team's share of the
+       scenario. The robots' drivers and mocks are started per robot by team_launcher
+       (includes/robot.launch), since roslaunch has no loops. -->
   <arg name="scenario"/>                 <!-- scenario YAML file -->
   <arg name="team"/>                     <!-- team name, also the namespace -->
   <arg name="jobs" default="1"/>         <!-- planner worker processes for query batches -->
   <arg name="launch_prefix" default=""/> <!-- e.g. "gdb -ex run -args" or "nice" -->
   <arg name="markers" default="true"/>   <!-- rviz markers of the workspace on /factory/markers -->
+  <arg name="hardware" default="mock"/>  <!-- mock | real: robot backends (robot.launch) -->
+  <arg name="execute" default="true"/>   <!-- run the executor (false: plan only) -->
+  <arg name="step_duration" default="2.0"/>  <!-- [s] scenario factory.step_duration -->
+  <arg name="workspaces" default=""/>    <!-- generated workspaces.yaml; empty: no deviation checks -->
 
   <include file="$(find factory_bringup)/launch/includes/workspace.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -26,6 +32,15 @@
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <remap from="markers" to="/factory/markers"/>
+    </node>
+    <node if="$(arg execute)" name="executor" pkg="factory_execution" type="executor"
+          output="screen" launch-prefix="$(arg launch_prefix)">
+      <rosparam command="load" file="$(find factory_execution)/config/executor.yaml"/>
+      <rosparam if="$(eval workspaces != '')" command="load" file="$(arg workspaces)"/>
+      <param name="step_duration" value="$(arg step_duration)"/>
+      <param name="team" value="$(arg team)"/>
+      <remap from="transfer_events" to="/transfer_events"/>
+      <remap from="mediator_status" to="/mediator/status"/>
     </node>
   </group>
 </launch>

@@ -132,6 +132,25 @@ def test_replans_and_mismatching_team_plans_are_pointed_out(tmp_path):
     assert "team2: execution replanning, step 5/12 (w2 blocked)" in text
 
 
+def test_execution_section_gives_steps_state_and_wall_time(tmp_path):
+    bag = factory_bag(str(tmp_path / "f.bag"), extra=[
+        (4.0, "/team1/execution/status",
+         ExecutionStatus(team="team1", state="running", step=0, makespan=11)),
+        (4.5, "/team2/execution/status",
+         ExecutionStatus(team="team2", state="running", step=0, makespan=12)),
+        (9.0, "/team2/execution/status",
+         ExecutionStatus(team="team2", state="failed", step=3, makespan=12,
+                         detail="step 3: w2: STALLED: no progress")),
+        (16.5, "/team1/execution/status",
+         ExecutionStatus(team="team1", state="done", step=11, makespan=11))])
+    report = read_bag(bag)
+    lines = summary(report, require_plan(report)).splitlines()
+    at = lines.index("execution:")
+    assert lines[at + 1] == "  team1: done, 11/11 steps executed, 12.5 s wall time"
+    assert lines[at + 2] == ("  team2: failed, 3/12 steps executed, 4.5 s wall time: "
+                             "step 3: w2: STALLED: no progress")
+
+
 def test_team_without_recorded_plan_is_named(tmp_path):
     bag = write_bag(str(tmp_path / "f.bag"),
                     [(0.0, "/mediator/plan", String(data=json.dumps(TWO_TEAMS_PLAN)))])

@@ -277,3 +277,17 @@ def test_global_makespan_of_real_planners_matches_brute_force():
     assert coordination.makespan == expected
     assert plan["makespan"] == expected
     assert validate_plan(scenario, plan) == []
+
+
+def test_transfer_bindings_number_borrowed_robots_per_type_by_arrival():
+    from factory_planning.mediator import transfer_bindings
+    transfers = [
+        {"from": "t3", "to": "t1", "type": "wet", "count": 1, "lend_step": 2, "arrive_step": 5,
+         "robots": ["x3"]},
+        {"from": "t2", "to": "t1", "type": "wet", "count": 2, "lend_step": 1, "arrive_step": 3,
+         "robots": ["x1", "x2"]},
+        {"from": "t2", "to": "t4", "type": "dry", "count": 1, "lend_step": 1, "arrive_step": 3,
+         "robots": ["d1"]}]
+    assert transfer_bindings(transfers) == {
+        "t1": {"x1": "borrowed:wet:1", "x2": "borrowed:wet:2", "x3": "borrowed:wet:3"},
+        "t4": {"d1": "borrowed:dry:1"}}

@@ -47,6 +47,18 @@ class TeamPlanRecord:
 
 
 @dataclass
+class ExecutionRecord:
+    """A team's execution as /<team>/execution/status told it."""
+    team: str
+    state: str             # the last state
+    step: int              # the last step reported
+    makespan: int
+    detail: str            # the last detail
+    started_s: Optional[float] = None   # [s] since the bag start: first `running`
+    ended_s: Optional[float] = None     # [s] since the bag start: `done` or `failed`
+
+
+@dataclass
 class BagReport:
     path: str
     duration_s: float
@@ -54,6 +66,7 @@ class BagReport:
     global_plan: Optional[Dict[str, Any]] = None
     team_plans: Dict[str, TeamPlanRecord] = field(default_factory=dict)
     events: List[Event] = field(default_factory=list)
+    executions: Dict[str, ExecutionRecord] = field(default_factory=dict)
 
     @property
     def last_mediator_status(self) -> str:
@@ -148,6 +161,13 @@ def _take(report: BagReport, topic: str, msg: Any, time_s: float) -> None:
         detail = f" ({msg.detail})" if msg.detail else ""
         report.events.append(Event(time_s, team, f"execution {msg.state}, step {msg.step}/"
                                                  f"{msg.makespan}{detail}"))
+        record = report.executions.setdefault(team, ExecutionRecord(team, "", 0, 0, ""))
+        record.state, record.step, record.makespan, record.detail = \
+            msg.state, msg.step, msg.makespan, msg.detail
+        if msg.state == "running" and record.started_s is None:
+            record.started_s = time_s
+        if msg.state in ("done", "failed"):
+            record.ended_s = time_s
 
 
 def require_plan(report: BagReport) -> Dict[str, Any]:
@@ -181,6 +201,20 @@ def summary(report: BagReport, plan: Dict[str, Any]) -> str:
             line += (f"; /{team}/plan: makespan {published.makespan}, "
                      f"{published.updates} plan(s) published")
         lines.append(line)
+    if report.executions:
+        lines.append("execution:")
+        for team in plan["teams"]:
+            record = report.executions.get(team)
+            if record is None:
+                lines.append(f"  {team}: no execution status recorded")
+                continue
+            wall = (f", {record.ended_s - record.started_s:.1f} s wall time"
+                    if record.started_s is not None and record.ended_s is not None else "")
+            steps = record.step if record.state == "done" else max(0, record.step)
+            line = f"  {team}: {record.state}, {steps}/{record.makespan} steps executed{wall}"
+            if record.state not in ("done",) and record.detail:
+                line += f": {record.detail}"
+            lines.append(line)
     lines.append("status timeline [s since the bag start]:")
     lines.extend(f"  {e.time_s:7.1f}  {e.source}: {e.text}" for e in report.events)
     return "\n".join(lines)

@@ -8,8 +8,9 @@ workers alternating (wet first) on distinct start cells of the two southern rows
 east, the pit stop's neighbours left free; any further robots in the pit stop), tool none, no
 battery, no charger, toys spread over the line slots from east to west. The number of toys per
 family (`TOYS`) is fixed; it was chosen by measurement (docs/benchmarks.md): the largest count
-tried for which the whole batch stays in the range of the seed's times on this machine. The
-optima lie between about half of k and k - 7, leaving room for the questions at opt + 2.
+tried for which the whole batch stays clearly below the seed's time on this machine (one toy
+more is slower than the seed, or too close to it on this shared machine). The optima lie
+between about half of k and k - 7, leaving room for the questions at opt + 2.
 
 The query batch is what the mediator asks one team: the minimum makespan by binary search over
 Q1, then the earliest lend time (binary search over Q2) for L in {opt, opt+2} and the latest
@@ -37,7 +38,7 @@ SLOTS_FROM: Dict[str, str] = {"5x3": "east", "8x3": "west"}
 
 # (grid, robots) -> toys
 TOYS: Dict[Tuple[str, int], int] = {
-    ("5x3", 2): 4, ("5x3", 3): 5, ("5x3", 4): 5, ("5x3", 6): 5,
+    ("5x3", 2): 4, ("5x3", 3): 5, ("5x3", 4): 6, ("5x3", 6): 5,
     ("8x3", 3): 5, ("8x3", 6): 4, ("8x3", 9): 4,
 }
 

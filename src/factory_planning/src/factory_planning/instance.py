@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 from factory_planning.scenario import (BORROWED_PREFIX, NO_TOOL, Cell, RobotType, Team,
                                        Workspace)
@@ -59,6 +59,7 @@ class Instance:
     stages: Tuple[str, ...] = ()     # stage names in order (stage index J = position + 1)
     pit_stop: Cell = (1, 1)
     start: Dict[str, Cell] = field(default_factory=dict)   # robot name -> start cell
+    hybrid: Any = field(default=None, compare=False, repr=False)   # hybrid.Feasibility or None
 
 
 def borrowed_name(robot_type: str, index: int) -> str:

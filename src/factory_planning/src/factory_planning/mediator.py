@@ -359,7 +359,6 @@ def bind_transfers(factory: PublicFactory, coordination: Coordination,
         actions.sort(key=lambda a: a["robot"])
     transfers: List[Dict[str, Any]] = []
     renames: Dict[str, Dict[str, str]] = {team: {} for team in plans}
-    by_borrower: Dict[str, List[Tuple[int, str, Dict[str, Any]]]] = {}
     for lender, borrower, step, count, robot_type in coordination.transfers:
         actions = leaving.get((lender, step), [])
         if len(actions) < count:
@@ -373,16 +372,31 @@ def bind_transfers(factory: PublicFactory, coordination: Coordination,
                     "lend_step": step, "arrive_step": arrival,
                     "robots": [a["robot"] for a in chosen]}
         transfers.append(transfer)
-        by_borrower.setdefault(borrower, []).append((arrival, lender, transfer))
-    for borrower, incoming in by_borrower.items():
-        incoming.sort(key=lambda item: (item[0], item[2]["type"], item[1]))
-        names = [a.robot for a in borrowed_arrivals(
-            [Commitment(BORROW, t["type"], t["count"], arrival) for arrival, _, t in incoming])]
-        real = [robot for _, _, t in incoming for robot in t["robots"]]
-        renames[borrower] = dict(zip(names, real))
+    for borrower, names in transfer_bindings(transfers).items():
+        renames[borrower] = {name: robot for robot, name in names.items()}
     for team, plan in plans.items():
         for action in plan["actions"]:
             for key in ("robot", "target"):
                 if key in action and action[key] in renames[team]:
                     action[key] = renames[team][action[key]]
     return transfers
+
+
+def transfer_bindings(transfers: Sequence[Dict[str, Any]]) -> Dict[str, Dict[str, str]]:
+    """For each borrower, its real incoming robots -> their `borrowed:<type>:<k>` names.
+
+    Borrowed robots are numbered per type by arrival step (:func:`borrowed_arrivals`),
+    transfers arriving at one step by type, then lender name; the robots of one transfer keep
+    their listed order. The executor's run-time binding uses the same numbering.
+    """
+    by_borrower: Dict[str, List[Dict[str, Any]]] = {}
+    for transfer in transfers:
+        by_borrower.setdefault(transfer["to"], []).append(transfer)
+    bindings: Dict[str, Dict[str, str]] = {}
+    for borrower, incoming in by_borrower.items():
+        incoming = sorted(incoming, key=lambda t: (t["arrive_step"], t["type"], t["from"]))
+        names = [a.robot for a in borrowed_arrivals(
+            [Commitment(BORROW, t["type"], t["count"], t["arrive_step"]) for t in incoming])]
+        real = [robot for t in incoming for robot in t["robots"]]
+        bindings[borrower] = dict(zip(real, names))
+    return bindings

@@ -26,6 +26,13 @@ DEFAULT_RADIUS_M = 0.15      # [m] footprint radius
 DEFAULT_MAX_SPEED = 0.25     # [m/s]
 DEFAULT_MAX_ACCEL = 0.5      # [m/s^2]
 
+# Hybrid reasoning (optional team key `feasibility:`, docs/hybrid.md): how each check is
+# integrated; absent means the grid rule for moves and no collision checks.
+FEASIBILITY_MOVES = ("grid", "pre", "int", "grepl", "repl")
+FEASIBILITY_COLLISIONS = ("none", "grepl", "repl")
+COLLISION_SCOPES = ("any", "step")      # a GREPL collision constraint holds at any step / its own
+DEFAULT_MAX_REPLANS = 200
+
 
 class ScenarioError(Exception):
     """A scenario violates DESIGN section 3; the message is one line meant for an operator."""
@@ -105,6 +112,18 @@ class Robot:
 
 
 @dataclass(frozen=True)
+class FeasibilitySpec:
+    """A team's `feasibility:` entry: integration method per check, extra obstacle boxes [m]
+    (min_x, min_y, max_x, max_y in the workspace frame) known only to the motion checker, and
+    the bound on replans of one question."""
+    moves: str = "grid"
+    collisions: str = "none"
+    boxes: Tuple[Tuple[float, float, float, float], ...] = ()
+    max_replans: int = DEFAULT_MAX_REPLANS
+    collision_scope: str = "any"
+
+
+@dataclass(frozen=True)
 class Team:
     name: str
     stages: Tuple[str, ...]
@@ -112,6 +131,7 @@ class Team:
     workspace: Workspace
     toys: Tuple[Toy, ...]
     robots: Tuple[Robot, ...]
+    feasibility: Optional[FeasibilitySpec] = None      # None: grid rule, no checker
 
     @property
     def secondary_cost(self) -> Optional[str]:
@@ -335,7 +355,7 @@ class _Parser:
         for index, team in enumerate(teams_raw):
             path = f"teams[{index}]"
             team = self.mapping(team, path, ("name", "stages", "workspace", "robots"),
-                                ("optimize", "toys"))
+                                ("optimize", "toys", "feasibility"))
             team_name = self.name(team["name"], f"{path}.name", "team")
             if team_name in team_names:
                 self.fail(f"{path}.name", f"team name {team_name} is already used by "
@@ -453,7 +473,9 @@ class _Parser:
         robots = self.robots(raw["robots"], f"{path}.robots", workspace, stages, robot_types,
                              robot_names, tags)
         return Team(name=name, stages=tuple(stages), optimize=optimize, workspace=workspace,
-                    toys=toys, robots=robots)
+                    toys=toys, robots=robots,
+                    feasibility=self.feasibility(raw.get("feasibility"), f"{path}.feasibility",
+                                                 workspace))
 
     def optimize(self, value: Any, path: str) -> Tuple[str, ...]:
         items = self.sequence(value, path, "criteria")
@@ -497,6 +519,43 @@ class _Parser:
         origin = (float(origin_raw[0]), float(origin_raw[1]), float(origin_raw[2]))
         return Workspace(width=grid[0], height=grid[1], pit_stop=pit_stop,
                          obstacles=frozenset(obstacles), cell_size=cell_size, origin=origin)
+
+    def feasibility(self, value: Any, path: str,
+                    workspace: Workspace) -> Optional[FeasibilitySpec]:
+        if value is None:
+            return None
+        spec = self.mapping(value, path, (), ("moves", "collisions", "boxes", "max_replans",
+                                        "collision_scope"))
+        methods = {}
+        for key, allowed, default in (("moves", FEASIBILITY_MOVES, "grid"),
+                                      ("collisions", FEASIBILITY_COLLISIONS, "none"),
+                                      ("collision_scope", COLLISION_SCOPES, "any")):
+            method = spec.get(key, default)
+            if method not in allowed:
+                self.fail(f"{path}.{key}", f"{_describe(method)} is not a {key} method",
+                          f"use one of: {', '.join(allowed)}")
+            methods[key] = method
+        width_m = workspace.width * workspace.cell_size
+        height_m = workspace.height * workspace.cell_size
+        boxes = []
+        for i, raw in enumerate(self.sequence(spec.get("boxes", []), f"{path}.boxes",
+                                              "boxes")):
+            box_path = f"{path}.boxes[{i}]"
+            if (not isinstance(raw, list) or len(raw) != 4
+                    or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in raw)):
+                self.fail(box_path, f"expected [min_x, min_y, max_x, max_y], found "
+                          f"{_describe(raw)}", "write four numbers in metres")
+            x0, y0, x1, y1 = (float(v) for v in raw)
+            if not (0 <= x0 < x1 <= width_m and 0 <= y0 < y1 <= height_m):
+                self.fail(box_path, f"{_describe(raw)} is not a box inside the "
+                          f"{width_m:g} x {height_m:g} m workspace",
+                          "use 0 <= min < max <= the workspace size")
+            boxes.append((x0, y0, x1, y1))
+        max_replans = self.integer(spec.get("max_replans", DEFAULT_MAX_REPLANS),
+                                   f"{path}.max_replans", minimum=1)
+        return FeasibilitySpec(moves=methods["moves"], collisions=methods["collisions"],
+                               boxes=tuple(boxes), max_replans=max_replans,
+                               collision_scope=methods["collision_scope"])
 
     def toys(self, value: Any, path: str, workspace: Workspace) -> Tuple[Toy, ...]:
         toys: List[Toy] = []

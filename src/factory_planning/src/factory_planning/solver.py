@@ -19,6 +19,7 @@ import multiprocessing
 import os
 import sys
 import time
+import dataclasses
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
@@ -33,6 +34,7 @@ from factory_planning.scenario import RobotType
 DEFAULT_OPTIONS = ("--config=handy",)
 QUERY_KINDS = ("Q1", "Q2", "Q3")
 DEBUG = bool(os.environ.get("FACTORY_PLANNER_DEBUG"))
+GROUND_AHEAD = 7             # first query grounding: lower bound + this (QueryEngine)
 NON_MOVE_TIME_S = 1.0        # [s] time cost of an action other than a move (optimize: time)
 
 
@@ -176,6 +178,9 @@ class TeamSolver:
         self.ctl.load(str(team_encoding("query.lp")))
         self.ctl.add("base", [], instance.text + extra_facts)
         self.ctl.ground([("base", [])])
+        self.hybrid = getattr(instance, "hybrid", None)    # factory_planning.hybrid (or None)
+        if self.hybrid is not None:
+            self.hybrid.attach(self)
         self.stats.ground_s = time.perf_counter() - started
         if DEBUG:
             log(f"      ground {self.stats.ground_s:.2f} s")
@@ -204,9 +209,15 @@ class TeamSolver:
         return atoms
 
     def solve(self, limit: int, lend: Optional[Tuple[str, int, int]] = None,
-              borrow: Optional[Tuple[str, int, int]] = None) -> Optional[Model]:
-        """A plan done by `limit` under at most one lend and one borrow, or None."""
-        self._set(self.externals(limit, lend, borrow))
+              borrow: Optional[Tuple[str, int, int]] = None,
+              needed: bool = False) -> Optional[Model]:
+        """A plan done by `limit` under at most one lend and one borrow, or None. `needed`:
+        every borrowed robot must process (q_needed in query.lp; only when one robot fewer is
+        known not to suffice)."""
+        atoms = self.externals(limit, lend, borrow)
+        if needed and borrow is not None:
+            atoms.append(clingo.Function("q_needed", []))
+        self._set(atoms)
         found: List[Model] = []
         started = time.perf_counter()
 
@@ -221,6 +232,8 @@ class TeamSolver:
         if DEBUG:
             log(f"      solve limit={limit} lend={lend} borrow={borrow}: "
                 f"{'sat c=' + str(found[0].completion) if found else 'unsat'} {elapsed:.2f} s")
+        if found and self.hybrid is not None and self.hybrid.repair(self, found[0]):
+            return self.solve(limit, lend, borrow, needed)   # hybrid: the plan failed a check
         return found[0] if found else None
 
     def optimize(self, limit: int, program: str, timeout_s: Optional[float] = None
@@ -247,6 +260,8 @@ class TeamSolver:
             result = handle.get()
         self.stats.solves += 1
         self.stats.solve_s += time.perf_counter() - started
+        if best and self.hybrid is not None and self.hybrid.repair(self, best[0]):
+            return self.optimize(limit, program, timeout_s)  # hybrid: the plan failed a check
         if not best:
             return None
         best[0].optimal = bool(result.exhausted) and finished
@@ -320,9 +335,35 @@ class QueryEngine:
 
     @property
     def solver(self) -> TeamSolver:
+        return self.solver_for(self.instance.horizon)
+
+    def solver_for(self, limit: int) -> TeamSolver:
+        """A Control grounded for a horizon H >= limit. A grounding for H answers every
+        question with L <= H exactly (nothing happens after L), and a short horizon makes every
+        solve cheaper: the first Control is grounded for the lower bound + GROUND_AHEAD (the
+        galloping probes lb, lb+1, lb+3, lb+7 fit), a question above it rebuilds once for the
+        smallest known yes + 2 (a batch asks at most opt + 2), or for k if none is known."""
+        k = self.instance.horizon
+        if self._solver is not None and limit <= self._solver.instance.horizon:
+            return self._solver
         if self._solver is None:
-            self._solver = TeamSolver(self.instance, options=self.options, threads=self.threads)
+            h = max(limit, self.lower_bound + GROUND_AHEAD)
+        else:
+            known = [q.horizon for q in self.cache.yes if q.kind in ("Q1", "Q2")]
+            h = max(limit, min(known) + 2) if known else k
+        h = min(k, h)
+        self._solver = TeamSolver(self._grounding(h), options=self.options,
+                                  threads=self.threads)
         return self._solver
+
+    def _grounding(self, h: int) -> Instance:
+        """The instance with horizon h instead of k (k itself if the fact is not found)."""
+        k = self.instance.horizon
+        fact = f"horizon({k})."
+        if h >= k or self.instance.text.count(fact) != 1:
+            return self.instance
+        return dataclasses.replace(self.instance, text=self.instance.text.replace(
+            fact, f"horizon({h})."), horizon=h)
 
     def check(self, q: Query) -> None:
         """Raise QueryError for a question outside the team's grounding."""
@@ -359,7 +400,8 @@ class QueryEngine:
             lend = (q.robot_type, q.count, min(q.step, q.horizon - 1))
         elif q.kind == "Q3":
             borrow = (q.robot_type, q.count, q.step)
-        model = self.solver.solve(q.horizon, lend, borrow)
+        model = self.solver_for(q.horizon).solve(q.horizon, lend, borrow,
+                                                 needed=self._needed(q))
         if model is None:
             self.cache.add(q, False)
             return False
@@ -368,6 +410,15 @@ class QueryEngine:
         for fact in self.model_facts(model, q):
             self.cache.add(fact, True)
         return True
+
+    def _needed(self, q: Query) -> bool:
+        """Q3 with one borrowed robot fewer (Q1 for one) is known to be no: then every
+        borrowed robot has to process (an exact redundant constraint, query.lp q_needed)."""
+        if q.kind != "Q3":
+            return False
+        fewer = (_q1(q.horizon) if q.count == 1
+                 else Query("Q3", q.horizon, q.robot_type, q.count - 1, q.step))
+        return self._trivial(fewer) is False or self.cache.lookup(fewer) is False
 
     def _trivial(self, q: Query) -> Optional[bool]:
         if q.kind != "Q3" and q.horizon < self.lower_bound:

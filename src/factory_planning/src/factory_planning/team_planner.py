@@ -16,6 +16,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 from factory_planning.instance import (Instance, RobotState, TeamState,
                                        borrowed_term, parse_borrowed, shortest_paths,
                                        allowed_moves, team_facts)
+from factory_planning import hybrid
 from factory_planning.paths import team_encoding
 from factory_planning.plan_io import TeamPlan
 from factory_planning.protocol import Commitment
@@ -56,8 +57,14 @@ class TeamPlanner:
         self.lendable = {x: sum(1 for r in self.team.robots if r.type == x)
                          for x, rt in scenario.robot_types.items() if rt.exchangeable}
         self.lendable = {x: n for x, n in self.lendable.items() if n}
+        try:                              # hybrid reasoning: None without `feasibility:`
+            self.hybrid = hybrid.for_team(scenario, self.team)
+        except hybrid.HybridError as err:
+            raise PlanningError(f"{scenario.source}: {err}") from None
         instance = team_facts(self.team, scenario.robot_types, self.k,
-                              borrowable={x: n for x, n in self.max_borrow.items() if n})
+                              borrowable={x: n for x, n in self.max_borrow.items() if n},
+                              moves=self.hybrid.moves() if self.hybrid else None)
+        instance.hybrid = self.hybrid
         self.lower_bound = lower_bound(self.team, scenario)
         self._engine_args = (instance, self.max_borrow, self.lendable, self.options, 1,
                              self.lower_bound)
@@ -176,6 +183,8 @@ class TeamPlanner:
         if criterion not in ("makespan", "actions", "early", "fuel", "time"):
             raise PlanningError(f"unknown optimisation {criterion!r}; use makespan, actions, "
                                 "early, fuel or time")
+        if criterion == "time":
+            hybrid.ensure_time_estimate()         # OMPL time estimates when available
         instance, extra = self._plan_instance(commitments, horizon, state)
         lo = max([0] + [c.step + 1 for c in commitments if c.kind == "lend"])
         if state is None and not any(c.kind == "borrow" for c in commitments):
@@ -223,7 +232,8 @@ class TeamPlanner:
                         cost={shown: costs[shown]}, actions=actions,
                         optimal=criterion == "makespan" or model.optimal, all_costs=costs,
                         stats={"criterion": criterion,
-                               "seconds": round(time.perf_counter() - started, 3)})
+                               "seconds": round(time.perf_counter() - started, 3),
+                               **({"feasibility": self.hybrid.report()} if self.hybrid else {})})
 
     @staticmethod
     def _min_with(feasible: Callable[[int], bool], lo: int, hi: int) -> Optional[int]:
@@ -247,7 +257,9 @@ class TeamPlanner:
                 borrow_total[c.robot_type] = borrow_total.get(c.robot_type, 0) + c.count
         instance = team_facts(self.team, self.scenario.robot_types, horizon,
                               borrowable=borrow_total, state=state,
-                              time_estimate=time_estimate())
+                              time_estimate=time_estimate(),
+                              moves=self.hybrid.moves() if self.hybrid else None)
+        instance.hybrid = self.hybrid
         taken: Dict[str, int] = {}
         for name in (state.robots if state is not None else {}):
             parsed = parse_borrowed(name)

@@ -54,7 +54,23 @@ def run_scale(args: argparse.Namespace) -> List[Dict[str, Any]]:
     return records
 
 
+def run_hybrid(args: argparse.Namespace) -> List[Dict[str, Any]]:
+    from factory_planning import bench_hybrid as hybrid
+    from factory_planning import bench_table1 as table1
+    families = table1.FAMILIES
+    if args.family:
+        families = tuple(f for f in families if f"{f[0]}:{f[1]}" in set(args.family))
+        if not families:
+            known = ", ".join(f"{g}:{r}" for g, r in table1.FAMILIES)
+            raise CommandError(f"--family {' '.join(args.family)}: no such family; use {known}")
+    records = hybrid.run_hybrid(families, log=_log)
+    print("Hybrid reasoning (min makespan + plan per method; docs/hybrid.md)")
+    print(hybrid.format_table(records))
+    return records
+
+
 RUNNERS: Dict[str, Runner] = {
+    "hybrid": run_hybrid,
     "scale": run_scale,
     "table1": run_table1,
     "table2": run_table2,
@@ -69,7 +85,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--json", metavar="FILE", help="write the records as JSON")
     parser.add_argument("--jobs", type=int, default=1, help="solver processes per team")
     parser.add_argument("--family", nargs="*", metavar="GRID:ROBOTS",
-                        help="table1 only: run these families (e.g. 8x3:9)")
+                        help="table1 and hybrid only: run these families (e.g. 8x3:9)")
     parser.add_argument("--optimize", choices=("makespan", "actions", "early", "fuel", "time"),
                         help="scale only: secondary cost of every team's local plan "
                              "(default: each team's own)")

@@ -11,6 +11,7 @@ import time
 from typing import List
 
 from factory_planning.cli import EXIT_NO_SOLUTION, CommandError
+from factory_planning.hybrid import HybridError
 from factory_planning.plan_io import plan_document, write_json
 from factory_planning.scenario import SECONDARY_COSTS, load_scenario
 from factory_planning.team_planner import Commitment, PlanningError, TeamPlanner
@@ -54,7 +55,9 @@ def run(args: argparse.Namespace) -> int:
             stats = {"queries": planner.stats.asked, "solver_calls": planner.stats.solved,
                      "t_local_s": round(time.perf_counter() - started, 3),
                      "optimal": plan.optimal}
-    except PlanningError as err:
+            if "feasibility" in plan.stats:            # hybrid reasoning (docs/hybrid.md)
+                stats["feasibility"] = plan.stats["feasibility"]
+    except (PlanningError, HybridError) as err:
         message = str(err)
         code = EXIT_NO_SOLUTION if "no plan" in message else 2
         raise CommandError(message, code) from None

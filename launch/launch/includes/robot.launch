@@ -1,0 +1,48 @@
+<launch>
+  <!-- One robot of a team: its driver (<robot>/driver serving <robot>/execute) and, on mock
+       hardware, the mock it drives. team_launcher starts this once per robot of the scenario.
+         kind:     the robot's `hardware:` in the scenario: youbot | nxt | mock
+         hardware: mock (hardware mocks: mock_youbot for youbot and mock robots, mock_nxt_brick
+                   on a pty for nxt robots; the real driver code talks to them) | real
+                   (the real robot's interface; a `mock` robot gets the in-process MockDriver) -->
+  <arg name="robot"/>                        <!-- robot name, also the namespace -->
+  <arg name="team"/>                         <!-- the team it starts in -->
+  <arg name="kind" default="mock"/>          <!-- youbot | nxt | mock -->
+  <arg name="hardware" default="mock"/>      <!-- mock | real -->
+  <arg name="initial_pose"/>                 <!-- [x, y, yaw] in map: the centre of its start cell -->
+  <arg name="workspaces"/>                   <!-- generated workspaces.yaml (every team's geometry) -->
+  <arg name="link" default="/tmp/cogfactory_$(arg robot)_nxt"/>  <!-- mock NXT: pty symlink -->
+  <arg name="launch_prefix" default=""/>
+
+  <!-- driver backend: on mock hardware youbot or nxt (a mock robot drives a mock youBot) -->
+  <arg name="backend" value="$(eval (('youbot' if kind in ('youbot', 'mock') else 'nxt') if hardware == 'mock' else kind))"/>
+
+  <group ns="$(arg robot)">
+    <node if="$(eval hardware == 'mock' and backend == 'youbot')" pkg="factory_hardware_mocks" type="mock_youbot"
+          name="mock_youbot" clear_params="true" output="log">
+      <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_youbot.yaml"/>
+      <param name="publish_tf" value="true"/>   <!-- ground truth stands in for localisation -->
+      <param name="rate" value="25.0"/>
+      <param name="joint_speed" value="3.0"/>
+      <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
+    </node>
+    <node if="$(eval hardware == 'mock' and backend == 'nxt')" pkg="factory_hardware_mocks" type="mock_nxt_brick"
+          name="mock_nxt_brick" clear_params="true" output="log">
+      <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_nxt_brick.yaml"/>
+      <param name="link" value="$(arg link)"/>
+      <param name="publish_tf" value="true"/>
+      <param name="rate" value="25.0"/>
+      <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
+    </node>
+    <node pkg="factory_drivers" type="driver_node" name="driver" clear_params="true" output="log"
+          launch-prefix="$(arg launch_prefix)">
+      <rosparam command="load" file="$(find factory_drivers)/config/driver_common.yaml"/>
+      <rosparam command="load" file="$(arg workspaces)"/>
+      <rosparam command="load" file="$(find factory_drivers)/config/$(arg backend).yaml"/>
+      <param name="hardware" value="$(arg backend)"/>
+      <param name="team" value="$(arg team)"/>
+      <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
+      <param if="$(eval hardware == 'mock' and backend == 'nxt')" name="nxt/device" value="$(arg link)"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>factory_execution</name>
+  <version>0.1.0</version>
+  <description>
+    Per-team plan executor of the cognitive factory: a ROS-free core (step
+    schedule, step barrier, binding of borrowed robots, deviation detection)
+    and the executor node, which dispatches each plan step to the robots'
+    RobotTask action servers and reports on execution/status.
+  </description>
+  <maintainer email="dev@cogfactory.example">Cognitive Factory developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>actionlib</depend>
+  <depend>factory_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>std_msgs</depend>
+  <depend>tf2_ros</depend>
+
+  <test_depend>rosunit</test_depend>
+</package>
