@@ -20,8 +20,8 @@ arrive(b(X,I),L) :- q_borrow(X,M,L), borrowed(b(X,I)), I <= M.
 
 % q_needed: set by the solver for Q3(L,M,X,l) when Q3(L,M-1,X,l) is known to be no (Q1(L) for
 % M = 1). Then every borrowed robot processes something: in a plan where one never processes,
-% it could stay in the pit stop all along (no collisions there, no unused tool changes), which
-% is a plan for M-1 robots (arriving together, they are interchangeable). Exact, not a guess.
+% that robot can be left out (one robot fewer only removes constraints), which is a plan for
+% M-1 robots (arriving together, they are interchangeable). Exact, not a guess.
 #external q_needed.
 works(R) :- proc(R,_,_,_), borrowed(R).
 :- q_needed, arrive(R,_), not works(R).

@@ -1,8 +1,9 @@
 """Multi-shot clingo loop of the team planner (clingo Python API, no #script, no binary).
 
-- `TeamSolver`: one long-lived `clingo.Control` grounded once for the whole horizon k. The
-  mediator's questions are answered by setting externals (query.lp) and solving again; nothing
-  is re-grounded, and clauses learned by one query help the next.
+- `TeamSolver`: one long-lived `clingo.Control` grounded once for a horizon H <= k (the
+  QueryEngine picks H, see `QueryEngine.solver_for`). The mediator's questions are answered by
+  setting externals (query.lp) and solving again; nothing is re-grounded, and clauses learned
+  by one query help the next.
 - `AnswerCache`: known yes/no answers closed under the monotonicity of DESIGN §4 (larger L helps;
   for Q2 larger l and smaller m help; for Q3 smaller l and larger m help; Q2 yes => Q1 yes;
   Q1 yes => Q3 yes). Every model found is analysed for further yes answers (robots idle at the
