@@ -157,3 +157,29 @@ def format_table(records: Sequence[Dict[str, Any]]) -> str:
                      f"{str(r['optimum']):>3}  {r['queries']:>7}  {r['solver_calls']:>6}  "
                      f"{r['seconds']:>7.2f} | {r['seed_queries']:>13}  {r['seed_seconds']:>7.1f}")
     return "\n".join(lines)
+
+
+def draw_table1(records: Sequence[Dict[str, Any]], path: str) -> None:
+    """Bar chart: seconds per family on this machine beside the seed's 16-core figures."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    labels = [f"{r['grid']}\n{r['robots']} robots" for r in records]
+    positions = range(len(records))
+    figure, axes = plt.subplots(figsize=(8.5, 3.6))
+    axes.bar([p - 0.2 for p in positions], [r["seconds"] for r in records], width=0.4,
+             label=f"this machine (2 cores, jobs {records[0]['jobs'] if records else 1})",
+             color="#219ebc")
+    axes.bar([p + 0.2 for p in positions], [r["seed_seconds"] for r in records], width=0.4,
+             label="seed, 16-core server", color="#adb5bd")
+    for p, r in zip(positions, records):
+        axes.text(p - 0.2, r["seconds"], f"{r['queries']}q", ha="center", va="bottom",
+                  fontsize=7)
+    axes.set_xticks(list(positions))
+    axes.set_xticklabels(labels, fontsize=8)
+    axes.set_ylabel("T_query [s]")
+    axes.set_title("Table I: time for one team to answer the mediator's questions")
+    axes.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)

@@ -34,6 +34,10 @@ def run_table1(args: argparse.Namespace) -> List[Dict[str, Any]]:
     records = table1.run_table1(families, jobs=args.jobs, log=_log)
     print("Table I (T_query per team, this machine vs the seed's 16-core server)")
     print(table1.format_table(records))
+    if args.json:      # the chart goes next to the JSON
+        png = os.path.splitext(args.json)[0] + (".png" if args.kind == "table1" else "-table1.png")
+        table1.draw_table1(records, png)
+        _log(f"table1: chart written to {png}")
     return records
 
 
