@@ -12,6 +12,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_install_python(PROGRAMS
     test/execution_check
     test/execution_failure_check
+    test/execution_replan_check
     test/factory_launch_check
     test/mediator_check
     test/mediator_unreachable_check
@@ -20,6 +21,7 @@ if(CATKIN_ENABLE_TESTING)
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   add_rostest(test/execution.test)
   add_rostest(test/execution_failure.test)
+  add_rostest(test/execution_replan.test)
   add_rostest(test/factory_launch.test)
   add_rostest(test/mediator.test)
   add_rostest(test/mediator_unreachable.test)

@@ -9,3 +9,5 @@ goal_timeout:        0.0       # [s] RobotTask timeout per goal; 0 = driver defa
 check_deviation:     true      # compare tf map -> <robot>/base_link with the expected cell after moves; default true
 deviation_tolerance: 0.2       # [m] further from the cell centre = deviation, execution fails; default 0.2
 map_frame:           map       # default map
+max_replans:         2         # replans per run after a task failure or deviation (team planner's replan); 0 = fail at once; default 2
+replan_wait:         5.0       # [s] wait for the <team>/replan service to exist; default 5

@@ -217,6 +217,17 @@ void WorkspaceFrame::centre(const Cell& c, double& x, double& y) const
   y = origin_y + std::sin(origin_yaw) * lx + std::cos(origin_yaw) * ly;
 }
 
+Cell WorkspaceFrame::cellAt(double x, double y) const
+{
+  const double dx = x - origin_x, dy = y - origin_y;
+  const double lx = std::cos(origin_yaw) * dx + std::sin(origin_yaw) * dy;
+  const double ly = -std::sin(origin_yaw) * dx + std::cos(origin_yaw) * dy;
+  Cell c;
+  c.x = static_cast<int>(std::floor(lx / cell_size)) + 1;
+  c.y = static_cast<int>(std::floor(ly / cell_size)) + 1;
+  return c;
+}
+
 bool DeviationDetector::expected(const std::string& robot, Cell& c) const
 {
   auto it = expected_.find(robot);
@@ -251,6 +262,113 @@ bool DeviationDetector::check(const std::string& robot, double x, double y, Devi
   out.expected = c;
   out.distance_m = d;
   return true;
+}
+
+// ---------------------------------------------------------------- state for replanning
+
+void StateTracker::addRobot(const std::string& robot)
+{
+  entry(robot);
+}
+
+void StateTracker::setCell(const std::string& robot, const Cell& c)
+{
+  Entry& e = entry(robot);
+  e.cell = c;
+  e.cell_known = true;
+}
+
+void StateTracker::setCapacity(const std::string& robot, int capacity)
+{
+  entry(robot).capacity = capacity;
+}
+
+void StateTracker::apply(const PlanAction& a)
+{
+  Entry& e = entry(a.robot);
+  if (a.action == "move")
+  {
+    e.cell = a.to;
+    e.cell_known = true;
+    ++e.used;
+  }
+  else if (a.action == "change_tool")
+  {
+    e.tool = a.tool.empty() ? "none" : a.tool;
+    ++e.used;
+  }
+  else if (a.action == "process")
+  {
+    const std::string d = a.toy + ":" + a.stage;
+    if (std::find(done_.begin(), done_.end(), d) == done_.end())
+      done_.push_back(d);
+    ++e.used;
+  }
+  else if (a.action == "charge")
+  {
+    if (!a.target.empty())
+      entry(a.target).used = 0;
+  }
+  else if (a.action == "lend")
+    e.lent = true;
+}
+
+void StateTracker::apply(const std::vector<PlanAction>& actions)
+{
+  for (const auto& a : actions)
+    apply(a);
+}
+
+bool StateTracker::present(const std::string& robot) const
+{
+  auto it = robots_.find(robot);
+  return it != robots_.end() && !it->second.lent;
+}
+
+std::vector<RobotSnapshot> StateTracker::robots() const
+{
+  std::vector<RobotSnapshot> out;
+  for (const auto& kv : robots_)
+  {
+    if (kv.second.lent)
+      continue;
+    RobotSnapshot s;
+    s.robot = kv.first;
+    s.cell = kv.second.cell;
+    s.cell_known = kv.second.cell_known;
+    s.tool = kv.second.tool;
+    s.battery = kv.second.capacity < 0 ? -1 : std::max(0, kv.second.capacity - kv.second.used);
+    out.push_back(s);
+  }
+  return out;
+}
+
+StepFailure classifyFailedStep(int step, const std::vector<PlanAction>& actions, const std::set<std::string>& ok)
+{
+  StepFailure f;
+  f.step = step;
+  for (const auto& a : actions)
+  {
+    if (a.action == "lend" || ok.count(a.robot))
+      f.succeeded.push_back(a);
+    else if (a.action == "move")
+      f.blocked.push_back(a.to);
+  }
+  return f;
+}
+
+std::string validateReplan(const StepSchedule& s, int from_step)
+{
+  const std::string invalid = s.validate();
+  if (!invalid.empty())
+    return invalid;
+  for (int t = 0; t < from_step && t < s.makespan(); ++t)
+    if (!s.actionsAt(t).empty())
+      return "step " + std::to_string(t) + ": " + s.actionsAt(t).front().robot + ": action before the replan step " +
+             std::to_string(from_step);
+  if (s.makespan() < from_step)
+    return "makespan " + std::to_string(s.makespan()) + " is before the replan step " + std::to_string(from_step);
+  return "";
 }
 
 }  // namespace factory_execution

@@ -3,11 +3,14 @@
 // signal, sends every step's actions to /<robot>/execute (RobotTask), waits
 // for all of them (step barrier), publishes lend actions as transfer_out and
 // binds borrowed robots on robot_arrived, and reports on latched
-// `execution/status`. See docs/execution.md.
+// `execution/status`. When a task fails or a robot deviates it asks the team
+// planner's `replan` with the tracked state and goes on with the new plan
+// (at most ~max_replans times). See docs/execution.md.
 #include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,6 +18,7 @@
 #include <actionlib/client/simple_action_client.h>
 #include <factory_msgs/ExecutionStatus.h>
 #include <factory_msgs/Plan.h>
+#include <factory_msgs/Replan.h>
 #include <factory_msgs/RobotTaskAction.h>
 #include <factory_msgs/TransferEvent.h>
 #include <ros/ros.h>
@@ -58,6 +62,12 @@ public:
     settings_.goal_timeout_s = getD("goal_timeout", settings_.goal_timeout_s);
     settings_.deviation_tolerance_m = getD("deviation_tolerance", settings_.deviation_tolerance_m);
     pnh_.param("check_deviation", settings_.check_deviation, settings_.check_deviation);
+    pnh_.param("max_replans", settings_.max_replans, settings_.max_replans);
+    replan_wait_s_ = getD("replan_wait", replan_wait_s_);
+    std::map<std::string, int> capacities;
+    if (pnh_.getParam("batteries", capacities))
+      for (const auto& kv : capacities)
+        tracker_.setCapacity(kv.first, kv.second);
     pnh_.param<std::string>("start", start_mode_, "mediator");
     settle_s_ = getD("settle", 1.0);
     map_frame_ = pnh_.param<std::string>("map_frame", "map");
@@ -65,11 +75,17 @@ public:
       return "~start: '" + start_mode_ + "' is not one of mediator, plan";
     if (!(settings_.step_duration_s >= 0) || !(settings_.step_timeout_s > 0))
       return "~step_duration must be >= 0 s and ~step_timeout > 0 s";
-    if (settings_.check_deviation)
+    if (settings_.max_replans < 0)
+      return "~max_replans must be >= 0";
     {
+      // The workspace also gives the cells of robots that have not moved yet (replans).
+      const bool check = settings_.check_deviation;
+      settings_.check_deviation = true;  // readWorkspace turns it off without a workspace
       const std::string err = readWorkspace();
       if (!err.empty())
         return err;
+      have_frame_ = settings_.check_deviation;
+      settings_.check_deviation = check && have_frame_;
     }
     if (!defaults.empty())
     {
@@ -82,6 +98,7 @@ public:
     transfer_pub_ = nh_.advertise<factory_msgs::TransferEvent>("transfer_events", 10);
     plan_sub_ = nh_.subscribe("plan", 1, &ExecutorNode::onPlan, this);
     transfer_sub_ = nh_.subscribe("transfer_events", 20, &ExecutorNode::onTransfer, this);
+    replan_client_ = nh_.serviceClient<factory_msgs::Replan>("replan");
     if (start_mode_ == "mediator")
       mediator_sub_ = nh_.subscribe("mediator_status", 1, &ExecutorNode::onMediator, this);
     publish(factory_msgs::ExecutionStatus::IDLE, 0, {},
@@ -104,8 +121,8 @@ private:
     XmlRpc::XmlRpcValue v;
     if (!pnh_.getParam("workspaces/" + settings_.team, v))
     {
-      ROS_WARN("%s: no ~workspaces/%s (cell_size, origin): deviation checks are off", prefix_.c_str(),
-               settings_.team.c_str());
+      ROS_WARN("%s: no ~workspaces/%s (cell_size, origin): deviation checks are off, and replans need "
+               "every robot to have moved", prefix_.c_str(), settings_.team.c_str());
       settings_.check_deviation = false;
       return "";
     }
@@ -138,6 +155,8 @@ private:
   void onPlan(const factory_msgs::Plan::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (running_ && replanning_)
+      return;  // the planner also latches the plan it answers a replan with
     if (running_)
     {
       ROS_WARN("%s: a new plan (makespan %d) arrived while executing; it is ignored", prefix_.c_str(), msg->makespan);
@@ -221,11 +240,16 @@ private:
     return alive();
   }
 
-  void fail(int step, const std::string& detail)
+  void cancelAll()
   {
     for (auto& kv : clients_)
       if (kv.second->isServerConnected() && !kv.second->getState().isDone())
         kv.second->cancelGoal();
+  }
+
+  void fail(int step, const std::string& detail)
+  {
+    cancelAll();
     publish(factory_msgs::ExecutionStatus::FAILED, step, {}, "step " + std::to_string(step) + ": " + detail);
   }
 
@@ -285,8 +309,14 @@ private:
       return false;
     std::lock_guard<std::mutex> lock(mutex_);
     running_ = true;
+    schedule_ = toSchedule(*plan_);
+    return true;
+  }
+
+  static StepSchedule toSchedule(const factory_msgs::Plan& plan)
+  {
     std::vector<PlanAction> actions;
-    for (const auto& m : plan_->actions)
+    for (const auto& m : plan.actions)
     {
       PlanAction a;
       a.t = m.t;
@@ -301,8 +331,7 @@ private:
       a.team = m.team;
       actions.push_back(a);
     }
-    schedule_ = StepSchedule(actions, plan_->makespan);
-    return true;
+    return StepSchedule(actions, plan.makespan);
   }
 
   void run()
@@ -315,28 +344,175 @@ private:
       fail(0, "plan rejected: " + invalid);
       return;
     }
-    const int makespan = schedule_.makespan();
-    ROS_INFO("%s: executing plan: makespan %d, %zu robot(s), step %.2f s", prefix_.c_str(), makespan,
-             schedule_.robots().size(), settings_.step_duration_s);
+    ROS_INFO("%s: executing plan: makespan %d, %zu robot(s), step %.2f s, up to %d replan(s)", prefix_.c_str(),
+             schedule_.makespan(), schedule_.robots().size(), settings_.step_duration_s, settings_.max_replans);
     for (const auto& r : schedule_.robots())
-      if (!isBorrowedName(r) && !waitForServer(r, 0))
-        return;
+      if (!isBorrowedName(r))
+      {
+        if (!waitForServer(r, 0))
+          return;
+        tracker_.addRobot(r);
+      }
     DeviationDetector deviations(frame_, settings_.deviation_tolerance_m);
     const ros::WallTime started = ros::WallTime::now();
-    for (int t = 0; t < makespan && alive(); ++t)
+    std::string history;  // "; replanned at step 1 (fw1: …)"
+    for (int t = 0; t < schedule_.makespan() && alive(); ++t)
     {
       const ros::WallTime step_start = ros::WallTime::now();
+      pending_.clear();
       if (!runStep(t, deviations))
-        return;
+      {
+        if (pending_.empty() || !alive())
+          return;  // not a task failure (status already failed), or shutting down
+        const std::string why = pending_;
+        std::string error;
+        if (!replan(t, why, deviations, error))
+        {
+          fail(t, why + "; " + error);
+          return;
+        }
+        history += "; replanned at step " + std::to_string(t) + " (" + why + ")";
+        --t;  // the new plan's actions start at t
+        continue;
+      }
       if (!pause(settings_.step_duration_s - (ros::WallTime::now() - step_start).toSec()))
         return;
     }
     if (!alive())
       return;
     char detail[160];
-    snprintf(detail, sizeof(detail), "all %d step(s) executed in %.1f s", makespan,
+    snprintf(detail, sizeof(detail), "all %d step(s) executed in %.1f s", schedule_.makespan(),
              (ros::WallTime::now() - started).toSec());
-    publish(factory_msgs::ExecutionStatus::DONE, makespan, {}, detail);
+    publish(factory_msgs::ExecutionStatus::DONE, schedule_.makespan(), {},
+            detail + (replans_ ? ", after " + std::to_string(replans_) + " replan(s)" + history : std::string()));
+  }
+
+  // A task of step t failed (`why`): asks the team planner for a plan from t with the tracked
+  // state and takes it. False with `error` set if there is none (no replans left, no service,
+  // the planner's reason, a bad plan).
+  bool replan(int t, const std::string& why, DeviationDetector& deviations, std::string& error)
+  {
+    if (replans_ >= settings_.max_replans)
+    {
+      error = settings_.max_replans == 0 ? "replanning is off (~max_replans 0)"
+                                         : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")";
+      return false;
+    }
+    factory_msgs::Replan srv;
+    srv.request.from_step = t;
+    for (const auto& kv : bindings_.bindings())
+      if (!tracker_.present(kv.first))
+        tracker_.addRobot(kv.first);  // an arrived borrowed robot that has not acted yet
+    for (const auto& snap : tracker_.robots())
+    {
+      factory_msgs::RobotState r;
+      r.robot = snap.robot;
+      Cell c = snap.cell;
+      if (!snap.cell_known && !localisedCell(bindings_.resolve(snap.robot), c))
+      {
+        error = "cannot replan: the cell of " + snap.robot + " is unknown (no executed move, no localisation)";
+        return false;
+      }
+      r.cell.x = c.x;
+      r.cell.y = c.y;
+      r.tool = snap.tool;
+      r.battery = snap.battery;
+      srv.request.robots.push_back(r);
+    }
+    srv.request.done = tracker_.done();
+    for (const auto& c : blocked_)
+    {
+      factory_msgs::Cell m;
+      m.x = c.x;
+      m.y = c.y;
+      srv.request.extra_obstacles.push_back(m);
+    }
+    publish(factory_msgs::ExecutionStatus::REPLANNING, t, {},
+            "step " + std::to_string(t) + ": replanning (" + std::to_string(replans_ + 1) + "/" +
+                std::to_string(settings_.max_replans) + ") after " + why);
+    ROS_WARN("%s: step %d: asking %s for a new plan (%zu robot(s), %zu stage(s) done, %zu blocked cell(s))",
+             prefix_.c_str(), t, replan_client_.getService().c_str(), srv.request.robots.size(),
+             srv.request.done.size(), blocked_.size());
+    if (!replan_client_.waitForExistence(ros::Duration(replan_wait_s_)))
+    {
+      error = "no replan: service " + replan_client_.getService() + " not available";
+      return false;
+    }
+    replanning_ = true;
+    const bool called = replan_client_.call(srv);
+    if (!called || !srv.response.ok)
+    {
+      replanning_ = false;
+      error = "replan failed: " + (called ? srv.response.error : "the call to " + replan_client_.getService() + " failed");
+      return false;
+    }
+    StepSchedule next = toSchedule(srv.response.plan);
+    const std::string invalid = validateReplan(next, t);
+    if (!invalid.empty())
+    {
+      replanning_ = false;
+      error = "replanned plan rejected: " + invalid;
+      return false;
+    }
+    ++replans_;
+    schedule_ = next;
+    for (const auto& r : schedule_.robots())
+      if (!isBorrowedName(r) && !waitForServer(r, t))
+      {
+        error = "new plan: no action server /" + r + "/execute";
+        return false;
+      }
+    for (const auto& snap : srv.request.robots)
+    {
+      Cell c;
+      c.x = snap.cell.x;
+      c.y = snap.cell.y;
+      tracker_.setCell(snap.robot, c);
+      deviations.setExpected(bindings_.resolve(snap.robot), c);
+    }
+    ROS_WARN("%s: step %d: replanned (%d/%d): new makespan %d", prefix_.c_str(), t, replans_, settings_.max_replans,
+             schedule_.makespan());
+    return true;
+  }
+
+  // The workspace cell a robot's localisation puts it in.
+  bool localisedCell(const std::string& robot, Cell& c)
+  {
+    if (!have_frame_)
+      return false;
+    try
+    {
+      const geometry_msgs::TransformStamped tf =
+          tf_buffer_.lookupTransform(map_frame_, robot + "/base_link", ros::Time(0), ros::Duration(0.5));
+      c = frame_.cellAt(tf.transform.translation.x, tf.transform.translation.y);
+      return true;
+    }
+    catch (const tf2::TransformException&)
+    {
+      return false;
+    }
+  }
+
+  // A task failure: the state keeps what succeeded, failed moves' targets count as blocked.
+  void taskFailed(int t, const std::vector<PlanAction>& planned, const std::set<std::string>& ok,
+                  const std::string& why)
+  {
+    cancelAll();
+    std::set<std::string> ok_plan;  // plan names
+    for (const auto& a : planned)
+      if (ok.count(bindings_.resolve(a.robot)))
+        ok_plan.insert(a.robot);
+    const StepFailure f = classifyFailedStep(t, planned, ok_plan);
+    tracker_.apply(f.succeeded);
+    for (const auto& c : f.blocked)
+    {
+      bool known = false;
+      for (const auto& b : blocked_)
+        known = known || (b.x == c.x && b.y == c.y);
+      if (!known)
+        blocked_.push_back(c);
+    }
+    pending_ = why;
   }
 
   bool runStep(int t, DeviationDetector& deviations)
@@ -410,6 +586,7 @@ private:
     }
     StepBarrier barrier;
     barrier.start(t, busy);
+    std::set<std::string> ok_robots;
     publish(factory_msgs::ExecutionStatus::RUNNING, t, busy,
             "step " + std::to_string(t) + ": " + std::to_string(busy.size()) + " task(s)");
     const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(settings_.step_timeout_s);
@@ -427,10 +604,12 @@ private:
         if (reason.empty())
           reason = st.toString();
         barrier.finish(r, ok, reason);
+        if (ok)
+          ok_robots.insert(r);
       }
       if (barrier.failed())
       {
-        fail(t, barrier.failure());
+        taskFailed(t, planned, ok_robots, barrier.failure());
         return false;
       }
       if (ros::WallTime::now() > until)
@@ -438,8 +617,9 @@ private:
         std::string names;
         for (const auto& r : barrier.busy())
           names += (names.empty() ? "" : ", ") + r;
-        fail(t, "step barrier: " + names + " not done within " +
-                    std::to_string(static_cast<int>(settings_.step_timeout_s)) + " s (~step_timeout)");
+        taskFailed(t, planned, ok_robots,
+                   "step barrier: " + names + " not done within " +
+                       std::to_string(static_cast<int>(settings_.step_timeout_s)) + " s (~step_timeout)");
         return false;
       }
       ros::WallDuration(0.02).sleep();
@@ -447,15 +627,18 @@ private:
     if (!alive())
       return false;
     deviations.apply(actions);
+    tracker_.apply(planned);
     if (settings_.check_deviation)
-      return checkDeviations(t, actions, deviations);
+      return checkDeviations(planned, actions, deviations);
     return true;
   }
 
-  bool checkDeviations(int t, const std::vector<PlanAction>& actions, const DeviationDetector& deviations)
+  bool checkDeviations(const std::vector<PlanAction>& planned, const std::vector<PlanAction>& actions,
+                       const DeviationDetector& deviations)
   {
-    for (const auto& a : actions)
+    for (size_t i = 0; i < actions.size(); ++i)
     {
+      const PlanAction& a = actions[i];
       if (a.action != "move")
         continue;
       geometry_msgs::TransformStamped tf;
@@ -475,7 +658,11 @@ private:
         char buf[200];
         snprintf(buf, sizeof(buf), "deviation: %s is %.2f m from the centre of %s after its move (tolerance %.2f m)",
                  d.robot.c_str(), d.distance_m, formatCell(d.expected).c_str(), settings_.deviation_tolerance_m);
-        fail(t, buf);
+        // Replan from where the robot really is.
+        tracker_.setCell(planned[i].robot,
+                         frame_.cellAt(tf.transform.translation.x, tf.transform.translation.y));
+        cancelAll();
+        pending_ = buf;
         return false;
       }
     }
@@ -496,7 +683,15 @@ private:
   std::string mediator_status_;
   std::vector<factory_msgs::TransferEvent> arrivals_;
   bool running_ = false;
+  std::atomic<bool> replanning_{ false };
   StepSchedule schedule_;
+  StateTracker tracker_;
+  std::vector<Cell> blocked_;  // cells found blocked at run time (extra_obstacles)
+  std::string pending_;        // a replannable failure of the current step
+  int replans_ = 0;
+  double replan_wait_s_ = 5.0;
+  bool have_frame_ = false;
+  ros::ServiceClient replan_client_;
   BindingTable bindings_;
   std::map<std::string, std::unique_ptr<Client>> clients_;
   std::string last_state_, last_detail_;

@@ -156,6 +156,138 @@ TEST(Deviation, RotatedWorkspace)
   EXPECT_NEAR(y, 0.5, 1e-9);
 }
 
+TEST(Deviation, CellAtInvertsCentre)
+{
+  WorkspaceFrame f;
+  f.cell_size = 0.5;
+  f.origin_x = 3.0;
+  f.origin_y = 1.0;
+  f.origin_yaw = 1.5707963267948966;
+  for (int x = 1; x <= 4; ++x)
+    for (int y = 1; y <= 3; ++y)
+    {
+      Cell c;
+      c.x = x;
+      c.y = y;
+      double mx, my;
+      f.centre(c, mx, my);
+      const Cell back = f.cellAt(mx + 0.1, my - 0.1);
+      EXPECT_EQ(back.x, x);
+      EXPECT_EQ(back.y, y);
+    }
+}
+
+namespace
+{
+PlanAction with(PlanAction a, const std::string& tool, const std::string& toy = "", const std::string& stage = "",
+                const std::string& target = "")
+{
+  a.tool = tool;
+  a.toy = toy;
+  a.stage = stage;
+  a.target = target;
+  return a;
+}
+
+const RobotSnapshot* find(const std::vector<RobotSnapshot>& v, const std::string& robot)
+{
+  for (const auto& s : v)
+    if (s.robot == robot)
+      return &s;
+  return nullptr;
+}
+}  // namespace
+
+TEST(StateTracker, CellsToolsAndStagesFromExecutedActions)
+{
+  StateTracker st;
+  st.addRobot("w1");
+  st.addRobot("w2");
+  Cell start;
+  start.x = 1;
+  start.y = 1;
+  st.setCell("w2", start);
+  std::vector<RobotSnapshot> r = st.robots();
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_FALSE(find(r, "w1")->cell_known);
+  EXPECT_TRUE(find(r, "w2")->cell_known);
+  EXPECT_EQ(find(r, "w1")->tool, "none");
+  EXPECT_EQ(find(r, "w1")->battery, -1);
+
+  st.apply({ act(0, "w1", "move", 2, 1), with(act(0, "w2", "change_tool"), "cut") });
+  st.apply({ act(1, "w1", "move", 3, 1), act(1, "w2", "move", 2, 3) });
+  st.apply(with(act(2, "w2", "process"), "", "t1", "cut"));
+  st.apply(with(act(3, "w2", "process"), "", "t1", "cut"));  // counted once
+  r = st.robots();
+  EXPECT_TRUE(find(r, "w1")->cell_known);
+  EXPECT_EQ(find(r, "w1")->cell.x, 3);
+  EXPECT_EQ(find(r, "w1")->cell.y, 1);
+  EXPECT_EQ(find(r, "w2")->cell.x, 2);
+  EXPECT_EQ(find(r, "w2")->cell.y, 3);
+  EXPECT_EQ(find(r, "w2")->tool, "cut");
+  ASSERT_EQ(st.done().size(), 1u);
+  EXPECT_EQ(st.done()[0], "t1:cut");
+  // putting the tool away
+  st.apply(with(act(4, "w2", "change_tool"), ""));
+  EXPECT_EQ(find(st.robots(), "w2")->tool, "none");
+}
+
+TEST(StateTracker, BatteryCountsDownAndChargeFills)
+{
+  StateTracker st;
+  st.setCapacity("w1", 5);
+  st.addRobot("c1");
+  st.apply(act(0, "w1", "move", 2, 1));
+  st.apply(with(act(1, "w1", "change_tool"), "cut"));
+  st.apply(with(act(2, "w1", "process"), "", "t1", "cut"));
+  EXPECT_EQ(find(st.robots(), "w1")->battery, 2);
+  st.apply(act(3, "w1", "move", 3, 1));
+  st.apply(act(4, "w1", "move", 2, 1));
+  st.apply(act(5, "w1", "move", 3, 1));  // cannot go below 0
+  EXPECT_EQ(find(st.robots(), "w1")->battery, 0);
+  st.apply(with(act(6, "c1", "charge"), "", "", "", "w1"));
+  EXPECT_EQ(find(st.robots(), "w1")->battery, 5);
+  EXPECT_EQ(find(st.robots(), "c1")->battery, -1);  // no capacity known
+}
+
+TEST(StateTracker, LentRobotsLeaveBorrowedJoin)
+{
+  StateTracker st;
+  st.addRobot("w1");
+  st.addRobot("w2");
+  st.apply(act(2, "w2", "lend"));
+  EXPECT_FALSE(st.present("w2"));
+  st.addRobot("borrowed:wet_worker:1");
+  const std::vector<RobotSnapshot> r = st.robots();
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].robot, "borrowed:wet_worker:1");
+  EXPECT_EQ(r[0].tool, "none");
+  EXPECT_EQ(r[1].robot, "w1");
+}
+
+TEST(StepFailure, FailedMovesBecomeBlockedCells)
+{
+  const std::vector<PlanAction> step = { act(3, "w1", "move", 4, 2), act(3, "w2", "move", 1, 1),
+                                         with(act(3, "w3", "change_tool"), "cut"), act(3, "w4", "lend") };
+  const StepFailure f = classifyFailedStep(3, step, { "w2" });
+  EXPECT_EQ(f.step, 3);
+  ASSERT_EQ(f.succeeded.size(), 2u);
+  EXPECT_EQ(f.succeeded[0].robot, "w2");
+  EXPECT_EQ(f.succeeded[1].robot, "w4");
+  ASSERT_EQ(f.blocked.size(), 1u);
+  EXPECT_EQ(f.blocked[0].x, 4);
+  EXPECT_EQ(f.blocked[0].y, 2);
+}
+
+TEST(Replan, NewPlanMustStartAtTheReplanStep)
+{
+  EXPECT_EQ(validateReplan(StepSchedule({ act(2, "w1", "move", 2, 1), act(3, "w1", "move", 3, 1) }, 4), 2), "");
+  const std::string early = validateReplan(StepSchedule({ act(1, "w1", "move", 2, 1) }, 4), 2);
+  EXPECT_NE(early.find("before the replan step 2"), std::string::npos) << early;
+  EXPECT_NE(validateReplan(StepSchedule({ act(5, "w1", "move", 2, 1) }, 4), 2), "");
+  EXPECT_NE(validateReplan(StepSchedule({}, 1), 2), "");
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);

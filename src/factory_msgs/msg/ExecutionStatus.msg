@@ -1,7 +1,8 @@
 # Progress of one team's executor (published on <team>/execution/status).
 string IDLE = idle
 string RUNNING = running
-string WAITING = waiting              # waiting for a borrowed robot or the step barrier
+# WAITING: waiting for a borrowed robot or the step barrier
+string WAITING = waiting
 string REPLANNING = replanning
 string DONE = done
 string FAILED = failed

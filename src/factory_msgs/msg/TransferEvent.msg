@@ -1,7 +1,10 @@
 # A step of a robot transfer between two teams, published by the mediator and the transport.
-string TRANSFER_OUT = transfer_out    # the lender released the robot at its pit stop
-string IN_TRANSIT = in_transit        # the transport is carrying the robot
-string ROBOT_ARRIVED = robot_arrived  # the robot stands at the borrower's pit stop
+# TRANSFER_OUT: the lender released the robot at its pit stop
+string TRANSFER_OUT = transfer_out
+# IN_TRANSIT: the transport is carrying the robot
+string IN_TRANSIT = in_transit
+# ROBOT_ARRIVED: the robot stands at the borrower's pit stop
+string ROBOT_ARRIVED = robot_arrived
 Header header         # stamp: when the event happened
 string event          # transfer_out | in_transit | robot_arrived
 string robot          # real robot name

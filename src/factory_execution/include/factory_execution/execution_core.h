@@ -22,6 +22,7 @@ struct ExecutorSettings
   double goal_timeout_s = 0.0;         // [s] RobotTask timeout per goal; 0 = driver default
   double deviation_tolerance_m = 0.2;  // [m] pose further from the expected cell centre = deviation
   bool check_deviation = true;         // compare localisation with the expected cells after each step
+  int max_replans = 2;                 // replans per run after a failure or deviation; 0 = never replan
 };
 
 struct Cell
@@ -120,6 +121,8 @@ struct WorkspaceFrame
   double origin_x = 0.0, origin_y = 0.0, origin_yaw = 0.0;  // [m, m, rad] in map
   // Map coordinates of the centre of `c`.
   void centre(const Cell& c, double& x, double& y) const;
+  // The cell that contains map point (x, y) (cells are 1-based, as in plans).
+  Cell cellAt(double x, double y) const;
 };
 
 struct Deviation
@@ -150,6 +153,69 @@ private:
 
 // "(3,2)"
 std::string formatCell(const Cell& c);
+
+// One robot's state as sent to the team planner's `replan` (factory_msgs/RobotState).
+struct RobotSnapshot
+{
+  std::string robot;       // plan name (borrowed robots as `borrowed:<type>:<k>`)
+  Cell cell;
+  bool cell_known = false;  // false: no executed move and no seeded cell
+  std::string tool = "none";
+  int battery = -1;        // -1: unknown / not modelled (the planner then assumes full)
+};
+
+// The team's state as far as execution got: each robot's cell (executed moves or a seeded
+// cell), tool (executed change_tool), battery (when its capacity is known: -1 per move,
+// process and change_tool, full after a charge) and the stages done per toy (executed
+// process actions). Only actions that succeeded are applied. Names are plan names.
+class StateTracker
+{
+public:
+  // A robot of the team (own robot in the plan, or a borrowed robot that arrived).
+  void addRobot(const std::string& robot);
+  // Cell from localisation or the start; an executed move overrides it.
+  void setCell(const std::string& robot, const Cell& c);
+  // Battery capacity [units]; without it the battery is reported as -1.
+  void setCapacity(const std::string& robot, int capacity);
+  // One action that succeeded.
+  void apply(const PlanAction& a);
+  void apply(const std::vector<PlanAction>& actions);
+  bool present(const std::string& robot) const;
+  // The robots still in the team (not lent), sorted by name.
+  std::vector<RobotSnapshot> robots() const;
+  // `<toy>:<stage>` in the order they were done.
+  const std::vector<std::string>& done() const { return done_; }
+
+private:
+  struct Entry
+  {
+    Cell cell;
+    bool cell_known = false;
+    std::string tool = "none";
+    int used = 0;
+    int capacity = -1;
+    bool lent = false;
+  };
+  Entry& entry(const std::string& robot) { return robots_[robot]; }
+  std::map<std::string, Entry> robots_;
+  std::vector<std::string> done_;
+};
+
+// What one failed step means for a replan.
+struct StepFailure
+{
+  int step = 0;
+  std::vector<PlanAction> succeeded;  // actions of the step whose task succeeded (or lends)
+  std::vector<Cell> blocked;          // targets of moves that failed: treated as obstacles
+};
+
+// Splits the actions of a failed step by their robots' outcome; `ok` holds the robots whose
+// task succeeded. Failed moves' targets become blocked cells (a robot could not get there).
+StepFailure classifyFailedStep(int step, const std::vector<PlanAction>& actions, const std::set<std::string>& ok);
+
+// Checks a replanned schedule: valid (StepSchedule::validate) and no action before `from_step`.
+// Empty if fine, else one line.
+std::string validateReplan(const StepSchedule& s, int from_step);
 
 }  // namespace factory_execution
 
