@@ -503,23 +503,25 @@ bool Workspace::cachedStraight(double radius_m, const Cell& from, const Cell& to
   return free;
 }
 
-bool Workspace::straightSegmentFree(const RobotFootprint& robot, const Cell& from, const Cell& to)
+void Workspace::beginQuery(double radius_m, const Cell& from, const Cell& to)
 {
-  std::lock_guard<std::recursive_mutex> lock(mutex_);
-  checkRadius(robot.radius_m);
+  checkRadius(radius_m);
   checkCell(from, "from");
   checkCell(to, "to");
   ++stats_.checks;
+}
+
+bool Workspace::straightSegmentFree(const RobotFootprint& robot, const Cell& from, const Cell& to)
+{
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  beginQuery(robot.radius_m, from, to);
   return cachedStraight(robot.radius_m, from, to);
 }
 
 bool Workspace::moveFeasible(const RobotFootprint& robot, const Cell& from, const Cell& to)
 {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
-  checkRadius(robot.radius_m);
-  checkCell(from, "from");
-  checkCell(to, "to");
-  ++stats_.checks;
+  beginQuery(robot.radius_m, from, to);
   if (std::abs(from.x - to.x) > 1 || std::abs(from.y - to.y) > 1)
   {
     return false;
@@ -682,10 +684,7 @@ bool Workspace::pathExists(const RobotFootprint& robot, const Cell& from, const 
 PathResult Workspace::plan(const RobotFootprint& robot, const Cell& from, const Cell& to)
 {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
-  checkRadius(robot.radius_m);
-  checkCell(from, "from");
-  checkCell(to, "to");
-  ++stats_.checks;
+  beginQuery(robot.radius_m, from, to);
   return cachedPath(robot.radius_m, from, to);
 }
 

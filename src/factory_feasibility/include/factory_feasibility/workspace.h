@@ -149,6 +149,8 @@ private:
   using Key = std::tuple<long long, int, int, int, int>;
 
   void checkCell(const Cell& cell, const char* what) const;
+  /// Validates one single-robot query (throws std::invalid_argument) and counts it.
+  void beginQuery(double radius_m, const Cell& from, const Cell& to);
   Key makeKey(double radius_m, const Cell& a, const Cell& b) const;
   bool pointFree(double radius_m, const Point2& p) const;
   bool segmentFree(double radius_m, const Point2& a, const Point2& b) const;
