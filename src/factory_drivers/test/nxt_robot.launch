@@ -3,7 +3,7 @@
   <arg name="robot"/>
   <arg name="faults" default="{}"/>
   <arg name="initial_pose" default="[0.25, 0.25, 0.0]"/>
-  <arg name="link" default="/tmp/factory_drivers_test_$(arg robot)_nxt"/>
+  <arg name="link" default="/tmp/$(anon factory_drivers_test)_$(arg robot)_nxt"/>  <!-- anon: concurrent test runs do not share a pty link -->
   <group ns="$(arg robot)">
     <node pkg="factory_hardware_mocks" type="mock_nxt_brick" name="mock_nxt_brick" clear_params="true">
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_nxt_brick.yaml"/>
