@@ -22,4 +22,5 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>brics_actuator</exec_depend>
   <exec_depend>factory_msgs</exec_depend>
+  <exec_depend>factory_planning</exec_depend>   <!-- scenario.Workspace: cell <-> map -->
 </package>

@@ -30,5 +30,6 @@
   <test_depend>rospy</test_depend>
   <test_depend>actionlib_msgs</test_depend>
   <test_depend>factory_hardware_mocks</test_depend>
+  <test_depend>factory_planning</test_depend>
   <test_depend>tf2_msgs</test_depend>
 </package>

@@ -22,6 +22,7 @@ import rosnode
 import rospy
 import rostest
 from factory_msgs.msg import Cell, RobotTaskAction, RobotTaskGoal
+from factory_planning.scenario import Workspace
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import BatteryState
 from std_msgs.msg import String
@@ -77,10 +78,11 @@ class DriverTaskTest(unittest.TestCase):
 
     def cell_centre(self, x: int, y: int):
         ws = rospy.get_param('~workspace', {'cell_size': 0.5, 'origin': [0.0, 0.0, 0.0]})
-        s = float(ws['cell_size'])
-        ox, oy, oyaw = [float(v) for v in ws['origin']]
-        lx, ly = (x - 0.5) * s, (y - 0.5) * s
-        return ox + math.cos(oyaw) * lx - math.sin(oyaw) * ly, oy + math.sin(oyaw) * lx + math.cos(oyaw) * ly
+        # the grid size is not given here and the conversion does not use it
+        workspace = Workspace(width=x, height=y, pit_stop=(1, 1), obstacles=frozenset(),
+                              cell_size=float(ws['cell_size']),
+                              origin=tuple(float(v) for v in ws['origin']))
+        return workspace.cell_pose((x, y))[:2]
 
     def test_cases(self) -> None:
         robots = rospy.get_param('~robots', None)

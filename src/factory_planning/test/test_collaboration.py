@@ -10,15 +10,15 @@ import json
 import random
 from typing import Any, Dict, List, Optional, Tuple
 
+import clingo
 import pytest
 
 from factory_planning import cli
-import clingo
-
+from factory_planning.bench.generators import generate_instance
 from factory_planning.collaboration import (CollaborationInputError, CollaborationInstance,
-                                            check_collaboration, encoding_path,
-                                            generate_instance, instance_facts,
-                                            instance_from_dict, solve)
+                                            instance_facts, instance_from_dict, solve)
+from factory_planning.collaboration_check import check_collaboration
+from factory_planning.paths import mediator_encoding
 
 # --- the test's own reading of Definition 1 ---------------------------------------------------
 
@@ -140,7 +140,7 @@ def test_every_answer_set_is_a_collaboration() -> None:
         inst = instance_from_dict(data)
         facts, teams = instance_facts(inst)
         ctl = clingo.Control(["--models=0"], logger=lambda code, message: None)
-        ctl.load(encoding_path())
+        ctl.load(str(mediator_encoding()))
         ctl.add("base", [], facts)
         ctl.ground([("base", [])])
         models = []
@@ -313,7 +313,7 @@ def test_library_raises_input_error() -> None:
 def test_table2_writes_one_record_per_cell(tmp_path, capsys) -> None:
     import io
 
-    from factory_planning import bench_table2
+    from factory_planning.bench import table2 as bench_table2
 
     out = tmp_path / "table2.json"
     records = bench_table2.run_table2(str(out), progress=io.StringIO(), teams=(2,),

@@ -16,7 +16,8 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import pytest
 
-from factory_planning import hybrid, solver
+from factory_planning import hybrid
+from factory_planning.costs import trapezoid_time_s
 from factory_planning.plan_io import TeamPlan, team_plan_to_json
 from factory_planning.protocol import Query
 from factory_planning.scenario import Scenario, ScenarioError, parse_scenario
@@ -95,36 +96,9 @@ def plan_for(document: Dict[str, Any], **kwargs: Any) -> Tuple[Scenario, TeamPla
         return scenario, planner.plan(**kwargs)
 
 
-# -- geometric check, independent of the planner (only the library) -----------------------------
-
-def geometric_violations(scenario: Scenario, plan: TeamPlan,
-                         boxes: List[List[float]]) -> List[str]:
-    """Every move infeasible for its robot's footprint and every concurrent collision (robots
-    off the pit stop), replaying the plan's actions with the library directly."""
-    team = scenario.team("team1")
-    ws_spec = team.workspace
-    ws = ff.Workspace(ws_spec.width, ws_spec.height, ws_spec.cell_size,
-                      obstacles=sorted(ws_spec.obstacles))
-    for box in boxes:
-        ws.add_perceived_box(*box)
-    radius = {r.name: scenario.robot_types[r.type].radius_m for r in team.robots}
-    pos: Dict[str, Cell] = {r.name: r.start for r in team.robots}
-    problems = []
-    for t in range(plan.makespan):
-        to = {a["robot"]: (a["to"][0], a["to"][1]) for a in plan.actions
-              if a["t"] == t and a["action"] == "move"}
-        segments = []
-        for name in sorted(pos):
-            a, b = pos[name], to.get(name, pos[name])
-            if a != b and not ws.move_feasible(radius[name], a, b):
-                problems.append(f"step {t} {name}: {a}->{b} infeasible")
-            if ws_spec.pit_stop not in (a, b):
-                segments.append((name, (radius[name], a, b)))
-        for i, j in ws.concurrent_collision([s for _n, s in segments]):
-            problems.append(f"step {t}: {segments[i][0]} and {segments[j][0]} collide")
-        for name, b in to.items():
-            pos[name] = b
-    return problems
+def geometric_violations(scenario: Scenario, plan: TeamPlan) -> List[str]:
+    """hybrid.geometric_violations of a team1 plan (tested on its own below)."""
+    return hybrid.geometric_violations(scenario, "team1", plan.actions, plan.makespan)
 
 
 def assert_valid(scenario: Scenario, plan: TeamPlan) -> None:
@@ -137,7 +111,7 @@ def test_grid_rule_plan_violates_the_geometry():
     scenario, plan = plan_for(narrow_document({"moves": "grid", "boxes": [SHELF]}))
     assert_valid(scenario, plan)
     assert plan.makespan == 5
-    problems = geometric_violations(scenario, plan, [SHELF])
+    problems = geometric_violations(scenario, plan)
     assert problems and all("infeasible" in p for p in problems)
     assert plan.stats["feasibility"]["checks"] == 0
 
@@ -146,7 +120,7 @@ def test_grid_rule_plan_violates_the_geometry():
 def test_each_method_gives_a_feasible_optimal_plan(method):
     scenario, plan = plan_for(narrow_document({"moves": method, "boxes": [SHELF]}))
     assert_valid(scenario, plan)
-    assert geometric_violations(scenario, plan, [SHELF]) == []
+    assert geometric_violations(scenario, plan) == []
     assert plan.makespan == 6               # the northern route: 5 moves + cut
     stats = plan.stats["feasibility"]
     assert stats["method"] == {"moves": method, "collisions": "none", "collision_scope": "any"}
@@ -193,7 +167,7 @@ def test_pre_denies_moves_per_type():
         assert ((2, 1), (3, 1)) not in per_type["wet_worker"]
         plan = planner.plan()
     assert_valid(scenario, plan)
-    assert geometric_violations(scenario, plan, [SHELF]) == []
+    assert geometric_violations(scenario, plan) == []
     assert not any(a["robot"] == "w1" and a.get("to") == [3, 1] for a in plan.actions)
 
 
@@ -212,7 +186,7 @@ def test_grid_rules_allow_a_colliding_plan():
     scenario, plan = plan_for(squeeze_document(None))
     assert_valid(scenario, plan)
     assert plan.makespan == 2
-    problems = geometric_violations(scenario, plan, [])
+    problems = geometric_violations(scenario, plan)
     assert problems and all("collide" in p for p in problems)
     assert "feasibility" not in plan.stats
 
@@ -223,7 +197,7 @@ def test_grepl_adds_collision_constraints_until_feasible(moves, scope):
     scenario, plan = plan_for(squeeze_document({"moves": moves, "collisions": "grepl",
                                                 "collision_scope": scope}))
     assert_valid(scenario, plan)
-    assert geometric_violations(scenario, plan, []) == []
+    assert geometric_violations(scenario, plan) == []
     assert plan.makespan == 3
     stats = plan.stats["feasibility"]
     assert stats["collision_constraints"] >= 1 and stats["replans"] >= 1
@@ -233,7 +207,7 @@ def test_grepl_adds_collision_constraints_until_feasible(moves, scope):
 def test_repl_excludes_plans_until_feasible():
     scenario, plan = plan_for(squeeze_document({"collisions": "repl"}))
     assert_valid(scenario, plan)
-    assert geometric_violations(scenario, plan, []) == []
+    assert geometric_violations(scenario, plan) == []
     assert plan.makespan == 3
     stats = plan.stats["feasibility"]
     assert stats["excluded_plans"] >= 1 and stats["collision_constraints"] == 0
@@ -272,8 +246,8 @@ def test_without_the_key_nothing_changes():
 
 
 def test_time_optimisation_uses_the_library_estimate():
-    assert hybrid.ensure_time_estimate() is True
-    estimate = solver.time_estimate()
+    estimate = hybrid.move_time_estimate()
+    assert estimate is not trapezoid_time_s            # the library's, not the fallback
     scenario = parse_scenario(narrow_document({"moves": "pre", "boxes": [SHELF]}), "t")
     rt = scenario.robot_types["wet_worker"]
     assert estimate(rt, 0.5) == pytest.approx(ff.trapezoid_time(0.5, rt.max_speed,

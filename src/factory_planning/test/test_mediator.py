@@ -18,7 +18,7 @@ from factory_planning.mediator import (Mediator, MediatorError, NoCollaboration,
                                        bind_transfers)
 from factory_planning.protocol import LEND, Q1, Q2, Q3, Commitment, Query, implied_answer
 from factory_planning.scenario import TransferSpec
-from factory_planning.validator import borrowed_arrivals
+from factory_planning.plan_schema import borrowed_arrivals
 
 
 @dataclass

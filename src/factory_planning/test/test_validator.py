@@ -8,8 +8,8 @@ import pytest
 
 from factory_planning.cli import main
 from factory_planning.protocol import Commitment
-from factory_planning.validator import (borrowed_arrivals, validate_plan,
-                                        validate_team_plan)
+from factory_planning.plan_schema import borrowed_arrivals
+from factory_planning.validator import validate_plan, validate_team_plan
 from scenario_builder import tiny_document, tiny_scenario
 from factory_planning.scenario import parse_scenario
 

@@ -11,6 +11,7 @@ import importlib
 import sys
 from typing import List, Optional
 
+from factory_planning.logs import to_stderr
 from factory_planning.scenario import ScenarioError
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_NO_SOLUTION = 0, 1, 2, 3
@@ -47,6 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
+    to_stderr("cogfactory")
     try:
         return args.func(args)
     except ScenarioError as err:

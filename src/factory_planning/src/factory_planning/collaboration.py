@@ -5,28 +5,26 @@ type x moved between two teams, the horizon l̄, the transfer delays and the tea
 condensed into ``lend_earliest`` (Lend_earliest_{m,x}(i)) and ``borrow_latest``
 (Borrow_latest_{m,x}(j)). A team with borrow_latest rows is a borrower and must be served; a
 team with lend_earliest rows may lend; no team may be both. :func:`solve` runs
-``encodings/mediator/collaboration.lp`` through the clingo Python API; :func:`check_collaboration`
-checks Definition 1 in plain Python without the encoding. docs/coordination.md explains the
-semantics and the reductions the encoding uses.
+``encodings/mediator/collaboration.lp`` through the clingo Python API. The independent check of
+Definition 1 in plain Python is `collaboration_check.check_collaboration`; the benchmark's
+instance generators are in `bench.generators`. docs/coordination.md explains the semantics and
+the reductions the encoding uses.
 """
 from __future__ import annotations
 
 import json
-import os
-import random
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Set, Tuple, Union
+from typing import Any, Dict, Iterable, List, Optional, Set, Tuple, Union
 
 import clingo
+
+from factory_planning.paths import mediator_encoding
 
 TeamId = Union[str, int]
 TypeId = Union[str, int]
 Transfer = Tuple[TeamId, TeamId, int, int, TypeId]   # (lender, borrower, step l, count u, type)
 
-ENCODING_ENV = "FACTORY_ENCODINGS"
-ENCODING_NAME = os.path.join("mediator", "collaboration.lp")
 REQUIRED_KEYS = ("types", "max_robots", "horizon", "delay", "lend_earliest", "borrow_latest")
 OPTIONAL_KEYS = ("teams",)
 # frumpy was 2-20x faster than the default on tight (supply = demand) instances and never slower
@@ -145,7 +143,7 @@ def instance_from_dict(data: Any, source: str = "<instance>") -> CollaborationIn
     max_robots: Dict[TypeId, int] = {}
     for key, value in bounds.items():
         if key not in by_name:
-            fail(f"max_robots.{key}", f"unknown type {key!r}; types are {_show(types)}")
+            fail(f"max_robots.{key}", f"unknown type {key!r}; types are {show_list(types)}")
         max_robots[by_name[key]] = value
     for x in types:
         if x not in max_robots:
@@ -191,12 +189,12 @@ def _validate(inst: CollaborationInstance) -> None:
         seen_names.add(str(x))
     for x in inst.types:
         bound = inst.max_robots.get(x)
-        if not _is_int(bound) or bound < 0:
+        if not is_int(bound) or bound < 0:
             fail(f"max_robots.{x}", f"found {json.dumps(bound)}; expected an integer >= 0")
     if set(inst.max_robots) - set(inst.types):
         extra = sorted(map(str, set(inst.max_robots) - set(inst.types)))
-        fail("max_robots", f"unknown type(s) {', '.join(extra)}; types are {_show(inst.types)}")
-    if not _is_int(inst.horizon) or inst.horizon < 0:
+        fail("max_robots", f"unknown type(s) {', '.join(extra)}; types are {show_list(inst.types)}")
+    if not is_int(inst.horizon) or inst.horizon < 0:
         fail("horizon", f"found {json.dumps(inst.horizon)}; expected an integer >= 0")
     known_teams: Optional[Set[TeamId]] = None
     if inst.teams is not None:
@@ -212,11 +210,11 @@ def _validate(inst: CollaborationInstance) -> None:
         if not _is_id(team):
             fail(where, f"found {_kind(team)}; a team is a string or an integer")
         if known_teams is not None and team not in known_teams:
-            fail(where, f"unknown team {team!r}; teams are {_show(inst.teams or [])}")
+            fail(where, f"unknown team {team!r}; teams are {show_list(inst.teams or [])}")
 
     def check_type(where: str, x: Any) -> None:
         if not _is_id(x) or x not in inst.max_robots:
-            fail(where, f"unknown type {json.dumps(x)}; types are {_show(inst.types)}")
+            fail(where, f"unknown type {json.dumps(x)}; types are {show_list(inst.types)}")
 
     delays: Dict[Tuple[TeamId, TeamId, TypeId], int] = {}
     for k, row in enumerate(inst.delay):
@@ -229,7 +227,7 @@ def _validate(inst: CollaborationInstance) -> None:
         check_type(where, x)
         if i == j:
             fail(where, f"lender and borrower are both {i!r}; a delay joins two teams")
-        if not _is_int(t) or t < 0:
+        if not is_int(t) or t < 0:
             fail(where, f"steps {json.dumps(t)}; a delay is an integer >= 0")
         if (i, j, x) in delays:
             fail(where, f"second delay for {i!r} -> {j!r} type {x!r}; give one per pair and type")
@@ -249,10 +247,10 @@ def _validate(inst: CollaborationInstance) -> None:
             check_team(where, team)
             check_type(where, x)
             bound = inst.max_robots[x]
-            if not _is_int(m) or not 1 <= m <= bound:
+            if not is_int(m) or not 1 <= m <= bound:
                 fail(where, f"count {json.dumps(m)}; a count is an integer in 1..max_robots"
                             f"[{x}] = {bound}")
-            if not _is_int(step) or not 0 <= step <= inst.horizon:
+            if not is_int(step) or not 0 <= step <= inst.horizon:
                 fail(where, f"step {json.dumps(step)}; a step is an integer in 0..horizon = "
                             f"{inst.horizon}")
             if (team, m, x) in seen:
@@ -269,23 +267,6 @@ def _validate(inst: CollaborationInstance) -> None:
 
 
 # --- solving ----------------------------------------------------------------------------------
-
-def encoding_path() -> str:
-    """encodings/mediator/collaboration.lp: under $FACTORY_ENCODINGS if set, else as
-    factory_planning.paths finds the encodings, else next to this source tree."""
-    root = os.environ.get(ENCODING_ENV)
-    if root:
-        return os.path.join(root, ENCODING_NAME)
-    try:
-        from factory_planning.paths import EncodingsNotFound, encodings_dir
-        candidate = os.path.join(str(encodings_dir()), ENCODING_NAME)
-        if os.path.isfile(candidate):
-            return candidate
-    except (ImportError, EncodingsNotFound):
-        pass    # paths needs encodings/team/team.lp; the mediator's program does not
-    # repository root = 4 levels above src/factory_planning/src/factory_planning/<module>.py
-    return str(Path(__file__).resolve().parents[4] / "encodings" / ENCODING_NAME)
-
 
 def instance_facts(inst: CollaborationInstance) -> Tuple[str, List[TeamId]]:
     """ASP facts of an instance; teams and types become their indices (0, 1, ...).
@@ -322,7 +303,7 @@ def solve(inst: CollaborationInstance, encoding: Optional[str] = None) -> Collab
     # Info messages (e.g. delay/4 absent) are expected for small instances.
     ctl = clingo.Control(["--models=1", *SOLVER_OPTIONS], logger=lambda code, message: None)
     # Control.load took ~11 ms per call here, Control.add of the same text ~0.5 ms.
-    with open(encoding or encoding_path(), encoding="utf-8") as stream:
+    with open(encoding or mediator_encoding(), encoding="utf-8") as stream:
         ctl.add("base", [], stream.read())
     ctl.add("base", [], facts)
     ctl.ground([("base", [])])
@@ -339,175 +320,14 @@ def solve(inst: CollaborationInstance, encoding: Optional[str] = None) -> Collab
     return CollaborationResult(exists=found, f=rows, seconds=time.perf_counter() - start)
 
 
-# --- independent check of Definition 1 --------------------------------------------------------
-
-def check_collaboration(inst: CollaborationInstance, f: Sequence[Sequence[Any]]) -> List[str]:
-    """Violations of Definition 1 by transfers f = [(i, j, l, u, x), ...]; empty if f is valid.
-
-    Plain Python, never the encoding. Each violation is one line ``rule: detail``.
-    """
-    errors: List[str] = []
-    lend = {(r[0], r[1], r[2]): r[3] for r in inst.lend_earliest}
-    need = {(r[0], r[1], r[2]): r[3] for r in inst.borrow_latest}
-    lenders = set(inst.lenders())
-    borrowers = set(inst.borrowers())
-    given: Dict[TeamId, List[Tuple[int, int, TypeId]]] = {}     # lender -> (l, u, x)
-    received: Dict[TeamId, List[Tuple[int, int, TypeId]]] = {}  # borrower -> (l + t, u, x)
-    batches: Set[Tuple[TeamId, TeamId]] = set()
-    for k, row in enumerate(f):
-        if len(row) != 5:
-            errors.append(f"shape: f[{k}] = {list(row)}; expected [lender, borrower, l, u, type]")
-            continue
-        i, j, step, count, x = row
-        if x not in inst.max_robots:
-            errors.append(f"domain: f[{k}]: unknown type {x!r}")
-            continue
-        if i not in lenders or (i, x) not in {(r[0], r[2]) for r in inst.lend_earliest}:
-            errors.append(f"domain: f[{k}]: {i!r} is not a lender of type {x!r}")
-            continue
-        if j not in borrowers or (j, x) not in {(r[0], r[2]) for r in inst.borrow_latest}:
-            errors.append(f"domain: f[{k}]: {j!r} is not a borrower of type {x!r}")
-            continue
-        if not _is_int(step) or not 0 <= step <= inst.horizon:
-            errors.append(f"domain: f[{k}]: step {step!r} outside 0..{inst.horizon}")
-            continue
-        if not _is_int(count) or not 1 <= count <= inst.max_robots[x]:
-            errors.append(f"max-robots: f[{k}]: {i!r} -> {j!r} moves {count!r} robots of type "
-                          f"{x!r}; allowed 1..{inst.max_robots[x]}")
-            continue
-        if (i, j) in batches:
-            errors.append(f"single-batch: {i!r} -> {j!r} has more than one transfer")
-            continue
-        batches.add((i, j))
-        t = inst.delay_of(i, j, x)
-        if t is None:
-            errors.append(f"delay: f[{k}]: no delay for {i!r} -> {j!r} type {x!r}")
-            continue
-        given.setdefault(i, []).append((step, count, x))
-        received.setdefault(j, []).append((step + t, count, x))
-    for i, rows in given.items():
-        kinds = {x for _, _, x in rows}
-        if len(kinds) > 1:
-            errors.append(f"lender-one-type: {i!r} lends types {_show(sorted(kinds, key=str))}")
-            continue
-        x = kinds.pop()
-        total, first = sum(u for _, u, _ in rows), min(s for s, _, _ in rows)
-        if not any(lend.get((i, m, x), first + 1) <= first
-                   for m in range(total, inst.max_robots[x] + 1)):
-            errors.append(f"condition-b: {i!r} lends {total} robots of type {x!r} from step "
-                          f"{first}; no m >= {total} with Lend_earliest <= {first}")
-    for j in sorted(borrowers, key=str):
-        rows = received.get(j, [])
-        kinds = {x for _, _, x in rows}
-        if not kinds:
-            errors.append(f"borrower-served: {j!r} borrows nothing")
-            continue
-        if len(kinds) > 1:
-            errors.append(f"borrower-one-type: {j!r} borrows types "
-                          f"{_show(sorted(kinds, key=str))}")
-            continue
-        x = kinds.pop()
-        total, last = sum(u for _, u, _ in rows), max(a for a, _, _ in rows)
-        if not any(need.get((j, m, x), last - 1) >= last
-                   for m in range(1, min(total, inst.max_robots[x]) + 1)):
-            errors.append(f"condition-a: {j!r} receives {total} robots of type {x!r} by step "
-                          f"{last}; no m <= {total} with Borrow_latest >= {last}")
-    return errors
-
-
-# --- benchmark instances ----------------------------------------------------------------------
-
-def generate_instance(num_teams: int, num_types: int, max_robots: int, seed: int,
-                      horizon: int = 24, borrower_share: float = 0.4) -> CollaborationInstance:
-    """A random but reproducible instance shaped like real query answers.
-
-    Lend_earliest_{m,x} is non-decreasing in m (lending more is harder) and defined up to the
-    robots a lender can spare; Borrow_latest_{m,x} is non-decreasing in m (more help may arrive
-    later) and defined from the fewest robots that help. Delays are given for every ordered pair
-    of teams and type, as a scenario's transfer section does.
-    """
-    rng = random.Random(seed)
-    types = [f"type{k + 1}" for k in range(num_types)]
-    teams = [f"team{k + 1}" for k in range(num_teams)]
-    n_borrowers = max(1, min(num_teams - 1, round(num_teams * borrower_share)))
-    borrowers = set(rng.sample(teams, n_borrowers))
-    lend_rows: List[Tuple[TeamId, int, TypeId, int]] = []
-    need_rows: List[Tuple[TeamId, int, TypeId, int]] = []
-    for team in teams:
-        # every team has robots of at least one type to lend or to ask for
-        offered = [x for x in types if rng.random() < 0.6] or [rng.choice(types)]
-        for x in offered:
-            if team in borrowers:
-                fewest = rng.randint(1, max_robots)
-                step = rng.randint(horizon // 3, horizon)
-                for m in range(fewest, max_robots + 1):
-                    need_rows.append((team, m, x, step))
-                    step = min(horizon, step + rng.randint(0, 2))
-            else:
-                spare = rng.randint(1, max_robots)
-                step = rng.randint(0, horizon // 2)
-                for m in range(1, spare + 1):
-                    if step > horizon:
-                        break
-                    lend_rows.append((team, m, x, step))
-                    step += rng.randint(0, 3)
-    delays = [(i, j, x, rng.randint(1, 4)) for i in teams for j in teams if i != j for x in types]
-    return CollaborationInstance(types=types, max_robots={x: max_robots for x in types},
-                                 horizon=horizon, delay=delays, lend_earliest=lend_rows,
-                                 borrow_latest=need_rows, teams=teams,
-                                 source=f"generated(teams={num_teams}, n={num_types}, "
-                                        f"m={max_robots}, seed={seed})")
-
-
-def generate_tight_instance(num_teams: int, num_types: int, max_robots: int,
-                            seed: int) -> CollaborationInstance:
-    """A hard, reproducible instance: time never binds, supply equals demand in total.
-
-    Half the teams lend, half borrow; each team offers or accepts a random non-empty subset of
-    the types, a lender can spare 1..m̄ robots from step 0, a borrower needs 1..m̄ by the horizon.
-    Whether a collaboration exists then depends only on splitting lenders and borrowers among
-    the types so that every type's supply covers its demand (a partition problem).
-    """
-    rng = random.Random(seed)
-    types = [f"type{k + 1}" for k in range(num_types)]
-    teams = [f"team{k + 1}" for k in range(num_teams)]
-    lenders, borrowers = teams[:num_teams // 2], teams[num_teams // 2:]
-    spare = {i: rng.randint(1, max_robots) for i in lenders}
-    need = {j: rng.randint(1, max_robots) for j in borrowers}
-    # move demand towards the total supply one robot at a time, within 1..m̄ per borrower
-    gap = sum(spare.values()) - sum(need.values())
-    while gap != 0:
-        j = rng.choice(borrowers)
-        if gap > 0 and need[j] < max_robots:
-            need[j], gap = need[j] + 1, gap - 1
-        elif gap < 0 and need[j] > 1:
-            need[j], gap = need[j] - 1, gap + 1
-        elif all(need[b] == (max_robots if gap > 0 else 1) for b in borrowers):
-            break      # demand saturated: more supply than borrowers can take
-    horizon = 10
-
-    def subset() -> List[str]:
-        return [x for x in types if rng.random() < 0.5] or [rng.choice(types)]
-
-    lend_rows = [(i, m, x, 0) for i in lenders for x in subset() for m in range(1, spare[i] + 1)]
-    need_rows = [(j, m, x, horizon) for j in borrowers for x in subset()
-                 for m in range(need[j], max_robots + 1)]
-    delays = [(i, j, x, 1) for i in teams for j in teams if i != j for x in types]
-    return CollaborationInstance(types=types, max_robots={x: max_robots for x in types},
-                                 horizon=horizon, delay=delays, lend_earliest=lend_rows,
-                                 borrow_latest=need_rows, teams=teams,
-                                 source=f"tight(teams={num_teams}, n={num_types}, "
-                                        f"m={max_robots}, seed={seed})")
-
-
 # --- helpers ----------------------------------------------------------------------------------
 
-def _is_int(value: Any) -> bool:
+def is_int(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
 
 def _is_id(value: Any) -> bool:
-    return (isinstance(value, str) and value != "") or _is_int(value)
+    return (isinstance(value, str) and value != "") or is_int(value)
 
 
 def _kind(value: Any) -> str:
@@ -523,7 +343,7 @@ def _jsonable(value: Any) -> bool:
         return False
 
 
-def _show(values: Iterable[Any]) -> str:
+def show_list(values: Iterable[Any]) -> str:
     return "[" + ", ".join(repr(v) for v in values) + "]"
 
 

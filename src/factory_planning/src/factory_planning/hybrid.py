@@ -20,22 +20,24 @@ each model; `repair` returns True when it added constraints, and the solver solv
 """
 from __future__ import annotations
 
-import sys
+import logging
 from dataclasses import dataclass
 from typing import Any, Dict, FrozenSet, Iterable, List, Optional, Sequence, Set, Tuple
 
 import clingo
 
+from factory_planning.costs import MoveTimeEstimate, trapezoid_time_s
 from factory_planning.instance import Instance
 from factory_planning.paths import team_encoding
-from factory_planning.scenario import (FeasibilitySpec, RobotType, Scenario, Team,
-                                       DEFAULT_RADIUS_M)
+from factory_planning.plan_schema import parse_borrowed
+from factory_planning.scenario import (DEFAULT_RADIUS_M, FEASIBILITY_COLLISIONS,
+                                       FEASIBILITY_MOVES, Cell, FeasibilitySpec, RobotType,
+                                       Scenario, Team)
 
-Cell = Tuple[int, int]
 Move = Tuple[Cell, Cell]
 
-MOVE_METHODS = ("grid", "pre", "int", "grepl", "repl")
-COLLISION_METHODS = ("none", "grepl", "repl")
+_log = logging.getLogger(__name__)
+
 MODULE_HINT = ("build factory_feasibility (catkin_make) and `source <ws>/devel/setup.bash` "
                "before planning")
 
@@ -98,10 +100,10 @@ class Feasibility:
 
     def __init__(self, team: Team, robot_types: Dict[str, RobotType], spec: FeasibilitySpec,
                  where: str = ""):
-        if spec.moves not in MOVE_METHODS or spec.collisions not in COLLISION_METHODS:
+        if spec.moves not in FEASIBILITY_MOVES or spec.collisions not in FEASIBILITY_COLLISIONS:
             raise HybridError(f"{where}feasibility: moves {spec.moves!r} / collisions "
-                              f"{spec.collisions!r}; use moves {'|'.join(MOVE_METHODS)}, "
-                              f"collisions {'|'.join(COLLISION_METHODS)}")
+                              f"{spec.collisions!r}; use moves {'|'.join(FEASIBILITY_MOVES)}, "
+                              f"collisions {'|'.join(FEASIBILITY_COLLISIONS)}")
         self.spec = spec
         self.team = team
         self.robot_types = dict(robot_types)
@@ -388,7 +390,7 @@ def for_team(scenario: Scenario, team: Team) -> Optional[Feasibility]:
 
 
 class _OmplTimeEstimate:
-    """solver.MoveTimeEstimate from ff.time_estimate: the straight move of that length in a
+    """costs.MoveTimeEstimate from ff.time_estimate: the straight move of that length in a
     free reference workspace one cell wide (same length -> same path as in the team's grid)."""
 
     def __init__(self, ff: Any):
@@ -408,23 +410,21 @@ class _OmplTimeEstimate:
         return self._memo[key]
 
 
-_time_wired: Optional[bool] = None
+_missing_module_reported = False       # warn once per process, not once per planner
 
 
-def ensure_time_estimate() -> bool:
-    """Wire ff.time_estimate into solver.set_time_estimate once; if the module is missing, keep
-    the trapezoid estimate and warn once. Returns whether the OMPL estimate is in use."""
-    global _time_wired
-    if _time_wired is None:
-        from factory_planning import solver
-        try:
-            solver.set_time_estimate(_OmplTimeEstimate(load_module()))
-            _time_wired = True
-        except HybridError as err:
-            print(f"cogfactory: warning: time costs use the trapezoid estimate: {err}",
-                  file=sys.stderr, flush=True)
-            _time_wired = False
-    return _time_wired
+def move_time_estimate() -> MoveTimeEstimate:
+    """The OMPL library's move time estimate; without the compiled module the trapezoid
+    estimate, with one warning on this module's logger (`cogfactory` prints it on stderr, the
+    team_planner node sends it to rosout)."""
+    global _missing_module_reported
+    try:
+        return _OmplTimeEstimate(load_module())
+    except HybridError as err:
+        if not _missing_module_reported:
+            _missing_module_reported = True
+            _log.warning("time costs use the trapezoid estimate: %s", err)
+        return trapezoid_time_s
 
 
 def geometric_violations(scenario: Scenario, team_name: str,
@@ -446,10 +446,15 @@ def geometric_violations(scenario: Scenario, team_name: str,
     for t in range(makespan):
         to = {a["robot"]: (a["to"][0], a["to"][1]) for a in actions
               if a["t"] == t and a["action"] == "move"}
-        for name in to:
+        for name in list(to):
             if name not in pos:                              # a borrowed robot
+                borrowed = parse_borrowed(name)
+                if borrowed is None or borrowed[0] not in scenario.robot_types:
+                    problems.append(f"step {t} {name}: not a robot of {team_name}")
+                    del to[name]
+                    continue
                 pos[name] = ws_spec.pit_stop
-                radius[name] = scenario.robot_types[name.split(":")[1]].radius_m
+                radius[name] = scenario.robot_types[borrowed[0]].radius_m
         segments = []
         for name in sorted(pos):
             a, b = pos[name], to.get(name, pos[name])

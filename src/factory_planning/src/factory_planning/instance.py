@@ -10,25 +10,19 @@ the workspace that the encoding treats as input:
 - `dist(C1,C2,D)`: shortest path lengths over `edge/2` (used to ground only reachable states).
 - `neighbour(C1,C2)`: cells within one cell in x and y (a charger's range).
 - `fuel_cost(C1,C2,W)` and, when a time estimate is given, `time_cost(X,C1,C2,W)`: move weights in
-  hundredths of a cell (fuel) and in milliseconds (time); see `factory_planning.solver`.
+  hundredths of a cell (fuel) and in milliseconds (time); see `factory_planning.costs`.
 
 Robot names become ASP constants; a borrowed robot `borrowed:<type>:<k>` becomes `b(<type>,<k>)`.
 """
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
-from factory_planning.scenario import (BORROWED_PREFIX, NO_TOOL, Cell, RobotType, Team,
-                                       Workspace)
-
-FUEL_SCALE = 100          # fuel weights are hundredths of a cell length (sqrt(2) -> 141)
-TIME_SCALE = 1000         # time weights are milliseconds
-
-# (robot type, move length [m]) -> estimated duration [s]
-MoveTimeEstimate = Callable[[RobotType, float], float]
+from factory_planning.costs import FUEL_SCALE, TIME_SCALE, MoveTimeEstimate, move_length_cells
+from factory_planning.plan_schema import borrowed_name, parse_borrowed
+from factory_planning.scenario import NO_TOOL, Cell, RobotType, Team, Workspace
 
 
 @dataclass(frozen=True)
@@ -62,20 +56,9 @@ class Instance:
     hybrid: Any = field(default=None, compare=False, repr=False)   # hybrid.Feasibility or None
 
 
-def borrowed_name(robot_type: str, index: int) -> str:
-    return f"{BORROWED_PREFIX}:{robot_type}:{index}"
-
-
 def borrowed_term(robot_type: str, index: int) -> str:
+    """The ASP term of the robot plan_schema.borrowed_name(robot_type, index) names."""
     return f"b({robot_type},{index})"
-
-
-def parse_borrowed(name: str) -> Optional[Tuple[str, int]]:
-    """('wet_worker', 2) for 'borrowed:wet_worker:2', None for other names."""
-    parts = name.split(":")
-    if len(parts) == 3 and parts[0] == BORROWED_PREFIX and parts[2].isdigit():
-        return parts[1], int(parts[2])
-    return None
 
 
 def _cell(cell: Cell) -> str:
@@ -121,20 +104,18 @@ def shortest_paths(cells: Iterable[Cell], moves: Sequence[Tuple[Cell, Cell]]
     return result
 
 
-def move_length_cells(a: Cell, b: Cell) -> float:
-    return math.hypot(b[0] - a[0], b[1] - a[1])
-
-
 def team_facts(team: Team, robot_types: Mapping[str, RobotType], horizon: int,
                borrowable: Optional[Mapping[str, int]] = None,
                state: Optional[TeamState] = None,
                time_estimate: Optional[MoveTimeEstimate] = None,
-               moves: Optional[Sequence[Tuple[Cell, Cell]]] = None) -> Instance:
+               moves: Optional[Sequence[Tuple[Cell, Cell]]] = None,
+               hybrid: Any = None) -> Instance:
     """Facts for one team planning over steps 0..horizon.
 
     `borrowable` gives, per exchangeable type, how many borrowed robots b(type,1..n) to ground
     (they appear only when a borrow is committed or asked). `state` replaces the robots' start
-    states and the toys' progress (replanning). `moves` overrides `allowed_moves`.
+    states and the toys' progress (replanning). `moves` overrides `allowed_moves`. `hybrid`
+    (a hybrid.Feasibility) travels with the instance to every Control grounded from it.
     """
     ws = team.workspace
     borrowable = dict(borrowable or {})
@@ -256,7 +237,8 @@ def team_facts(team: Team, robot_types: Mapping[str, RobotType], horizon: int,
     return Instance(text="\n".join(lines) + "\n", horizon=horizon, term_of=term_of,
                     name_of={t: n for n, t in term_of.items()}, robot_type=robot_type,
                     borrowable={x: n for x, n in borrowable.items()},
-                    stages=tuple(team.stages), pit_stop=ws.pit_stop, start=starts)
+                    stages=tuple(team.stages), pit_stop=ws.pit_stop, start=starts,
+                    hybrid=hybrid)
 
 
 def _robot_term(name: str) -> str:

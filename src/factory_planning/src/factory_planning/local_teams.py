@@ -9,6 +9,7 @@ from typing import Any, Dict, List, Optional, Sequence
 
 import yaml
 
+from factory_planning.logs import to_stderr
 from factory_planning.plan_io import team_plan_to_json
 from factory_planning.protocol import Commitment, Query
 from factory_planning.scenario import Scenario, parse_scenario_text, team_view
@@ -21,6 +22,7 @@ class TeamWorkerError(Exception):
 def _serve(team_text: str, team_name: str, jobs: int, optimize: Optional[str],
            connection) -> None:
     from factory_planning.team_planner import TeamPlanner   # imported in the worker only
+    to_stderr("cogfactory")                                 # a spawned process starts bare
     try:
         planner = TeamPlanner(parse_scenario_text(team_text, f"{team_name} share"), team_name,
                               jobs=jobs)

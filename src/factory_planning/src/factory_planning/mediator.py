@@ -13,8 +13,8 @@ processes or ROS services). Search:
    then FINDCOLLABORATION_n;
 3. each team is told only its own commitments and answers with its local plan.
 
-Answers are cached per team and extended by monotonicity (:func:`implied_answer`), so no
-question is asked twice and many are never asked.
+Answers are cached per team and extended by monotonicity (:class:`protocol.AnswerCache`, the
+rule the teams' query engines use too), so no question is asked twice and many are never asked.
 """
 from __future__ import annotations
 
@@ -24,9 +24,9 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tuple
 
 from factory_planning.collaboration import CollaborationInstance, solve
-from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, Commitment, Query, implied_answer
+from factory_planning.plan_schema import borrowed_arrivals
+from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, AnswerCache, Commitment, Query
 from factory_planning.scenario import DelayOverride, TransferSpec, transfer_delay
-from factory_planning.validator import borrowed_arrivals
 
 Progress = Callable[[str], None]
 
@@ -132,17 +132,11 @@ class _AnswerBook:
     def __init__(self, client: TeamClient, stats: MediatorStats):
         self.client = client
         self.stats = stats
-        self.known: Dict[Query, bool] = {}
+        self.known = AnswerCache()
         stats.queries.setdefault(client.name, 0)
 
     def lookup(self, query: Query) -> Optional[bool]:
-        if query in self.known:
-            return self.known[query]
-        for known, answer in self.known.items():
-            implied = implied_answer(known, answer, query)
-            if implied is not None:
-                return implied
-        return None
+        return self.known.lookup(query)
 
     def ask(self, queries: Sequence[Query]) -> List[bool]:
         pending = []
@@ -161,7 +155,8 @@ class _AnswerBook:
                 raise MediatorError(f"team {self.client.name} gave {len(answers)} answers to "
                                     f"{len(pending)} questions")
             self.stats.queries[self.client.name] += len(pending)
-            self.known.update(zip(pending, answers))
+            for query, answer in zip(pending, answers):
+                self.known.add(query, answer)
         return [self.lookup(q) for q in queries]
 
 

@@ -1,8 +1,10 @@
-"""Where the ASP encodings live, found without ROS.
+"""Where the ASP encodings live, found without ROS: the one lookup for the team planner's and
+the mediator's programs.
 
 Order: the environment variable FACTORY_ENCODINGS (a directory holding team/ and mediator/), the
 repository's encodings/ directory next to this source tree, then the installed factory_encodings
-catkin package (through rospkg, only if it is importable).
+catkin package (through rospkg, only if it is importable). The first candidate holding the
+requested file wins.
 """
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ ENV_VAR = "FACTORY_ENCODINGS"
 
 
 class EncodingsNotFound(Exception):
-    """No directory with the team encodings was found; the message says where we looked."""
+    """No directory with the requested encoding was found; the message says where we looked."""
 
 
 def _candidates() -> List[Path]:
@@ -33,17 +35,22 @@ def _candidates() -> List[Path]:
     return found
 
 
-def encodings_dir() -> Path:
-    """The directory holding team/ and mediator/ encodings."""
+def encoding(relative: str) -> Path:
+    """Path of encodings/<relative> (e.g. 'team/team.lp', 'mediator/collaboration.lp')."""
     candidates = _candidates()
     for candidate in candidates:
-        if (candidate / "team" / "team.lp").is_file():
-            return candidate
+        if (candidate / relative).is_file():
+            return candidate / relative
     where = ", ".join(str(c) for c in candidates) or "nowhere"
-    raise EncodingsNotFound(f"team encodings not found (looked in {where}); "
+    raise EncodingsNotFound(f"encoding {relative} not found (looked in {where}); "
                             f"set {ENV_VAR} to the encodings/ directory")
 
 
 def team_encoding(name: str) -> Path:
     """Path of encodings/team/<name> (e.g. 'team.lp', 'optimize-fuel.lp')."""
-    return encodings_dir() / "team" / name
+    return encoding(f"team/{name}")
+
+
+def mediator_encoding(name: str = "collaboration.lp") -> Path:
+    """Path of encodings/mediator/<name>."""
+    return encoding(f"mediator/{name}")

@@ -1,8 +1,7 @@
 """Team plans to and from the JSON of DESIGN §5, and assembly of the whole plan document.
 
 A team entry is ``{"makespan": L, "cost": {<criterion>: value}, "actions": [...]}`` with the
-action objects of §5: move {"to": [x, y]}, change_tool {"tool"}, process {"toy", "stage"},
-charge {"target"}, lend {"to": team or null}; every action has "t", "robot", "action".
+action objects of §5, whose shape `factory_planning.plan_schema` checks.
 """
 from __future__ import annotations
 
@@ -10,12 +9,8 @@ import json
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence
 
-ACTION_FIELDS = {"move": ("to",), "change_tool": ("tool",), "process": ("toy", "stage"),
-                 "charge": ("target",), "lend": ("to",)}
-
-
-class PlanIOError(ValueError):
-    """A plan document that does not follow DESIGN §5 (one line)."""
+from factory_planning.plan_schema import (PlanFormatError, action_json, parse_actions,
+                                          parse_makespan)
 
 
 @dataclass
@@ -30,46 +25,23 @@ class TeamPlan:
     stats: Dict[str, Any] = field(default_factory=dict)
 
 
-def _action_json(action: Dict[str, Any]) -> Dict[str, Any]:
-    kind = action["action"]
-    item = {"t": action["t"], "robot": action["robot"], "action": kind}
-    for key in ACTION_FIELDS[kind]:
-        value = action.get(key)
-        item[key] = list(value) if isinstance(value, tuple) else value
-    return item
-
-
 def team_plan_to_json(plan: TeamPlan) -> Dict[str, Any]:
     """The `teams.<name>` entry of DESIGN §5."""
     return {"makespan": plan.makespan, "cost": dict(plan.cost),
-            "actions": [_action_json(a) for a in sorted(plan.actions,
-                                                        key=lambda a: (a["t"], a["robot"]))]}
+            "actions": [action_json(a) for a in sorted(plan.actions,
+                                                       key=lambda a: (a["t"], a["robot"]))]}
 
 
 def team_plan_from_json(team: str, entry: Any) -> TeamPlan:
-    """Reads a `teams.<name>` entry back; raises PlanIOError naming the bad field."""
+    """Reads a `teams.<name>` entry back; raises PlanFormatError naming the bad field."""
     where = f"teams.{team}"
     if not isinstance(entry, dict):
-        raise PlanIOError(f"{where}: expected an object")
-    makespan = entry.get("makespan")
-    if not isinstance(makespan, int) or isinstance(makespan, bool) or makespan < 0:
-        raise PlanIOError(f"{where}.makespan: expected a step count >= 0, found {makespan!r}")
+        raise PlanFormatError(f"{where}: expected an object")
+    makespan = parse_makespan(entry, team)
     cost = entry.get("cost", {})
     if not isinstance(cost, dict):
-        raise PlanIOError(f"{where}.cost: expected an object")
-    actions_raw = entry.get("actions")
-    if not isinstance(actions_raw, list):
-        raise PlanIOError(f"{where}.actions: expected a list")
-    actions = []
-    for i, raw in enumerate(actions_raw):
-        path = f"{where}.actions[{i}]"
-        if not isinstance(raw, dict) or raw.get("action") not in ACTION_FIELDS:
-            raise PlanIOError(f"{path}: expected an action object with action one of "
-                              f"{', '.join(ACTION_FIELDS)}")
-        for key in ("t", "robot") + ACTION_FIELDS[raw["action"]]:
-            if key not in raw:
-                raise PlanIOError(f"{path}: missing {key!r}")
-        actions.append(_action_json(raw))
+        raise PlanFormatError(f"{where}.cost: expected an object")
+    actions = [action_json(a) for a in parse_actions(entry, team)]
     return TeamPlan(team=team, makespan=makespan, cost=dict(cost), actions=actions)
 
 

@@ -1,11 +1,14 @@
 """What the mediator and a team say to each other (DESIGN §4): yes/no questions and commitments.
 
-Nothing else crosses between them, which is what keeps workspaces private.
+Nothing else crosses between them, which is what keeps workspaces private. The monotonicity of
+the answers (:func:`yes_implies`, :func:`no_implies`) and the store of known answers closed
+under it (:class:`AnswerCache`) live here, so the team's query engine and the mediator apply
+one rule.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Iterable, List, Optional, Tuple
 
 Q1, Q2, Q3 = "Q1", "Q2", "Q3"
 LEND, BORROW = "lend", "borrow"
@@ -83,3 +86,38 @@ def implied_answer(known: Query, answer: bool, query: Query) -> Optional[bool]:
     if not answer and no_implies(known, query):
         return False
     return None
+
+
+class AnswerCache:
+    """Known yes/no answers; `lookup` derives others by monotonicity. Only the strongest known
+    answers are kept: a yes (no) implied by another known yes (no) is dropped."""
+
+    def __init__(self) -> None:
+        self.yes: List[Query] = []
+        self.no: List[Query] = []
+
+    def facts(self) -> Tuple[List[Query], List[Query]]:
+        return list(self.yes), list(self.no)
+
+    def merge(self, yes: Iterable[Query], no: Iterable[Query]) -> None:
+        for q in yes:
+            self.add(q, True)
+        for q in no:
+            self.add(q, False)
+
+    def lookup(self, q: Query) -> Optional[bool]:
+        if any(yes_implies(k, q) for k in self.yes):
+            return True
+        if any(no_implies(k, q) for k in self.no):
+            return False
+        return None
+
+    def add(self, q: Query, answer: bool) -> None:
+        if answer:
+            if any(yes_implies(k, q) for k in self.yes):
+                return
+            self.yes = [k for k in self.yes if not yes_implies(q, k)] + [q]
+        else:
+            if any(no_implies(k, q) for k in self.no):
+                return
+            self.no = [k for k in self.no if not no_implies(q, k)] + [q]

@@ -5,6 +5,7 @@ The library is ROS-free. Every violation raises :class:`ScenarioError` with one 
 """
 from __future__ import annotations
 
+import math
 import os
 import re
 from dataclasses import dataclass, field
@@ -13,6 +14,8 @@ from typing import Any, Dict, FrozenSet, List, Optional, Sequence, Tuple
 import yaml
 
 Cell = Tuple[int, int]
+Point = Tuple[float, float]                 # [m] x, y
+Pose2D = Tuple[float, float, float]         # [m, m, rad] x, y, yaw
 
 NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
 SECONDARY_COSTS = ("actions", "early", "fuel", "time")
@@ -32,6 +35,9 @@ FEASIBILITY_MOVES = ("grid", "pre", "int", "grepl", "repl")
 FEASIBILITY_COLLISIONS = ("none", "grepl", "repl")
 COLLISION_SCOPES = ("any", "step")      # a GREPL collision constraint holds at any step / its own
 DEFAULT_MAX_REPLANS = 200
+# Upper bound of `max_replans`: each replan grounds one more part on a long-lived Control, so a
+# question needing more than this many rounds is better answered by another method (pre, int).
+MAX_REPLANS_LIMIT = 10_000
 
 
 class ScenarioError(Exception):
@@ -92,6 +98,47 @@ class Workspace:
     def line_cell(self, slot: int) -> Cell:
         """Cell from which a worker processes the toy at line position `slot`."""
         return (slot, self.height)
+
+    # -- geometry (DESIGN section 3) --------------------------------------------------------
+    # The one Python home of cell <-> workspace frame <-> map conversions (C++:
+    # factory_geometry). Cell (x, y) covers [(x-1)*c, x*c) x [(y-1)*c, y*c) of the workspace
+    # frame `<team>/workspace`, c = cell_size; that frame sits in map at `origin`.
+
+    def cell_centre_local(self, cell: Cell) -> Point:
+        """Centre of a cell in the workspace frame [m]."""
+        return ((cell[0] - 0.5) * self.cell_size, (cell[1] - 0.5) * self.cell_size)
+
+    def cell_at_local(self, point: Point) -> Cell:
+        """The cell holding a workspace-frame point (half-open cells); may be off the grid."""
+        return (math.floor(point[0] / self.cell_size) + 1,
+                math.floor(point[1] / self.cell_size) + 1)
+
+    def to_map(self, point: Point) -> Point:
+        """A workspace-frame point in map [m]."""
+        ox, oy, yaw = self.origin
+        c, s = math.cos(yaw), math.sin(yaw)
+        return (ox + c * point[0] - s * point[1], oy + s * point[0] + c * point[1])
+
+    def to_local(self, point: Point) -> Point:
+        """A map point in the workspace frame [m]."""
+        ox, oy, yaw = self.origin
+        dx, dy = point[0] - ox, point[1] - oy
+        c, s = math.cos(yaw), math.sin(yaw)
+        return (c * dx + s * dy, -s * dx + c * dy)
+
+    def cell_pose(self, cell: Cell) -> Pose2D:
+        """Centre of a cell in map with the workspace's yaw: (x [m], y [m], yaw [rad])."""
+        x, y = self.to_map(self.cell_centre_local(cell))
+        return (x, y, self.origin[2])
+
+    def cell_at(self, point: Point) -> Cell:
+        """The cell holding a map point (half-open cells); may be off the grid."""
+        return self.cell_at_local(self.to_local(point))
+
+    def contains_local(self, point: Point) -> bool:
+        """Whether a workspace-frame point lies on the grid (half-open, like the cells)."""
+        return (0.0 <= point[0] < self.width * self.cell_size
+                and 0.0 <= point[1] < self.height * self.cell_size)
 
 
 @dataclass(frozen=True)
@@ -178,9 +225,6 @@ class Scenario:
 
     def delay(self, from_team: str, to_team: str, robot_type: str) -> int:
         return transfer_delay(self.transfer, from_team, to_team, robot_type)
-
-    def robot_type_of(self, robot: Robot) -> RobotType:
-        return self.robot_types[robot.type]
 
 
 def transfer_delay(transfer: TransferSpec, from_team: str, to_team: str, robot_type: str) -> int:
@@ -552,7 +596,7 @@ class _Parser:
                           "use 0 <= min < max <= the workspace size")
             boxes.append((x0, y0, x1, y1))
         max_replans = self.integer(spec.get("max_replans", DEFAULT_MAX_REPLANS),
-                                   f"{path}.max_replans", minimum=1)
+                                   f"{path}.max_replans", minimum=1, maximum=MAX_REPLANS_LIMIT)
         return FeasibilitySpec(moves=methods["moves"], collisions=methods["collisions"],
                                boxes=tuple(boxes), max_replans=max_replans,
                                collision_scope=methods["collision_scope"])

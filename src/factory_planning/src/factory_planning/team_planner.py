@@ -5,25 +5,30 @@
     planner.min_makespan()                                     # -> int or None
     planner.plan([Commitment("lend", "wet_worker", 1, 5)])     # -> TeamPlan (DESIGN §5 actions)
 
-Queries are answered by one long-lived clingo Control (see factory_planning.solver); with
-jobs > 1 batches run on that many engines in worker processes.
+Queries are answered by one long-lived clingo Control (`solver.TeamSolver`, driven by
+`query_engine.QueryEngine`); with jobs > 1 batches run on that many engines in worker processes
+(`engine_pool`). Facts come from the one translator, `instance.team_facts`, for whatever horizon
+a Control is grounded for.
 """
 from __future__ import annotations
 
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
-from factory_planning.instance import (Instance, RobotState, TeamState,
-                                       borrowed_term, parse_borrowed, shortest_paths,
-                                       allowed_moves, team_facts)
 from factory_planning import hybrid
+from factory_planning.costs import (NON_MOVE_TIME_S, TIME_SCALE, MoveTimeEstimate, plan_costs,
+                                    trapezoid_time_s)
+from factory_planning.engine_pool import EnginePool
+from factory_planning.instance import (Instance, RobotState, TeamState, allowed_moves,
+                                       borrowed_term, shortest_paths, team_facts)
+from factory_planning.model import plan_actions
 from factory_planning.paths import team_encoding
 from factory_planning.plan_io import TeamPlan
-from factory_planning.protocol import Commitment
-from factory_planning.scenario import Scenario, Team
-from factory_planning.solver import (NON_MOVE_TIME_S, TIME_SCALE, EnginePool, EngineStats,
-                                     Query, QueryEngine, QueryError, TeamSolver, plan_actions,
-                                     plan_costs, time_estimate)
+from factory_planning.plan_schema import borrowed_arrivals, parse_borrowed
+from factory_planning.protocol import Commitment, Query
+from factory_planning.query_engine import EngineStats, QueryEngine, QueryError
+from factory_planning.scenario import SECONDARY_COSTS, Scenario, Team
+from factory_planning.solver import DEFAULT_OPTIONS, TeamSolver
 
 __all__ = ["TeamPlanner", "Query", "QueryError", "Commitment", "PlanningError", "TeamPlan",
            "TeamState", "RobotState"]
@@ -39,7 +44,7 @@ class TeamPlanner:
     """Planner of one team: answers queries and computes optimal plans."""
 
     def __init__(self, scenario: Scenario, team_name: str, jobs: int = 1,
-                 options: Sequence[str] = ("--config=handy",),
+                 options: Sequence[str] = DEFAULT_OPTIONS,
                  progress: Optional[Callable[[str], None]] = None):
         try:
             self.team: Team = scenario.team(team_name)
@@ -61,15 +66,25 @@ class TeamPlanner:
             self.hybrid = hybrid.for_team(scenario, self.team)
         except hybrid.HybridError as err:
             raise PlanningError(f"{scenario.source}: {err}") from None
-        instance = team_facts(self.team, scenario.robot_types, self.k,
-                              borrowable={x: n for x, n in self.max_borrow.items() if n},
-                              moves=self.hybrid.moves() if self.hybrid else None)
-        instance.hybrid = self.hybrid
         self.lower_bound = lower_bound(self.team, scenario)
-        self._engine_args = (instance, self.max_borrow, self.lendable, self.options, 1,
-                             self.lower_bound)
+        self._time_estimate: Optional[MoveTimeEstimate] = None    # chosen on the first `time`
+        self._engine_args = (self._query_facts, self.k, self.max_borrow, self.lendable,
+                             self.options, 1, self.lower_bound)
         self.engine = QueryEngine(*self._engine_args)
         self._pool: Optional[EnginePool] = None
+
+    def _query_facts(self, horizon: int) -> Instance:
+        """The facts the query engine grounds for `horizon`: every borrowable robot."""
+        return team_facts(self.team, self.scenario.robot_types, horizon,
+                          borrowable={x: n for x, n in self.max_borrow.items() if n},
+                          moves=self.hybrid.moves() if self.hybrid else None, hybrid=self.hybrid)
+
+    def time_estimate(self, criterion: Optional[str] = None) -> MoveTimeEstimate:
+        """The move time estimate of costs and time facts: the trapezoid until a plan optimises
+        `time`, then the OMPL library's when it is built (hybrid.move_time_estimate)."""
+        if criterion == "time" and self._time_estimate is None:
+            self._time_estimate = hybrid.move_time_estimate()
+        return self._time_estimate or trapezoid_time_s
 
     # -- queries --------------------------------------------------------------------------------
 
@@ -180,12 +195,11 @@ class TeamPlanner:
         started = time.perf_counter()
         criterion = optimize if optimize is not None else (self.team.secondary_cost or
                                                            "makespan")
-        if criterion not in ("makespan", "actions", "early", "fuel", "time"):
-            raise PlanningError(f"unknown optimisation {criterion!r}; use makespan, actions, "
-                                "early, fuel or time")
-        if criterion == "time":
-            hybrid.ensure_time_estimate()         # OMPL time estimates when available
-        instance, extra = self._plan_instance(commitments, horizon, state)
+        if criterion not in ("makespan",) + SECONDARY_COSTS:
+            raise PlanningError(f"unknown optimisation {criterion!r}; use makespan, "
+                                f"{', '.join(SECONDARY_COSTS[:-1])} or {SECONDARY_COSTS[-1]}")
+        estimate = self.time_estimate(criterion)      # OMPL time estimates when available
+        instance, extra = self._plan_instance(commitments, horizon, state, estimate)
         lo = max([0] + [c.step + 1 for c in commitments if c.kind == "lend"])
         if state is None and not any(c.kind == "borrow" for c in commitments):
             lo = max(lo, self.lower_bound)
@@ -209,7 +223,7 @@ class TeamPlanner:
                                 "under the commitments")
         self.progress(f"{self.team.name}: minimum makespan {makespan + offset}")
         # a fresh Control grounded for exactly the makespan for the final (optimised) plan
-        instance, extra = self._plan_instance(commitments, makespan, state)
+        instance, extra = self._plan_instance(commitments, makespan, state, estimate)
         solver = TeamSolver(instance, extra, self.options)
         if criterion == "makespan":
             model = solver.solve(makespan)
@@ -226,7 +240,7 @@ class TeamPlanner:
         types = {name: self.scenario.robot_types[x] for name, x in instance.robot_type.items()}
         start = {name: cell for name, cell in instance.start.items()}
         costs = plan_costs(actions, start, types, self.team.workspace.cell_size,
-                           self.team.workspace.pit_stop)
+                           self.team.workspace.pit_stop, estimate)
         shown = criterion if criterion != "makespan" else "actions"
         return TeamPlan(team=self.team.name, makespan=makespan + offset,
                         cost={shown: costs[shown]}, actions=actions,
@@ -249,17 +263,17 @@ class TeamPlanner:
         return hi
 
     def _plan_instance(self, commitments: Sequence[Commitment], horizon: int,
-                       state: Optional[TeamState]) -> Tuple[Instance, str]:
+                       state: Optional[TeamState], estimate: MoveTimeEstimate
+                       ) -> Tuple[Instance, str]:
         """Instance facts for a plan: commitments become lend/3 and arrive/2 facts."""
         borrow_total: Dict[str, int] = {}
         for c in commitments:
             if c.kind == "borrow":
                 borrow_total[c.robot_type] = borrow_total.get(c.robot_type, 0) + c.count
         instance = team_facts(self.team, self.scenario.robot_types, horizon,
-                              borrowable=borrow_total, state=state,
-                              time_estimate=time_estimate(),
-                              moves=self.hybrid.moves() if self.hybrid else None)
-        instance.hybrid = self.hybrid
+                              borrowable=borrow_total, state=state, time_estimate=estimate,
+                              moves=self.hybrid.moves() if self.hybrid else None,
+                              hybrid=self.hybrid)
         taken: Dict[str, int] = {}
         for name in (state.robots if state is not None else {}):
             parsed = parse_borrowed(name)
@@ -272,13 +286,9 @@ class TeamPlanner:
                 lends[(c.robot_type, c.step)] = lends.get((c.robot_type, c.step), 0) + c.count
         for (x, step), count in sorted(lends.items()):
             facts.append(f"lend({x},{count},{step}).")
-        counters = dict(taken)
-        for c in sorted((c for c in commitments if c.kind == "borrow"),
-                        key=lambda c: (c.step, c.robot_type)):
-            for _ in range(c.count):
-                counters[c.robot_type] = counters.get(c.robot_type, 0) + 1
-                facts.append(f"arrive({borrowed_term(c.robot_type, counters[c.robot_type])},"
-                             f"{c.step}).")
+        for arrival in borrowed_arrivals(commitments, numbered=taken):
+            robot_type, index = parse_borrowed(arrival.robot)
+            facts.append(f"arrive({borrowed_term(robot_type, index)},{arrival.step}).")
         facts.append(f"limit({horizon}).")
         return instance, "\n".join(facts) + "\n"
 

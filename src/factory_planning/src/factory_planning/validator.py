@@ -5,19 +5,23 @@ names the rule, the team, the step and the robot, e.g.
 ``corner-cut: team1 step 3 w1: (1,1)->(2,2) cuts obstacle (2,1)``.
 
 Borrowed robots of a team plan are named ``borrowed:<type>:<k>`` (k = 1, 2, ... per type, in the
-order of the borrow commitments' steps); in a global plan a transfer may list the real robots it
-carries (``"robots": [...]``), and the borrower's actions then use those names.
+order of the borrow commitments' steps, `plan_schema.borrowed_arrivals`); in a global plan a
+transfer may list the real robots it carries (``"robots": [...]``), and the borrower's actions
+then use those names. The plan's shape is checked by `plan_schema` (the format of DESIGN §5,
+shared with plan I/O); the rules below are this module's alone.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
+from factory_planning.plan_schema import (Arrival, PlanFormatError, borrowed_arrivals,
+                                          parse_actions, parse_makespan, parse_transfer)
 from factory_planning.protocol import Commitment
-from factory_planning.scenario import (BORROWED_PREFIX, NO_TOOL, Cell, Scenario, Team,
-                                       transfer_delay)
+from factory_planning.scenario import NO_TOOL, Cell, Scenario, Team, transfer_delay
 
-ACTIONS = ("move", "change_tool", "process", "charge", "lend")
+__all__ = ["Violation", "PlanFormatError", "validate_plan", "validate_team_plan"]
+
 BATTERY_ACTIONS = ("move", "change_tool", "process")
 
 
@@ -36,42 +40,6 @@ class Violation:
         if self.robot:
             where += f" {self.robot}"
         return f"{self.rule}: {where}: {self.detail}"
-
-
-@dataclass(frozen=True)
-class Arrival:
-    robot: str
-    robot_type: str
-    step: int
-
-
-class PlanFormatError(ValueError):
-    """The plan document does not have the shape of DESIGN section 5."""
-
-
-def borrowed_name(robot_type: str, index: int) -> str:
-    return f"{BORROWED_PREFIX}:{robot_type}:{index}"
-
-
-def borrowed_arrivals(commitments: Sequence[Commitment]) -> List[Arrival]:
-    """Names and arrival steps of the robots a team borrows, numbered per type by step."""
-    arrivals: List[Arrival] = []
-    counters: Dict[str, int] = {}
-    for commitment in sorted((c for c in commitments if c.kind == "borrow"),
-                             key=lambda c: (c.step, c.robot_type)):
-        for _ in range(commitment.count):
-            counters[commitment.robot_type] = counters.get(commitment.robot_type, 0) + 1
-            arrivals.append(Arrival(borrowed_name(commitment.robot_type,
-                                                  counters[commitment.robot_type]),
-                                    commitment.robot_type, commitment.step))
-    return arrivals
-
-
-def _cell(value: Any, where: str) -> Cell:
-    if (not isinstance(value, (list, tuple)) or len(value) != 2
-            or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
-        raise PlanFormatError(f"{where}: expected a cell [x, y], found {value!r}")
-    return (value[0], value[1])
 
 
 def _fmt(cell: Cell) -> str:
@@ -324,44 +292,6 @@ def _crossing_diagonals(a0: Cell, a1: Cell, b0: Cell, b1: Cell) -> bool:
     return {b0, b1} == block_a - {a0, a1}
 
 
-def _parse_actions(team_plan: Dict[str, Any], team_name: str) -> List[Dict[str, Any]]:
-    actions = team_plan.get("actions")
-    if not isinstance(actions, list):
-        raise PlanFormatError(f"teams.{team_name}.actions: expected a list of actions")
-    parsed = []
-    for i, action in enumerate(actions):
-        where = f"teams.{team_name}.actions[{i}]"
-        if not isinstance(action, dict):
-            raise PlanFormatError(f"{where}: expected an object")
-        for key in ("t", "robot", "action"):
-            if key not in action:
-                raise PlanFormatError(f"{where}: missing {key!r}")
-        if not isinstance(action["t"], int) or isinstance(action["t"], bool) or action["t"] < 0:
-            raise PlanFormatError(f"{where}.t: expected a step >= 0, found {action['t']!r}")
-        kind = action["action"]
-        if kind not in ACTIONS:
-            raise PlanFormatError(f"{where}.action: unknown action {kind!r}; expected one of "
-                                  f"{', '.join(ACTIONS)}")
-        required = {"move": ("to",), "change_tool": ("tool",), "process": ("toy", "stage"),
-                    "charge": ("target",), "lend": ()}[kind]
-        for key in required:
-            if key not in action:
-                raise PlanFormatError(f"{where}: {kind} needs {key!r}")
-        item = dict(action)
-        if kind == "move":
-            item["to"] = _cell(action["to"], f"{where}.to")
-        parsed.append(item)
-    return sorted(parsed, key=lambda a: (a["t"], a["robot"]))
-
-
-def _makespan(team_plan: Dict[str, Any], team_name: str) -> int:
-    makespan = team_plan.get("makespan")
-    if not isinstance(makespan, int) or isinstance(makespan, bool) or makespan < 0:
-        raise PlanFormatError(f"teams.{team_name}.makespan: expected a step count >= 0, "
-                              f"found {makespan!r}")
-    return makespan
-
-
 def validate_team_plan(scenario: Scenario, team_name: str, team_plan: Dict[str, Any],
                        commitments: Sequence[Commitment] = (),
                        arrivals: Optional[Sequence[Arrival]] = None) -> List[Violation]:
@@ -371,8 +301,10 @@ def validate_team_plan(scenario: Scenario, team_name: str, team_plan: Dict[str, 
     overrides the borrowed robots' names (a global plan binds them to real robots).
     """
     team = scenario.team(team_name)
-    actions = _parse_actions(team_plan, team_name)
-    makespan = _makespan(team_plan, team_name)
+    if not isinstance(team_plan, dict):
+        raise PlanFormatError(f"teams.{team_name}: expected an object")
+    actions = sorted(parse_actions(team_plan, team_name), key=lambda a: (a["t"], a["robot"]))
+    makespan = parse_makespan(team_plan, team_name)
     if arrivals is None:
         arrivals = borrowed_arrivals(commitments)
     simulation = _TeamSimulation(scenario, team, arrivals)
@@ -420,12 +352,7 @@ def validate_plan(scenario: Scenario, plan: Dict[str, Any]) -> List[Violation]:
     violations: List[Violation] = []
     for i, transfer in enumerate(transfers):
         where = f"transfers[{i}]"
-        try:
-            frm, to, robot_type = transfer["from"], transfer["to"], transfer["type"]
-            count, lend_step, arrive_step = (transfer["count"], transfer["lend_step"],
-                                             transfer["arrive_step"])
-        except (KeyError, TypeError):
-            raise PlanFormatError(f"{where}: needs from, to, type, count, lend_step, arrive_step")
+        frm, to, robot_type, count, lend_step, arrive_step = parse_transfer(transfer, where)
         if frm not in known or to not in known:
             raise PlanFormatError(f"{where}: unknown team in {frm!r} -> {to!r}")
         delay = transfer_delay(scenario.transfer, frm, to, robot_type)
@@ -444,7 +371,8 @@ def validate_plan(scenario: Scenario, plan: Dict[str, Any]) -> List[Violation]:
         commitments[to].append(Commitment("borrow", robot_type, count, arrive_step))
         robots = transfer.get("robots")
         if robots is not None:
-            if not isinstance(robots, list) or len(robots) != count:
+            if (not isinstance(robots, list) or len(robots) != count
+                    or not all(isinstance(r, str) for r in robots)):
                 raise PlanFormatError(f"{where}.robots: expected {count} robot names")
             lender = scenario.team(frm)
             for robot in robots:

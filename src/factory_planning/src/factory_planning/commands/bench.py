@@ -23,7 +23,7 @@ def _log(message: str) -> None:
 
 
 def run_table1(args: argparse.Namespace) -> List[Dict[str, Any]]:
-    from factory_planning import bench_table1 as table1
+    from factory_planning.bench import table1
     families = table1.FAMILIES
     if args.family:
         wanted = set(args.family)
@@ -42,7 +42,7 @@ def run_table1(args: argparse.Namespace) -> List[Dict[str, Any]]:
 
 
 def run_table2(args: argparse.Namespace) -> List[Dict[str, Any]]:
-    from factory_planning import bench_table2 as table2
+    from factory_planning.bench import table2
     png = None
     if args.json:      # the chart goes next to the JSON
         png = os.path.splitext(args.json)[0] + (".png" if args.kind == "table2" else "-table2.png")
@@ -50,7 +50,7 @@ def run_table2(args: argparse.Namespace) -> List[Dict[str, Any]]:
 
 
 def run_scale(args: argparse.Namespace) -> List[Dict[str, Any]]:
-    from factory_planning import bench_scale as scale
+    from factory_planning.bench import scale
     records = scale.run_scale(jobs=args.jobs, optimize=args.optimize, log=_log)
     print("Scale (16 teams x 9 robots of 4 types, whole pipeline)")
     for record in records:
@@ -59,8 +59,8 @@ def run_scale(args: argparse.Namespace) -> List[Dict[str, Any]]:
 
 
 def run_hybrid(args: argparse.Namespace) -> List[Dict[str, Any]]:
-    from factory_planning import bench_hybrid as hybrid
-    from factory_planning import bench_table1 as table1
+    from factory_planning.bench import hybrid
+    from factory_planning.bench import table1
     families = table1.FAMILIES
     if args.family:
         families = tuple(f for f in families if f"{f[0]}:{f[1]}" in set(args.family))

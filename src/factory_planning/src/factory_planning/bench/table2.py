@@ -5,11 +5,11 @@ into the seed's "n > 1" column. Each cell solves 4·m̄·n generated instances (
 least m̄·n) with fixed seeds. T_coord is the CPU time of one `collaboration.solve` call:
 translation, grounding and solving.
 
-Two instance families: "generated" (collaboration.generate_instance, shaped like real query
-answers) and "tight" (collaboration.generate_tight_instance: time never binds and total supply
+Two instance families: "generated" (bench.generators.generate_instance, shaped like real query
+answers) and "tight" (bench.generators.generate_tight_instance: time never binds and total supply
 equals total demand, so only the split among types decides; the hard core of the problem).
 
-    python -m factory_planning.bench_table2 [--json FILE] [--png FILE]
+    python -m factory_planning.bench.table2 [--json FILE] [--png FILE]
 """
 from __future__ import annotations
 
@@ -23,7 +23,8 @@ import sys
 import time
 from typing import Any, Dict, List, Optional, Sequence, TextIO, Tuple
 
-from factory_planning.collaboration import generate_instance, generate_tight_instance, solve
+from factory_planning.bench.generators import generate_instance, generate_tight_instance
+from factory_planning.collaboration import solve
 
 TEAMS = (2, 4, 8, 16)
 MAX_ROBOTS = (2, 4)

@@ -1,5 +1,5 @@
 """Benchmark `hybrid`: PRE / INT / GREPL / REPL (factory_planning.hybrid) on the Table I
-families (bench_table1), with footprints that make the geometry matter.
+families (bench.table1), with footprints that make the geometry matter.
 
 Geometry added to every family: wet workers are wide (radius 0.22 m, a youBot), dry workers thin
 (0.15 m, an NXT) on 0.5 m cells, and a shelf 5 cm deep along the south wall in cell (2,1), one
@@ -17,7 +17,7 @@ from __future__ import annotations
 import time
 from typing import Any, Callable, Dict, List, Sequence, Tuple
 
-from factory_planning import bench_table1 as table1
+from factory_planning.bench import table1
 from factory_planning.hybrid import HybridError, geometric_violations
 from factory_planning.scenario import parse_scenario
 from factory_planning.team_planner import PlanningError, TeamPlanner
