@@ -105,6 +105,46 @@ def assert_valid(scenario: Scenario, plan: TeamPlan) -> None:
     assert validate_team_plan(scenario, "team1", team_plan_to_json(plan)) == []
 
 
+# -- the geometric replay itself (the benchmark and the tests below rely on it) ----------------
+
+def move(t: int, robot: str, to: Cell) -> Dict[str, Any]:
+    return {"t": t, "robot": robot, "action": "move", "to": list(to)}
+
+
+def test_replay_reports_a_move_the_footprint_cannot_make():
+    wide = parse_scenario(narrow_document({"moves": "grid", "boxes": [SHELF]}), "wide")
+    actions = [move(0, "w1", (3, 1)), move(1, "w1", (4, 1))]
+    assert hybrid.geometric_violations(wide, "team1", actions, 2) == [
+        "step 0 w1: (2, 1)->(3, 1) is infeasible for its footprint",
+        "step 1 w1: (3, 1)->(4, 1) is infeasible for its footprint"]
+    thin = parse_scenario(narrow_document({"moves": "grid", "boxes": [SHELF]}, radius=THIN_M),
+                          "thin")
+    assert hybrid.geometric_violations(thin, "team1", actions, 2) == []
+    no_shelf = parse_scenario(narrow_document(None), "plain")     # no key: obstacle cells only
+    assert hybrid.geometric_violations(no_shelf, "team1", actions, 2) == []
+
+
+def test_replay_reports_concurrent_collisions_off_the_pit_stop_only():
+    scenario = parse_scenario(squeeze_document(None), "squeeze")
+    diagonal = [move(0, "w2", (1, 2))]                  # past w1 standing at (1,1)
+    assert hybrid.geometric_violations(scenario, "team1", diagonal, 1) == [
+        "step 0: w1 and w2 collide"]
+    assert hybrid.geometric_violations(scenario, "team1", diagonal, 0) == []   # not replayed
+    apart = [move(0, "w1", (1, 2)), move(0, "w2", (3, 1))]         # w2 into the pit stop
+    assert hybrid.geometric_violations(scenario, "team1", apart, 1) == []
+
+
+def test_replay_places_borrowed_robots_at_the_pit_stop_with_their_types_footprint():
+    scenario = parse_scenario(narrow_document({"moves": "grid", "boxes": [SHELF]}), "b")
+    borrowed = "borrowed:wet_worker:1"
+    actions = [move(0, "w1", (1, 2)),                   # out of the borrowed robot's way
+               move(1, borrowed, (2, 1)),               # its first move: from the pit stop
+               move(2, borrowed, (3, 1)), move(3, "x9", (1, 3))]
+    assert hybrid.geometric_violations(scenario, "team1", actions, 4) == [
+        "step 2 borrowed:wet_worker:1: (2, 1)->(3, 1) is infeasible for its footprint",
+        "step 3 x9: not a robot of team1"]
+
+
 # -- moves: PRE / INT / GREPL / REPL ------------------------------------------------------------
 
 def test_grid_rule_plan_violates_the_geometry():

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import copy
+import math
 
 import pytest
 import yaml
@@ -29,8 +30,47 @@ def all_keys(value) -> set:
     return set()
 
 
+# Each bad fixture and what it checks: (YAML path, rule). A fixture removed, renamed or turned
+# into another rule's check fails test_every_bad_scenario_checks_its_rule.
+BAD_RULES = {
+    "bad_feasibility_method": ("teams[0].feasibility.moves", "is not a moves method"),
+    "bad_optimize": ("teams[0].optimize", "is not a known optimisation"),
+    "cell_outside": ("teams[0].workspace.obstacles[1]", "is outside the 5x3 grid"),
+    "charger_in_transfer": ("factory.transfer.max_robots.charger", "is not exchangeable"),
+    "duplicate_robot": ("teams[1].robots[0].name", "robot name w1 is already used"),
+    "duplicate_tag": ("teams[1].robots[0].tag", "tag 0 is already used"),
+    "duplicate_team": ("teams[1].name", "team name team1 is already used"),
+    "malformed_yaml": ("line 5, column 1", "malformed YAML"),
+    "max_replans_too_large": ("teams[0].feasibility.max_replans", "is above 10000"),
+    "missing_key": ("teams[0].robots", "missing required key"),
+    "negative_delay": ("factory.transfer.delay", "is below 0"),
+    "negative_override_delay": ("factory.transfer.delays[0].steps", "is below 0"),
+    "negative_size": ("teams[0].workspace.size", "has a size <= 0"),
+    "pit_stop_on_obstacle": ("teams[1].workspace.pit_stop", "is an obstacle cell"),
+    "start_conflict": ("teams[1].robots[1].start", "is already taken by"),
+    "start_on_obstacle": ("teams[0].robots[1].start", "is an obstacle cell"),
+    "toy_slot_blocked": ("teams[0].toys[1].slot", "in front of slot 4 is an obstacle"),
+    "toy_slot_outside": ("teams[1].toys[0].slot", "is outside the line"),
+    "unknown_key": ("factory.speed", "unknown key"),
+    "unknown_robot_type": ("teams[0].robots[1].type", "unknown robot type 'hover_worker'"),
+    "unknown_stage": ("teams[0].stages[3]", "no robot type can do stage polish"),
+    "unknown_tool": ("teams[0].robots[0].tool", "unknown tool 'paint_black'"),
+    "wrong_type": ("factory.max_makespan", "expected an integer"),
+    "zero_makespan": ("factory.max_makespan", "is below 1"),
+}
+
+
 def test_enough_bad_scenarios():
     assert len(BAD_FILES) >= 15
+    assert sorted(p.stem for p in BAD_FILES) == sorted(BAD_RULES)
+
+
+@pytest.mark.parametrize("path", BAD_FILES, ids=lambda p: p.stem)
+def test_every_bad_scenario_checks_its_rule(path):
+    yaml_path, rule = BAD_RULES[path.stem]
+    expected = expected_error(path)
+    assert expected.startswith(f"{yaml_path}: "), expected
+    assert rule in expected.split(";")[0], expected
 
 
 @pytest.mark.parametrize("path", BAD_FILES, ids=lambda p: p.stem)
@@ -131,3 +171,40 @@ def test_more_rules(mutate, message):
         parse_scenario(document, "tiny.yaml")
     assert message in str(err.value)
     assert "\n" not in str(err.value)
+
+
+# -- workspace geometry (DESIGN §3; the same conventions as the C++ factory_geometry) ----------
+
+def geometry_workspace(origin=(0.0, 0.0, 0.0)):
+    document = tiny_document(width=5, height=3)
+    document["teams"][0]["workspace"].update(cell_size=0.5, origin=list(origin))
+    return parse_scenario(document, "geometry.yaml").teams[0].workspace
+
+
+def test_cell_centres_in_the_workspace_frame_and_in_map():
+    ws = geometry_workspace()
+    assert ws.cell_centre_local((1, 1)) == (0.25, 0.25)
+    assert ws.cell_centre_local((5, 3)) == (2.25, 1.25)
+    turned = geometry_workspace((1.0, 2.0, math.pi / 2))
+    x, y, yaw = turned.cell_pose((1, 1))
+    assert (x, y, yaw) == pytest.approx((0.75, 2.25, math.pi / 2))   # x_local -> +y in map
+    x, y, _ = turned.cell_pose((3, 1))
+    assert (x, y) == pytest.approx((0.75, 3.25))
+
+
+def test_cells_are_half_open():
+    ws = geometry_workspace()
+    assert ws.cell_at_local((0.0, 0.0)) == (1, 1)
+    assert ws.cell_at_local((0.4999, 0.4999)) == (1, 1)
+    assert ws.cell_at_local((0.5, 0.5)) == (2, 2)            # a cell's far edges are the next's
+    assert ws.cell_at_local((-0.01, 0.2)) == (0, 1)          # off the grid: no clamping
+    assert ws.cell_at_local((2.5, 1.5)) == (6, 4) and not ws.inside((6, 4))
+
+
+def test_map_and_workspace_frame_round_trip():
+    ws = geometry_workspace((-3.0, 1.5, 2.0))
+    for cell in ws.cells():
+        x, y, _ = ws.cell_pose(cell)
+        assert ws.cell_at((x, y)) == cell
+        assert ws.to_local((x, y)) == pytest.approx(ws.cell_centre_local(cell))
+    assert ws.to_map(ws.to_local((0.3, -0.7))) == pytest.approx((0.3, -0.7))

@@ -7,11 +7,12 @@ import json
 import pytest
 
 from factory_planning.cli import main
+from factory_planning.plan_io import team_plan_from_json
+from factory_planning.plan_schema import PlanFormatError, borrowed_arrivals
 from factory_planning.protocol import Commitment
-from factory_planning.plan_schema import borrowed_arrivals
+from factory_planning.scenario import parse_scenario
 from factory_planning.validator import validate_plan, validate_team_plan
 from scenario_builder import tiny_document, tiny_scenario
-from factory_planning.scenario import parse_scenario
 
 
 def act(t, robot, action, **fields):
@@ -265,3 +266,97 @@ def test_validate_command(tmp_path, capsys):
         {"t": 0, "robot": "w1", "action": "fly"}]}}}))
     assert main(["validate", str(scenario_file), str(shapeless)]) == 2
     assert "unknown action 'fly'" in capsys.readouterr().err
+
+
+# -- rules that had no bad-input test ---------------------------------------------------------
+
+def test_charge_target_must_be_a_present_worker():
+    scenario = tiny_scenario(robots=BATTERY_ROBOTS + [
+        {"name": "c2", "type": "charger", "start": [3, 1]}])
+    absent = {"makespan": 1, "actions": [act(0, "c1", "charge", target="w9")]}
+    assert first(scenario, absent) == "charge-target: team1 step 0 c1: w9 is not in the workspace"
+    charger = {"makespan": 1, "actions": [act(0, "c1", "charge", target="c2")]}
+    assert first(scenario, charger) == \
+        "charge-target: team1 step 0 c1: c2 is a charger, not a worker"
+
+
+def test_lent_robots_are_exchangeable_workers():
+    scenario = tiny_scenario(robots=BATTERY_ROBOTS, toys=[])
+    plan = {"makespan": 1, "actions": [act(0, "c1", "lend")]}
+    assert first(scenario, plan) == \
+        "lend-type: team1 step 0 c1: charger robots are not exchanged"
+
+
+def test_one_process_per_toy_and_step():
+    # the line cell of slot 1 on a one-row grid is the pit stop, which holds both robots
+    robots = [{"name": "w1", "type": "wet_worker", "start": [1, 1], "tool": "cut"},
+              {"name": "w2", "type": "wet_worker", "start": [1, 1], "tool": "cut"}]
+    scenario = tiny_scenario(height=1, robots=robots, toys=[{"id": "t1", "slot": 1}])
+    plan = {"makespan": 1, "actions": [act(0, "w1", "process", toy="t1", stage="cut"),
+                                       act(0, "w2", "process", toy="t1", stage="cut")]}
+    assert first(scenario, plan) == \
+        "process-concurrent: team1 step 0 w1: t1 is also processed by w2 at this step"
+
+
+def with_transfer(**changes):
+    plan = global_plan(1)
+    plan["transfers"][0].update(changes)
+    return plan
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"type": "charger"}, "transfer-type: team1 step 0: charger robots are not exchanged"),
+    ({"count": 2, "robots": ["w1", "w2"]},
+     "transfer-count: team1 step 0: 2 wet_worker to team2; allowed 1..1"),
+    ({"robots": ["d2"]}, "transfer-robot: team1 step 0 d2: d2 is not a wet_worker of team1"),
+    ({"type": "dry_worker"}, "transfer-robot: team1 step 0 w1: w1 is not a dry_worker of team1"),
+])
+def test_transfer_rules(changes, message):
+    violations = validate_plan(two_team_scenario(), with_transfer(**changes))
+    assert violations and str(violations[0]) == message
+
+
+# -- the plan's shape (plan_schema, shared with plan I/O) -------------------------------------
+
+@pytest.mark.parametrize("team_plan, message", [
+    ([], "teams.team1: expected an object"),
+    ({"makespan": -1, "actions": []},
+     "teams.team1.makespan: expected a step count >= 0, found -1"),
+    ({"makespan": 1, "actions": [act(0, ["w1"], "move", to=[1, 2])]},
+     "teams.team1.actions[0].robot: expected a robot name, found ['w1']"),
+    ({"makespan": 1, "actions": [act(0, "w1", "move")]},
+     "teams.team1.actions[0]: move needs 'to'"),
+    ({"makespan": 1, "actions": [act(0, "w1", "move", to=[1])]},
+     "teams.team1.actions[0].to: expected a cell [x, y], found [1]"),
+    ({"makespan": 1, "actions": [act(0, "w1", "change_tool", tool=["cut"])]},
+     "teams.team1.actions[0].tool: expected a name, found ['cut']"),
+    ({"makespan": 1, "actions": [act(0, "w1", "lend", to=2)]},
+     "teams.team1.actions[0].to: expected a name or null, found 2"),
+    ({"makespan": 1, "actions": [{"t": True, "robot": "w1", "action": "lend"}]},
+     "teams.team1.actions[0].t: expected a step >= 0, found True"),
+])
+def test_malformed_team_plans_name_the_field(team_plan, message):
+    with pytest.raises(PlanFormatError) as err:
+        validate_team_plan(tiny_scenario(), "team1", team_plan)
+    assert str(err.value) == message
+    with pytest.raises(PlanFormatError) as err:           # the same check when plans are read
+        team_plan_from_json("team1", team_plan)
+    assert str(err.value) == message
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"count": "1"}, "transfers[0].count: expected a whole number, found '1'"),
+    ({"to": None}, "transfers[0].to: expected a name, found None"),
+    ({"robots": [1]}, "transfers[0].robots: expected 1 robot names"),
+])
+def test_malformed_transfers_name_the_field(changes, message):
+    with pytest.raises(PlanFormatError) as err:
+        validate_plan(two_team_scenario(), with_transfer(**changes))
+    assert str(err.value) == message
+
+
+def test_plan_io_and_validator_agree_on_lend():
+    # a team plan's lend names no borrower; both readers accept it with or without "to"
+    entry = {"makespan": 2, "actions": [act(1, "w1", "lend")]}
+    assert team_plan_from_json("team1", entry).actions == [act(1, "w1", "lend", to=None)]
+    assert first(lending_scenario(), entry, [Commitment("lend", "wet_worker", 1, 1)]) is None

@@ -22,14 +22,23 @@ class _PrefixFormatter(logging.Formatter):
         return f"{self._prefix}: {record.levelname.lower()}: {record.getMessage()}"
 
 
+class _StderrHandler(logging.Handler):
+    """Writes to the sys.stderr of the moment (tests and tools swap it)."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        try:
+            sys.stderr.write(self.format(record) + "\n")
+            sys.stderr.flush()
+        except Exception:  # noqa: BLE001 - logging must never raise
+            self.handleError(record)
+
+
 def to_stderr(prefix: str = "cogfactory") -> None:
     """Library warnings (and, with FACTORY_PLANNER_DEBUG set, debug lines) on stderr as
     `<prefix>: warning: ...`; idempotent."""
     logger = logging.getLogger(LIBRARY_LOGGER)
     logger.setLevel(logging.DEBUG if os.environ.get("FACTORY_PLANNER_DEBUG") else logging.WARNING)
-    logger.propagate = False
-    if not any(getattr(h, "_factory_stderr", False) for h in logger.handlers):
-        handler = logging.StreamHandler(sys.stderr)
+    if not any(isinstance(h, _StderrHandler) for h in logger.handlers):
+        handler = _StderrHandler()
         handler.setFormatter(_PrefixFormatter(prefix))
-        handler._factory_stderr = True  # type: ignore[attr-defined]
         logger.addHandler(handler)

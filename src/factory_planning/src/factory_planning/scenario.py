@@ -135,11 +135,6 @@ class Workspace:
         """The cell holding a map point (half-open cells); may be off the grid."""
         return self.cell_at_local(self.to_local(point))
 
-    def contains_local(self, point: Point) -> bool:
-        """Whether a workspace-frame point lies on the grid (half-open, like the cells)."""
-        return (0.0 <= point[0] < self.width * self.cell_size
-                and 0.0 <= point[1] < self.height * self.cell_size)
-
 
 @dataclass(frozen=True)
 class Toy:
