@@ -120,10 +120,12 @@ def test_time_estimate_trapezoid():
     # triangle regime: 2 sqrt(L / a)
     assert ff.trapezoid_time(0.2, 0.5, 0.5) == pytest.approx(2.0 * math.sqrt(0.4))
     small = Workspace(5, 3, 0.2)
-    assert small.time_estimate(0.05, 0.5, 0.5, (1, 1), (2, 1)) == pytest.approx(2.0 * math.sqrt(0.4))
+    assert small.time_estimate(0.05, 0.5, 0.5, (1, 1), (2, 1)) == \
+        pytest.approx(2.0 * math.sqrt(0.4))
     detoured = Workspace(5, 3, 1.0, [(3, 1)])
     path = detoured.path(0.3, (1, 1), (5, 1))
-    assert detoured.time_estimate(0.3, 0.5, 0.5, (1, 1), (5, 1)) == pytest.approx(2 * path.length + 1)
+    assert detoured.time_estimate(0.3, 0.5, 0.5, (1, 1), (5, 1)) == \
+        pytest.approx(2 * path.length + 1)
     assert detoured.time_estimate(0.3, 0.5, 0.5, (1, 1), (5, 1)) > 9.0
 
 

@@ -143,8 +143,8 @@ def test_every_answer_set_is_a_collaboration() -> None:
         ctl.load(str(mediator_encoding()))
         ctl.add("base", [], facts)
         ctl.ground([("base", [])])
-        models = []
-        ctl.solve(on_model=lambda m: models.append(m.symbols(shown=True)))
+        models: List[Any] = []
+        ctl.solve(on_model=lambda m, found=models: found.append(m.symbols(shown=True)))
         assert bool(models) == exhaustive_exists(data), f"seed {seed}"
         for symbols in models:
             rows = []

@@ -193,7 +193,8 @@ def test_no_help_possible_keeps_own_makespans():
 
 
 def test_infeasible_factory_names_each_team():
-    teams = [ModelTeam("team1", {"wet": 1}, 50, ["wet"]), ModelTeam("team2", {"wet": 1}, 3, ["wet"])]
+    teams = [ModelTeam("team1", {"wet": 1}, 50, ["wet"]),
+             ModelTeam("team2", {"wet": 1}, 3, ["wet"])]
     mediator = Mediator(factory(teams, {"wet": 1}, 6), teams)
     with pytest.raises(NoCollaboration) as err:
         mediator.coordinate()
@@ -232,8 +233,10 @@ def test_bind_transfers_renames_borrowed_robots_in_arrival_order():
     from factory_planning.mediator import Coordination
     coordination = Coordination(6, {"a": 3, "b": 4, "c": None},
                                 [("a", "c", 3, 1, "wet"), ("b", "c", 1, 1, "wet")])
-    plans = {"a": {"makespan": 4, "actions": [{"t": 3, "robot": "wa", "action": "lend", "to": None}]},
-             "b": {"makespan": 4, "actions": [{"t": 1, "robot": "wb", "action": "lend", "to": None}]},
+    plans = {"a": {"makespan": 4,
+                   "actions": [{"t": 3, "robot": "wa", "action": "lend", "to": None}]},
+             "b": {"makespan": 4,
+                   "actions": [{"t": 1, "robot": "wb", "action": "lend", "to": None}]},
              "c": {"makespan": 6, "actions": [
                  {"t": 2, "robot": "borrowed:wet:1", "action": "move", "to": [1, 2]},
                  {"t": 4, "robot": "borrowed:wet:2", "action": "move", "to": [1, 2]}]}}

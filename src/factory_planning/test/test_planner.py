@@ -41,6 +41,10 @@ def check_valid(sc: Scenario, plan, commitments=()) -> dict:
 # Breadth-first search over joint states (no battery, no charger): the reference optimum
 # ---------------------------------------------------------------------------------------------
 
+def diagonal(a, b) -> bool:
+    return abs(a[0] - b[0]) == 1 and abs(a[1] - b[1]) == 1
+
+
 def bfs_makespan(sc: Scenario, limit: int = 20, state=None) -> Optional[int]:
     """Minimum makespan by breadth-first search; `state` = (cells, tools, done) overrides the
     scenario's start (robots in scenario order, toys in scenario order)."""
@@ -100,8 +104,7 @@ def bfs_makespan(sc: Scenario, limit: int = 20, state=None) -> Optional[int]:
                     if pos[i] == nxt[k] and pos[k] == nxt[i]:
                         bad = True
                     block = {pos[i], nxt[i], (pos[i][0], nxt[i][1]), (nxt[i][0], pos[i][1])}
-                    diag = lambda a, b: abs(a[0] - b[0]) == 1 and abs(a[1] - b[1]) == 1
-                    if diag(pos[i], nxt[i]) and diag(pos[k], nxt[k]) and \
+                    if diagonal(pos[i], nxt[i]) and diagonal(pos[k], nxt[k]) and \
                             {pos[k], nxt[k]} == block - {pos[i], nxt[i]}:
                         bad = True
             processed = [a[1] for a in combo if a[0] == "process"]

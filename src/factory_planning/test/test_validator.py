@@ -155,7 +155,8 @@ BATTERY_ROBOTS = [{"name": "w1", "type": "wet_worker", "start": [1, 1], "battery
 
 def test_battery_runs_out():
     scenario = tiny_scenario(robots=BATTERY_ROBOTS)
-    assert first(scenario, VALID) == "battery-empty: team1 step 2 w1: battery is empty, cannot process"
+    assert first(scenario, VALID) == \
+        "battery-empty: team1 step 2 w1: battery is empty, cannot process"
 
 
 def test_charging_refills_and_the_worker_waits():
@@ -166,7 +167,8 @@ def test_charging_refills_and_the_worker_waits():
     assert first(scenario, charged).startswith("goal-incomplete")   # no battery violation
     busy = {"makespan": 2, "actions": [act(1, "c1", "charge", target="w1"),
                                        act(1, "w1", "move", to=[1, 2])]}
-    assert first(scenario, busy) == "charge-busy: team1 step 1 w1: the robot is charged and cannot move"
+    assert first(scenario, busy) == \
+        "charge-busy: team1 step 1 w1: the robot is charged and cannot move"
 
 
 def test_charge_rules():

@@ -75,12 +75,12 @@ class EnginePool:
         return results
 
     def close(self) -> None:
-        for process, conn in self.workers:
+        for _process, conn in self.workers:
             try:
                 conn.send(None)
             except (BrokenPipeError, OSError):
                 pass
-        for process, conn in self.workers:
+        for process, _conn in self.workers:
             process.join(timeout=5)
             if process.is_alive():
                 process.terminate()

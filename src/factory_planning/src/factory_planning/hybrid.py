@@ -49,9 +49,11 @@ class HybridError(RuntimeError):
 def load_module() -> Any:
     """The compiled feasibility module, or HybridError saying how to get it."""
     try:
-        import factory_feasibility as ff  # noqa: WPS433 - optional compiled dependency
-        ff.Workspace                       # a source tree without the built _core fails here
-    except (ImportError, AttributeError) as err:
+        import factory_feasibility as ff  # optional compiled dependency
+        if not hasattr(ff, "Workspace"):   # a source tree without the built _core
+            raise ImportError("factory_feasibility has no Workspace (the compiled _core is "
+                              "missing)")
+    except ImportError as err:
         raise HybridError(f"the feasibility module factory_feasibility is not importable "
                           f"({err}); {MODULE_HINT}") from None
     return ff

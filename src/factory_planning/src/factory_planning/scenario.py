@@ -225,7 +225,8 @@ class Scenario:
 def transfer_delay(transfer: TransferSpec, from_team: str, to_team: str, robot_type: str) -> int:
     """Delay(i, j, x) in steps: the override for the pair and type, else the default."""
     for override in transfer.delays:
-        if (override.from_team, override.to_team, override.type) == (from_team, to_team, robot_type):
+        if (override.from_team, override.to_team, override.type) == (from_team, to_team,
+                                                                     robot_type):
             return override.steps
     return transfer.delay
 
@@ -327,12 +328,14 @@ class _Parser:
     def integer(self, value: Any, path: str, minimum: Optional[int] = None,
                 maximum: Optional[int] = None, what: str = "") -> int:
         if isinstance(value, bool) or not isinstance(value, int):
-            self.fail(path, f"expected an integer, found {_describe(value)}", "write a whole number")
+            self.fail(path, f"expected an integer, found {_describe(value)}",
+                      "write a whole number")
         if minimum is not None and value < minimum:
             self.fail(path, f"{value} is below {minimum}{what}",
                       f"use a value of at least {minimum}")
         if maximum is not None and value > maximum:
-            self.fail(path, f"{value} is above {maximum}{what}", f"use a value of at most {maximum}")
+            self.fail(path, f"{value} is above {maximum}{what}",
+                      f"use a value of at most {maximum}")
         return value
 
     def number(self, value: Any, path: str, positive: bool = False) -> float:
@@ -377,7 +380,8 @@ class _Parser:
 
     def scenario(self, document: Any) -> Scenario:
         if document is None:
-            self.fail("", "the file is empty", "write the factory:, robot_types: and teams: sections")
+            self.fail("", "the file is empty",
+                      "write the factory:, robot_types: and teams: sections")
         top = self.mapping(document, "", ("factory", "robot_types", "teams"))
         factory = self.mapping(top["factory"], "factory", ("name", "max_makespan"),
                                ("step_duration", "transfer"))
@@ -607,7 +611,8 @@ class _Parser:
                           "give every toy of a team its own id")
             slot = self.integer(raw["slot"], f"{toy_path}.slot")
             if not 1 <= slot <= workspace.width:
-                self.fail(f"{toy_path}.slot", f"slot {slot} is outside the line 1..{workspace.width}",
+                self.fail(f"{toy_path}.slot",
+                          f"slot {slot} is outside the line 1..{workspace.width}",
                           f"use a slot in 1..{workspace.width}")
             line_cell = workspace.line_cell(slot)
             if line_cell in workspace.obstacles:

@@ -91,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"cogfactory: {scenario.source}: {err}", file=sys.stderr)
         return EXIT_NO_SOLUTION
     except (MediatorError, TeamWorkerError) as err:
-        raise CommandError(f"{scenario.source}: {err}", code=EXIT_CHECK_FAILED)
+        raise CommandError(f"{scenario.source}: {err}", code=EXIT_CHECK_FAILED) from None
     violations = validate_plan(scenario, plan)
     if violations:
         raise CommandError(f"{scenario.source}: the global plan fails validation: "

@@ -23,13 +23,14 @@ def run(args: argparse.Namespace) -> int:
         with open(args.plan, encoding="utf-8") as stream:
             plan = json.load(stream)
     except OSError as err:
-        raise CommandError(f"{args.plan}: cannot read the plan ({err.strerror}); check the path")
+        raise CommandError(f"{args.plan}: cannot read the plan ({err.strerror}); "
+                           "check the path") from None
     except json.JSONDecodeError as err:
-        raise CommandError(f"{args.plan}: line {err.lineno}: malformed JSON ({err.msg})")
+        raise CommandError(f"{args.plan}: line {err.lineno}: malformed JSON ({err.msg})") from None
     try:
         violations = validate_plan(scenario, plan)
     except PlanFormatError as err:
-        raise CommandError(f"{args.plan}: {err}")
+        raise CommandError(f"{args.plan}: {err}") from None
     if violations:
         print(str(violations[0]))
         return EXIT_CHECK_FAILED
