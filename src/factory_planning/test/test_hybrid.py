@@ -18,6 +18,7 @@ import pytest
 
 from factory_planning import hybrid
 from factory_planning.costs import trapezoid_time_s
+from factory_planning.instance import neighbour_moves
 from factory_planning.plan_io import TeamPlan, team_plan_to_json
 from factory_planning.protocol import Query
 from factory_planning.scenario import Scenario, ScenarioError, parse_scenario
@@ -179,7 +180,8 @@ def test_int_checks_only_moves_the_search_considers():
     _, pre = plan_for(narrow_document({"moves": "pre", "boxes": [SHELF]}))
     _, interleaved = plan_for(narrow_document({"moves": "int", "boxes": [SHELF]}))
     # PRE checks every pair of neighbouring free cells, INT a subset of the grid's moves
-    neighbours = len(hybrid.neighbour_moves(5, 3, frozenset({(3, 2)})))
+    scenario = parse_scenario(narrow_document(None), "plain")
+    neighbours = len(neighbour_moves(scenario.team("team1").workspace))
     assert pre.stats["feasibility"]["move_checks"] == neighbours
     assert 0 < interleaved.stats["feasibility"]["move_checks"] < neighbours
 

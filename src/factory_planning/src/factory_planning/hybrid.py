@@ -27,7 +27,7 @@ from typing import Any, Dict, FrozenSet, Iterable, List, Optional, Sequence, Set
 import clingo
 
 from factory_planning.costs import MoveTimeEstimate, trapezoid_time_s
-from factory_planning.instance import Instance
+from factory_planning.instance import Instance, neighbour_moves
 from factory_planning.paths import team_encoding
 from factory_planning.plan_schema import parse_borrowed
 from factory_planning.scenario import (DEFAULT_RADIUS_M, FEASIBILITY_COLLISIONS,
@@ -57,22 +57,6 @@ def load_module() -> Any:
         raise HybridError(f"the feasibility module factory_feasibility is not importable "
                           f"({err}); {MODULE_HINT}") from None
     return ff
-
-
-def neighbour_moves(width: int, height: int, obstacles: FrozenSet[Cell]) -> List[Move]:
-    """All moves to one of the 8 neighbours between free cells (the candidates PRE checks)."""
-    moves = []
-    for y in range(1, height + 1):
-        for x in range(1, width + 1):
-            if (x, y) in obstacles:
-                continue
-            for dx in (-1, 0, 1):
-                for dy in (-1, 0, 1):
-                    to = (x + dx, y + dy)
-                    if ((dx, dy) != (0, 0) and 1 <= to[0] <= width and 1 <= to[1] <= height
-                            and to not in obstacles):
-                        moves.append(((x, y), to))
-    return moves
 
 
 @dataclass
@@ -171,7 +155,7 @@ class Feasibility:
         """Every candidate move checked for every type: (union, per-type feasible sets)."""
         if self._pre is None:
             ws = self.team.workspace
-            candidates = neighbour_moves(ws.width, ws.height, ws.obstacles)
+            candidates = neighbour_moves(ws)
             per_type = {x: {m for m in candidates if self.move_ok(x, *m)}
                         for x in self.types_of()}
             union = [m for m in candidates if any(m in s for s in per_type.values())]

@@ -65,9 +65,9 @@ def _cell(cell: Cell) -> str:
     return f"({cell[0]},{cell[1]})"
 
 
-def allowed_moves(workspace: Workspace) -> List[Tuple[Cell, Cell]]:
-    """Directed moves to one of the 8 neighbours that are inside, free, and do not cut a corner
-    past an obstacle (either orthogonal cell of a diagonal move being an obstacle)."""
+def neighbour_moves(workspace: Workspace) -> List[Tuple[Cell, Cell]]:
+    """Directed moves to one of the 8 neighbours between free cells, corner cuts included
+    (the candidates the PRE feasibility check is asked about)."""
     moves = []
     for (x, y) in workspace.cells():
         if not workspace.free((x, y)):
@@ -75,13 +75,18 @@ def allowed_moves(workspace: Workspace) -> List[Tuple[Cell, Cell]]:
         for dx in (-1, 0, 1):
             for dy in (-1, 0, 1):
                 to = (x + dx, y + dy)
-                if (dx, dy) == (0, 0) or not workspace.free(to):
-                    continue
-                if dx and dy and (not workspace.free((x + dx, y))
-                                  or not workspace.free((x, y + dy))):
-                    continue
-                moves.append(((x, y), to))
+                if (dx, dy) != (0, 0) and workspace.free(to):
+                    moves.append(((x, y), to))
     return moves
+
+
+def allowed_moves(workspace: Workspace) -> List[Tuple[Cell, Cell]]:
+    """The grid rule of DESIGN §4: moves to one of the 8 neighbours that are inside, free, and
+    do not cut a corner past an obstacle (either orthogonal cell of a diagonal move being an
+    obstacle)."""
+    return [(a, b) for a, b in neighbour_moves(workspace)
+            if a[0] == b[0] or a[1] == b[1]
+            or (workspace.free((b[0], a[1])) and workspace.free((a[0], b[1])))]
 
 
 def shortest_paths(cells: Iterable[Cell], moves: Sequence[Tuple[Cell, Cell]]
