@@ -1,5 +1,5 @@
 """The team's query engine: answers the mediator's yes/no questions (DESIGN §4, Q1-Q3) with one
-long-lived `solver.TeamSolver` and an `protocol.AnswerCache`, and runs the searches built on
+long-lived `solver.TeamSolver` and a `protocol.AnswerCache`, and runs the searches built on
 them: the minimum makespan, earliest lend and latest borrow steps (binary searches).
 
 Every model found is read for further yes answers (`QueryEngine.model_facts`): its completion
