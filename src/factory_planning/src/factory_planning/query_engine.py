@@ -52,11 +52,6 @@ class QueryEngine:
         self.cache = AnswerCache()
         self.stats = EngineStats()
         self._solver: Optional[TeamSolver] = None
-        self.last_model: Optional[Model] = None
-
-    @property
-    def solver(self) -> TeamSolver:
-        return self.solver_for(self.instance.horizon)
 
     def solver_for(self, limit: int) -> TeamSolver:
         """A Control grounded for a horizon H >= limit. A grounding for H answers every
@@ -117,7 +112,6 @@ class QueryEngine:
         if model is None:
             self.cache.add(q, False)
             return False
-        self.last_model = model
         self.cache.add(q, True)
         for fact in self.model_facts(model, q):
             self.cache.add(fact, True)
