@@ -7,7 +7,7 @@ endif()
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS factory_msgs message_generation roscpp)
+find_package(catkin REQUIRED COMPONENTS factory_geometry factory_msgs message_generation roscpp)
 find_package(ompl REQUIRED)
 # Debian's pybind11-dev; finds the interpreter catkin was configured with (PYTHON_EXECUTABLE).
 find_package(pybind11 CONFIG REQUIRED)
@@ -20,19 +20,19 @@ generate_messages(DEPENDENCIES factory_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS factory_msgs message_runtime roscpp
+  CATKIN_DEPENDS factory_geometry factory_msgs message_runtime roscpp
   DEPENDS OMPL
 )
 
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 
-# ROS-free core: geometry, OMPL planning, cache.
+# ROS-free core: geometry, OMPL planning, cache (cells and points from factory_geometry).
 add_library(${PROJECT_NAME}_core
   src/geometry.cpp
   src/workspace.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${OMPL_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core ${factory_geometry_LIBRARIES} ${OMPL_LIBRARIES})
 
 # Python module factory_feasibility._core, placed inside the devel-space Python package.
 # (pybind11_add_module without its extras, spelled out so that catkin_lint can follow it.)

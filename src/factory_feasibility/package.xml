@@ -12,6 +12,7 @@
   <build_depend>python3-dev</build_depend>
   <depend>ompl</depend>  <!-- Debian: libompl-dev -->
   <depend>roscpp</depend>
+  <depend>factory_geometry</depend>
   <depend>factory_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
   <test_depend>rostest</test_depend>

@@ -5,7 +5,6 @@
 //   srv     ~check_move (factory_feasibility/CheckMove)
 #include <cmath>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,6 +18,8 @@
 
 namespace factory_feasibility
 {
+using factory_geometry::Cell;
+
 namespace
 {
 
@@ -51,12 +52,12 @@ bool readPair(const XmlRpc::XmlRpcValue& v, int& a, int& b)
 
 std::string cellList(const std::vector<Cell>& cells)
 {
-  std::ostringstream out;
-  for (std::size_t i = 0; i < cells.size(); ++i)
+  std::string out;
+  for (const Cell& c : cells)
   {
-    out << (i ? " " : "") << "(" << cells[i].x << "," << cells[i].y << ")";
+    out += (out.empty() ? "" : " ") + factory_geometry::formatCell(c);
   }
-  return cells.empty() ? std::string("none") : out.str();
+  return cells.empty() ? std::string("none") : out;
 }
 
 /// Fills the settings from the parameter server; returns an error message or "".

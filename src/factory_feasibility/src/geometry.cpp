@@ -6,20 +6,21 @@
 
 namespace factory_feasibility
 {
+using factory_geometry::Point2D;
 
-double distance(const Point2& a, const Point2& b)
+double distance(const Point2D& a, const Point2D& b)
 {
   return std::hypot(a.x - b.x, a.y - b.y);
 }
 
-double pointBoxDistance(const Point2& p, const Box& box)
+double pointBoxDistance(const Point2D& p, const Box& box)
 {
   const double dx = std::max({ box.min_x - p.x, 0.0, p.x - box.max_x });
   const double dy = std::max({ box.min_y - p.y, 0.0, p.y - box.max_y });
   return std::hypot(dx, dy);
 }
 
-double pointSegmentDistance(const Point2& p, const Point2& a, const Point2& b)
+double pointSegmentDistance(const Point2D& p, const Point2D& a, const Point2D& b)
 {
   const double vx = b.x - a.x;
   const double vy = b.y - a.y;
@@ -32,7 +33,7 @@ double pointSegmentDistance(const Point2& p, const Point2& a, const Point2& b)
   return std::hypot(a.x + t * vx - p.x, a.y + t * vy - p.y);
 }
 
-bool segmentIntersectsBox(const Point2& a, const Point2& b, const Box& box)
+bool segmentIntersectsBox(const Point2D& a, const Point2D& b, const Box& box)
 {
   // Clip the parameter interval [0, 1] against the four half-planes of the box.
   double t0 = 0.0;
@@ -66,7 +67,7 @@ bool segmentIntersectsBox(const Point2& a, const Point2& b, const Box& box)
   return true;
 }
 
-double segmentBoxDistance(const Point2& a, const Point2& b, const Box& box)
+double segmentBoxDistance(const Point2D& a, const Point2D& b, const Box& box)
 {
   if (segmentIntersectsBox(a, b, box))
   {
@@ -75,17 +76,17 @@ double segmentBoxDistance(const Point2& a, const Point2& b, const Box& box)
   // Two disjoint convex sets in the plane: the minimum distance is reached at a vertex of one
   // of them, i.e. at a segment endpoint (against the box) or at a box corner (against the segment).
   double best = std::min(pointBoxDistance(a, box), pointBoxDistance(b, box));
-  const Point2 corners[4] = {
+  const Point2D corners[4] = {
     { box.min_x, box.min_y }, { box.max_x, box.min_y }, { box.max_x, box.max_y }, { box.min_x, box.max_y }
   };
-  for (const Point2& c : corners)
+  for (const Point2D& c : corners)
   {
     best = std::min(best, pointSegmentDistance(c, a, b));
   }
   return best;
 }
 
-double minDistanceLinearMotion(const Point2& p0, const Point2& p1, const Point2& q0, const Point2& q1,
+double minDistanceLinearMotion(const Point2D& p0, const Point2D& p1, const Point2D& q0, const Point2D& q1,
                                double* t_min)
 {
   // Relative position d(t) = d0 + t v; |d(t)|^2 is a convex quadratic in t.

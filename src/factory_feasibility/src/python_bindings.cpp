@@ -21,19 +21,19 @@ namespace
 
 using PyCell = std::pair<int, int>;
 
-ff::Cell toCell(const PyCell& c)
+factory_geometry::Cell toCell(const PyCell& c)
 {
-  return ff::Cell{ c.first, c.second };
+  return factory_geometry::Cell{ c.first, c.second };
 }
 
-PyCell fromCell(const ff::Cell& c)
+PyCell fromCell(const factory_geometry::Cell& c)
 {
   return PyCell{ c.x, c.y };
 }
 
-std::vector<ff::Cell> toCells(const std::vector<PyCell>& cells)
+std::vector<factory_geometry::Cell> toCells(const std::vector<PyCell>& cells)
 {
-  std::vector<ff::Cell> out;
+  std::vector<factory_geometry::Cell> out;
   out.reserve(cells.size());
   for (const PyCell& c : cells)
   {
@@ -89,7 +89,7 @@ PYBIND11_MODULE(_core, m)
       .def_property_readonly("waypoints",
                              [](const ff::PathResult& r) {
                                std::vector<std::pair<double, double>> out;
-                               for (const ff::Point2& p : r.waypoints)
+                               for (const factory_geometry::Point2D& p : r.waypoints)
                                {
                                  out.emplace_back(p.x, p.y);
                                }
@@ -119,7 +119,7 @@ PYBIND11_MODULE(_core, m)
           "obstacles",
           [](const ff::Workspace& w) {
             std::vector<PyCell> out;
-            for (const ff::Cell& c : w.obstacleCells())
+            for (const factory_geometry::Cell& c : w.obstacleCells())
             {
               out.push_back(fromCell(c));
             }
@@ -129,7 +129,7 @@ PYBIND11_MODULE(_core, m)
       .def(
           "cell_centre",
           [](const ff::Workspace& w, const PyCell& c) {
-            const ff::Point2 p = w.cellCentre(toCell(c));
+            const factory_geometry::Point2D p = w.cellCentre(toCell(c));
             return std::make_pair(p.x, p.y);
           },
           py::arg("cell"))

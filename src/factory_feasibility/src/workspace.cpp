@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
 #include <ompl/base/MotionValidator.h>
@@ -27,28 +26,14 @@ namespace og = ompl::geometric;
 
 namespace factory_feasibility
 {
-
-bool operator==(const Cell& a, const Cell& b)
-{
-  return a.x == b.x && a.y == b.y;
-}
-
-bool operator<(const Cell& a, const Cell& b)
-{
-  return a.x < b.x || (a.x == b.x && a.y < b.y);
-}
+using factory_geometry::Cell;
+using factory_geometry::formatCell;
+using factory_geometry::Point2D;
 
 namespace
 {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-std::string cellText(const Cell& c)
-{
-  std::ostringstream out;
-  out << "(" << c.x << "," << c.y << ")";
-  return out.str();
-}
 
 /// OMPL's global seed can be set only once per process, before the first RNG exists; every
 /// query additionally seeds its own sampler, planner and simplifier (see querySeed), so the
@@ -80,7 +65,7 @@ struct DiscWorld
   double height_m;
   const std::vector<Box>* boxes;
 
-  bool pointFree(const Point2& p) const
+  bool pointFree(const Point2D& p) const
   {
     const double r = radius_m - tolerance_m;
     if (p.x < r || p.y < r || p.x > width_m - r || p.y > height_m - r)
@@ -97,7 +82,7 @@ struct DiscWorld
     return true;
   }
 
-  bool segmentFree(const Point2& a, const Point2& b) const
+  bool segmentFree(const Point2D& a, const Point2D& b) const
   {
     // The free region inside the walls is a rectangle, hence convex: both endpoints inside
     // means the whole segment is inside.
@@ -117,10 +102,10 @@ struct DiscWorld
   }
 };
 
-Point2 toPoint(const ob::State* state)
+Point2D toPoint(const ob::State* state)
 {
   const auto* s = state->as<ob::RealVectorStateSpace::StateType>();
-  return Point2{ s->values[0], s->values[1] };
+  return Point2D{ s->values[0], s->values[1] };
 }
 
 class DiscValidityChecker : public ob::StateValidityChecker
@@ -172,14 +157,14 @@ public:
       return true;
     }
     // Bisection for the largest free prefix; s1 is a tree state and hence valid.
-    const Point2 a = toPoint(s1);
-    const Point2 b = toPoint(s2);
+    const Point2D a = toPoint(s1);
+    const Point2D b = toPoint(s2);
     double lo = 0.0;
     double hi = 1.0;
     for (int i = 0; i < 40; ++i)
     {
       const double mid = 0.5 * (lo + hi);
-      const Point2 m{ a.x + mid * (b.x - a.x), a.y + mid * (b.y - a.y) };
+      const Point2D m{ a.x + mid * (b.x - a.x), a.y + mid * (b.y - a.y) };
       if (world_.segmentFree(a, m))
       {
         lo = mid;
@@ -229,7 +214,7 @@ public:
   }
 };
 
-double polylineLength(const std::vector<Point2>& points)
+double polylineLength(const std::vector<Point2D>& points)
 {
   double length = 0.0;
   for (std::size_t i = 1; i < points.size(); ++i)
@@ -241,13 +226,13 @@ double polylineLength(const std::vector<Point2>& points)
 
 /// Deterministic exact shortcutting: from each kept waypoint jump to the farthest later
 /// waypoint that is reachable in a straight line.
-std::vector<Point2> shortcut(const DiscWorld& world, const std::vector<Point2>& points)
+std::vector<Point2D> shortcut(const DiscWorld& world, const std::vector<Point2D>& points)
 {
   if (points.size() < 3)
   {
     return points;
   }
-  std::vector<Point2> out{ points.front() };
+  std::vector<Point2D> out{ points.front() };
   std::size_t i = 0;
   while (i + 1 < points.size())
   {
@@ -285,6 +270,9 @@ Workspace::Workspace(const WorkspaceSettings& settings, const PlannerSettings& p
   {
     throw std::invalid_argument("planner settings: max_planning_time and max_iterations must be > 0");
   }
+  grid_.cell_size = settings_.cell_size_m;  // the workspace frame itself: origin 0
+  grid_.width = settings_.width;
+  grid_.height = settings_.height;
   for (const Cell& c : settings_.obstacles)
   {
     checkCell(c, "workspace obstacles");
@@ -296,21 +284,21 @@ Workspace::Workspace(const WorkspaceSettings& settings, const PlannerSettings& p
   rebuildBoxes();
 }
 
-Point2 Workspace::cellCentre(const Cell& cell) const
+Point2D Workspace::cellCentre(const Cell& cell) const
 {
-  return Point2{ (cell.x - 0.5) * settings_.cell_size_m, (cell.y - 0.5) * settings_.cell_size_m };
+  return grid_.cellCentreLocal(cell);
 }
 
 bool Workspace::insideGrid(const Cell& cell) const
 {
-  return cell.x >= 1 && cell.x <= settings_.width && cell.y >= 1 && cell.y <= settings_.height;
+  return grid_.contains(cell);
 }
 
 void Workspace::checkCell(const Cell& cell, const char* what) const
 {
   if (!insideGrid(cell))
   {
-    throw std::invalid_argument(std::string(what) + ": cell " + cellText(cell) + " is outside the " +
+    throw std::invalid_argument(std::string(what) + ": cell " + formatCell(cell) + " is outside the " +
                                 std::to_string(settings_.width) + "x" + std::to_string(settings_.height) +
                                 " grid (x = 1.." + std::to_string(settings_.width) + ", y = 1.." +
                                 std::to_string(settings_.height) + ")");
@@ -432,14 +420,14 @@ void Workspace::invalidate()
 
 // --- geometry helpers --------------------------------------------------------------------
 
-bool Workspace::pointFree(double radius_m, const Point2& p) const
+bool Workspace::pointFree(double radius_m, const Point2D& p) const
 {
   const DiscWorld world{ radius_m, planner_.tolerance_m, settings_.width * settings_.cell_size_m,
                          settings_.height * settings_.cell_size_m, &boxes_ };
   return world.pointFree(p);
 }
 
-bool Workspace::segmentFree(double radius_m, const Point2& a, const Point2& b) const
+bool Workspace::segmentFree(double radius_m, const Point2D& a, const Point2D& b) const
 {
   const DiscWorld world{ radius_m, planner_.tolerance_m, settings_.width * settings_.cell_size_m,
                          settings_.height * settings_.cell_size_m, &boxes_ };
@@ -564,8 +552,8 @@ PathResult Workspace::computePath(double radius_m, const Cell& from, const Cell&
   result.length_m = kInfinity;
   const DiscWorld world{ radius_m, planner_.tolerance_m, settings_.width * settings_.cell_size_m,
                          settings_.height * settings_.cell_size_m, &boxes_ };
-  const Point2 a = cellCentre(from);
-  const Point2 b = cellCentre(to);
+  const Point2D a = cellCentre(from);
+  const Point2D b = cellCentre(to);
   if (!world.pointFree(a) || !world.pointFree(b))
   {
     return result;
@@ -631,7 +619,7 @@ PathResult Workspace::computePath(double radius_m, const Cell& from, const Cell&
     SeededSimplifier simplifier(si, seed);
     simplifier.simplifyMax(path);
   }
-  std::vector<Point2> points;
+  std::vector<Point2D> points;
   points.reserve(path.getStateCount());
   for (std::size_t i = 0; i < path.getStateCount(); ++i)
   {
@@ -705,8 +693,8 @@ double Workspace::timeEstimate(const RobotFootprint& robot, const Cell& from, co
 std::vector<std::pair<std::size_t, std::size_t>> Workspace::concurrentMotionCollides(const std::vector<Move>& moves)
 {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
-  std::vector<Point2> starts;
-  std::vector<Point2> ends;
+  std::vector<Point2D> starts;
+  std::vector<Point2D> ends;
   for (std::size_t i = 0; i < moves.size(); ++i)
   {
     checkRadius(moves[i].radius_m);

@@ -6,7 +6,7 @@
 #include "factory_feasibility/geometry.h"
 
 using factory_feasibility::Box;
-using factory_feasibility::Point2;
+using factory_geometry::Point2D;
 using factory_feasibility::minDistanceLinearMotion;
 using factory_feasibility::pointBoxDistance;
 using factory_feasibility::segmentBoxDistance;

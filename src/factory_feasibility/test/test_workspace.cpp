@@ -10,7 +10,7 @@
 #include "factory_feasibility/workspace.h"
 
 using factory_feasibility::Box;
-using factory_feasibility::Cell;
+using factory_geometry::Cell;
 using factory_feasibility::Move;
 using factory_feasibility::PathResult;
 using factory_feasibility::PlannerSettings;

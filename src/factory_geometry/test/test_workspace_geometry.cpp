@@ -52,6 +52,26 @@ TEST(WorkspaceGeometry, CellAtInvertsCellCentre)
     }
 }
 
+// The drivers' cell centres (move goals) before they used this library.
+TEST(WorkspaceGeometry, CellCentreOnTheIdentityAndARotatedOrigin)
+{
+  WorkspaceGeometry ws;
+  ws.cell_size = 0.5;
+  Pose2D c = ws.cellCentre(cell(1, 1));
+  EXPECT_DOUBLE_EQ(c.x, 0.25);
+  EXPECT_DOUBLE_EQ(c.y, 0.25);
+  c = ws.cellCentre(cell(5, 3));
+  EXPECT_DOUBLE_EQ(c.x, 2.25);
+  EXPECT_DOUBLE_EQ(c.y, 1.25);
+  ws.origin_x = 4.0;
+  ws.origin_y = 1.0;
+  ws.origin_yaw = M_PI / 2;
+  c = ws.cellCentre(cell(2, 1));  // local (0.75, 0.25) rotated by 90 deg
+  EXPECT_NEAR(c.x, 4.0 - 0.25, 1e-12);
+  EXPECT_NEAR(c.y, 1.0 + 0.75, 1e-12);
+  EXPECT_EQ(ws.cellAt(c.x, c.y), cell(2, 1));
+}
+
 TEST(WorkspaceGeometry, CellBoundsAreHalfOpen)
 {
   WorkspaceGeometry ws;  // identity origin, 0.5 m cells
@@ -93,9 +113,19 @@ TEST(Pose2D, ComposeWithInverseIsIdentity)
   EXPECT_NEAR(id.yaw, 0.0, 1e-12);
 }
 
+TEST(Pose2D, ComposeWithInverseIsIdentityForAnyPose)
+{
+  const Pose2D a{ 1.0, -2.0, 0.7 };
+  const Pose2D i = compose(a, inverse(a));
+  EXPECT_NEAR(i.x, 0.0, 1e-12);
+  EXPECT_NEAR(i.y, 0.0, 1e-12);
+  EXPECT_NEAR(i.yaw, 0.0, 1e-12);
+}
+
 TEST(Pose2D, NormalizeAngleWrapsIntoHalfOpenRange)
 {
   EXPECT_NEAR(normalizeAngle(3 * M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(normalizeAngle(-3 * M_PI / 2), M_PI / 2, 1e-12);
   EXPECT_NEAR(normalizeAngle(-M_PI), M_PI, 1e-12);
   EXPECT_NEAR(normalizeAngle(-0.5), -0.5, 1e-12);
 }

@@ -3,15 +3,11 @@
 #ifndef FACTORY_FEASIBILITY_GEOMETRY_H
 #define FACTORY_FEASIBILITY_GEOMETRY_H
 
+#include "factory_geometry/workspace_geometry.h"
+
 namespace factory_feasibility
 {
-
-/// A point in the workspace frame [m].
-struct Point2
-{
-  double x = 0.0;
-  double y = 0.0;
-};
+// Points are factory_geometry::Point2D in the workspace frame [m].
 
 /// An axis-aligned box in the workspace frame [m]; min <= max on both axes.
 struct Box
@@ -22,25 +18,25 @@ struct Box
   double max_y = 0.0;
 };
 
-double distance(const Point2& a, const Point2& b);
+double distance(const factory_geometry::Point2D& a, const factory_geometry::Point2D& b);
 
 /// Euclidean distance from p to the closed box (0 inside).
-double pointBoxDistance(const Point2& p, const Box& box);
+double pointBoxDistance(const factory_geometry::Point2D& p, const Box& box);
 
 /// Distance from p to the closed segment [a, b].
-double pointSegmentDistance(const Point2& p, const Point2& a, const Point2& b);
+double pointSegmentDistance(const factory_geometry::Point2D& p, const factory_geometry::Point2D& a, const factory_geometry::Point2D& b);
 
 /// True if the closed segment [a, b] touches the closed box (Liang-Barsky clipping).
-bool segmentIntersectsBox(const Point2& a, const Point2& b, const Box& box);
+bool segmentIntersectsBox(const factory_geometry::Point2D& a, const factory_geometry::Point2D& b, const Box& box);
 
 /// Minimum Euclidean distance between the closed segment [a, b] and the closed box.
 /// A disc of radius r swept along [a, b] is free of the box iff this is >= r.
-double segmentBoxDistance(const Point2& a, const Point2& b, const Box& box);
+double segmentBoxDistance(const factory_geometry::Point2D& a, const factory_geometry::Point2D& b, const Box& box);
 
 /// Minimum over t in [0, 1] of |p(t) - q(t)| for p(t) = p0 + t (p1 - p0) and
 /// q(t) = q0 + t (q1 - q0): both points move linearly over the same interval (closed form).
 /// If t_min is not null it receives the first time where the minimum is reached.
-double minDistanceLinearMotion(const Point2& p0, const Point2& p1, const Point2& q0, const Point2& q1,
+double minDistanceLinearMotion(const factory_geometry::Point2D& p0, const factory_geometry::Point2D& p1, const factory_geometry::Point2D& q0, const factory_geometry::Point2D& q1,
                                double* t_min = nullptr);
 
 /// Rest-to-rest time [s] to travel length_m [m] with a trapezoidal velocity profile limited

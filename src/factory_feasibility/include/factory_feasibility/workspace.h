@@ -14,19 +14,13 @@
 #include <vector>
 
 #include "factory_feasibility/geometry.h"
+#include "factory_geometry/workspace_geometry.h"
 
 namespace factory_feasibility
 {
 
-/// A grid cell, 1-based: x = 1..W west to east, y = 1..H south to north (DESIGN section 3).
-struct Cell
-{
-  int x = 0;
-  int y = 0;
-};
-
-bool operator==(const Cell& a, const Cell& b);
-bool operator<(const Cell& a, const Cell& b);
+// Cells are factory_geometry::Cell, 1-based: x = 1..W west to east, y = 1..H south to north
+// (DESIGN section 3); points are factory_geometry::Point2D in the workspace frame.
 
 /// Static geometry of one team workspace. The grid spans [0, W*cell] x [0, H*cell] in the
 /// workspace frame and its boundary is a wall.
@@ -35,7 +29,7 @@ struct WorkspaceSettings
   int width = 0;                  // W: columns
   int height = 0;                 // H: rows
   double cell_size_m = 0.5;       // [m] edge length of one cell
-  std::vector<Cell> obstacles;    // static obstacle cells (each occupies its whole cell)
+  std::vector<factory_geometry::Cell> obstacles;    // static obstacle cells (each occupies its whole cell)
 };
 
 /// How the sampling-based planner is bounded and seeded.
@@ -60,8 +54,8 @@ struct RobotFootprint
 struct Move
 {
   double radius_m = 0.15;  // [m]
-  Cell from;
-  Cell to;
+  factory_geometry::Cell from;
+  factory_geometry::Cell to;
 };
 
 /// Result of a path query between two cell centres.
@@ -71,7 +65,7 @@ struct PathResult
   bool straight = false;         // the straight segment is free, no sampling was needed
   bool budget_exhausted = false; // RRT-Connect stopped at its iteration/time bound without a path
   double length_m = 0.0;         // [m] length of the (shortened) path; +inf if infeasible
-  std::vector<Point2> waypoints; // from centre ... to centre, empty if infeasible
+  std::vector<factory_geometry::Point2D> waypoints; // from centre ... to centre, empty if infeasible
 };
 
 /// Counters of a workspace; every public query counts as one check.
@@ -96,73 +90,74 @@ public:
   const PlannerSettings& plannerSettings() const { return planner_; }
 
   /// Centre of a cell in the workspace frame [m]: ((x - 0.5) * cell, (y - 0.5) * cell).
-  Point2 cellCentre(const Cell& cell) const;
-  bool insideGrid(const Cell& cell) const;
+  factory_geometry::Point2D cellCentre(const factory_geometry::Cell& cell) const;
+  bool insideGrid(const factory_geometry::Cell& cell) const;
 
   // --- Perceived obstacles (PRE). Any change flushes the cache. ---
   /// Adds an occupied cell; returns false if it was already an obstacle.
-  bool addPerceivedObstacle(const Cell& cell);
+  bool addPerceivedObstacle(const factory_geometry::Cell& cell);
   /// Adds an arbitrary box [m] (e.g. a detected object that does not fill its cell).
   void addPerceivedBox(const Box& box);
   /// Replaces all perceived cells (boxes are kept); returns true if the set changed.
-  bool setPerceivedObstacles(const std::vector<Cell>& cells);
+  bool setPerceivedObstacles(const std::vector<factory_geometry::Cell>& cells);
   /// Removes every perceived cell and box.
   void clearPerceivedObstacles();
   /// Static and perceived obstacle cells, sorted, without duplicates.
-  std::vector<Cell> obstacleCells() const;
-  bool isObstacleCell(const Cell& cell) const;
+  std::vector<factory_geometry::Cell> obstacleCells() const;
+  bool isObstacleCell(const factory_geometry::Cell& cell) const;
   std::vector<Box> obstacleBoxes() const;
 
   // --- Queries; cells outside the grid throw std::invalid_argument. ---
   /// True if the disc at the cell centre is inside the walls and clear of every obstacle.
-  bool cellFree(double radius_m, const Cell& cell) const;
+  bool cellFree(double radius_m, const factory_geometry::Cell& cell) const;
   /// Exact check of the straight move between cell centres: the swept disc stays inside the
   /// walls and its segment keeps distance >= radius from every obstacle box.
-  bool straightSegmentFree(const RobotFootprint& robot, const Cell& from, const Cell& to);
+  bool straightSegmentFree(const RobotFootprint& robot, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
   /// The DESIGN section 4 move rule: `to` is one of the 8 neighbours of `from` (or `from`
   /// itself), neither is an obstacle cell, and the straight move is free for the footprint
   /// (so a diagonal that cuts the corner of an obstacle is infeasible).
-  bool moveFeasible(const RobotFootprint& robot, const Cell& from, const Cell& to);
+  bool moveFeasible(const RobotFootprint& robot, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
   /// Some collision-free path exists (straight segment first, else OMPL RRT-Connect in R2).
-  bool pathExists(const RobotFootprint& robot, const Cell& from, const Cell& to);
+  bool pathExists(const RobotFootprint& robot, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
   /// The path behind pathExists, oriented from `from` to `to`.
-  PathResult plan(const RobotFootprint& robot, const Cell& from, const Cell& to);
+  PathResult plan(const RobotFootprint& robot, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
   /// Seconds to drive the shortened path rest to rest with the robot's trapezoidal profile;
   /// +inf if no path exists.
-  double timeEstimate(const RobotFootprint& robot, const Cell& from, const Cell& to);
+  double timeEstimate(const RobotFootprint& robot, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
   /// Pairs (i, j), i < j, of moves whose discs overlap at some time of the common interval
   /// [0, 1] when every robot moves linearly from its `from` to its `to` centre.
   std::vector<std::pair<std::size_t, std::size_t>> concurrentMotionCollides(const std::vector<Move>& moves);
 
   /// Every feasible move (moveFeasible) of the 8-neighbourhood, for PRE pre-computation.
-  std::vector<std::pair<Cell, Cell>> feasibleMoves(const RobotFootprint& robot);
+  std::vector<std::pair<factory_geometry::Cell, factory_geometry::Cell>> feasibleMoves(const RobotFootprint& robot);
 
   FeasibilityStats stats() const;
   void resetStats();
   void clearCache();
 
   /// Seed used for the RRT-Connect run of one query (documented for reproducibility).
-  std::uint32_t querySeed(double radius_m, const Cell& from, const Cell& to) const;
+  std::uint32_t querySeed(double radius_m, const factory_geometry::Cell& from, const factory_geometry::Cell& to) const;
 
 private:
   // Cache key: radius in micrometres and the unordered pair of cells (canonical order).
   using Key = std::tuple<long long, int, int, int, int>;
 
-  void checkCell(const Cell& cell, const char* what) const;
+  void checkCell(const factory_geometry::Cell& cell, const char* what) const;
   /// Validates one single-robot query (throws std::invalid_argument) and counts it.
-  void beginQuery(double radius_m, const Cell& from, const Cell& to);
-  Key makeKey(double radius_m, const Cell& a, const Cell& b) const;
-  bool pointFree(double radius_m, const Point2& p) const;
-  bool segmentFree(double radius_m, const Point2& a, const Point2& b) const;
-  PathResult computePath(double radius_m, const Cell& from, const Cell& to);
-  PathResult cachedPath(double radius_m, const Cell& from, const Cell& to);
-  bool cachedStraight(double radius_m, const Cell& from, const Cell& to);
+  void beginQuery(double radius_m, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
+  Key makeKey(double radius_m, const factory_geometry::Cell& a, const factory_geometry::Cell& b) const;
+  bool pointFree(double radius_m, const factory_geometry::Point2D& p) const;
+  bool segmentFree(double radius_m, const factory_geometry::Point2D& a, const factory_geometry::Point2D& b) const;
+  PathResult computePath(double radius_m, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
+  PathResult cachedPath(double radius_m, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
+  bool cachedStraight(double radius_m, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
   void rebuildBoxes();
   void invalidate();
 
   WorkspaceSettings settings_;
+  factory_geometry::WorkspaceGeometry grid_;  // the grid in its own frame: cell centres, bounds
   PlannerSettings planner_;
-  std::vector<Cell> perceived_cells_;
+  std::vector<factory_geometry::Cell> perceived_cells_;
   std::vector<Box> perceived_boxes_;
   std::vector<Box> boxes_;  // static cells + perceived cells + perceived boxes
   std::map<Key, PathResult> path_cache_;  // stored in canonical direction

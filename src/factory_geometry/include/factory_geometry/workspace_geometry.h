@@ -1,5 +1,7 @@
 // Team workspace geometry (DESIGN section 3), the one home of the conversions
-// between grid cells, the workspace frame `<team>/workspace` and `map`.
+// between grid cells, the workspace frame `<team>/workspace` and `map`, and of the
+// planar types (cells, points, poses, twists) that drivers, execution, feasibility
+// and perception share.
 //
 // Cells are 1-based: x = 1..W west to east, y = 1..H south to north. Cell (x, y)
 // covers [(x-1)*c, x*c) x [(y-1)*c, y*c) of the workspace frame, c = cell size.
@@ -34,6 +36,14 @@ struct Pose2D
   double x = 0.0;    // [m]
   double y = 0.0;    // [m]
   double yaw = 0.0;  // [rad]
+};
+
+// A planar velocity in the body frame of a robot (REP 103: x forward, y left).
+struct Twist2D
+{
+  double vx = 0.0;  // [m/s]
+  double vy = 0.0;  // [m/s]
+  double wz = 0.0;  // [rad/s]
 };
 
 // Wraps to (-pi, pi].
