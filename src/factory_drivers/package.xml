@@ -15,6 +15,7 @@
 
   <depend>roscpp</depend>
   <depend>actionlib</depend>
+  <depend>factory_geometry</depend>
   <depend>factory_msgs</depend>
   <depend>brics_actuator</depend>
   <depend>geometry_msgs</depend>
@@ -24,6 +25,7 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>libusb-1.0-dev</depend>
+  <depend>yaml-cpp</depend>
   <build_depend>pkg-config</build_depend>
 
   <test_depend>rostest</test_depend>

@@ -1,11 +1,11 @@
-// driver_node: thin ROS adapter around a RobotDriver backend. Serves the
-// RobotTask action on `execute`, publishes odometry/battery for backends that
-// compute them, and talks the youBot topics for the youBot backend.
+// driver_node: thin ROS adapter around a RobotDriver backend. Hands the private
+// parameters to the core, serves the RobotTask action on `execute`, publishes
+// odometry/battery for backends that measure them, and talks the youBot topics
+// for the youBot backend.
 #include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,75 +25,47 @@
 
 namespace factory_drivers
 {
+using factory_geometry::Pose2D;
+using factory_geometry::Twist2D;
+using factory_geometry::WorkspaceGeometry;
+
 namespace
 {
-// Reads private params, remembering which defaults were used (logged once).
-class Params
+// The parameter server's value as a YAML tree, for the ROS-free Params reader.
+YAML::Node toYaml(XmlRpc::XmlRpcValue& v)
 {
-public:
-  explicit Params(const ros::NodeHandle& pnh) : pnh_(pnh) {}
-
-  template <typename T>
-  T get(const std::string& name, const T& def)
+  switch (v.getType())
   {
-    T value;
-    if (pnh_.getParam(name, value))
-      return value;
-    std::ostringstream os;
-    os << name << "=" << def;
-    defaults_.push_back(os.str());
-    return def;
-  }
-  double getD(const std::string& name, double def) { return get<double>(name, def); }
-
-  std::vector<double> getList(const std::string& name, const std::vector<double>& def, size_t size)
-  {
-    XmlRpc::XmlRpcValue v;
-    if (!pnh_.getParam(name, v))
+    case XmlRpc::XmlRpcValue::TypeBoolean: return YAML::Node(static_cast<bool>(v));
+    case XmlRpc::XmlRpcValue::TypeInt: return YAML::Node(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble: return YAML::Node(static_cast<double>(v));
+    case XmlRpc::XmlRpcValue::TypeString: return YAML::Node(static_cast<std::string>(v));
+    case XmlRpc::XmlRpcValue::TypeArray:
     {
-      defaults_.push_back(name + "=[…]");
-      return def;
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (int i = 0; i < v.size(); ++i)
+        list.push_back(toYaml(v[i]));
+      return list;
     }
-    std::vector<double> out = toDoubles(v, "~" + name);
-    if (size && out.size() != size)
-      throw DriverConfigError("~" + name + " must be a list of " + std::to_string(size) + " numbers, found " +
-                              std::to_string(out.size()));
-    return out;
+    case XmlRpc::XmlRpcValue::TypeStruct:
+    {
+      YAML::Node map(YAML::NodeType::Map);
+      for (auto it = v.begin(); it != v.end(); ++it)
+        map[it->first] = toYaml(it->second);
+      return map;
+    }
+    default: return YAML::Node(v.toXml());  // dates and binary: text, which no setting accepts
   }
+}
 
-  static std::vector<double> toDoubles(XmlRpc::XmlRpcValue& v, const std::string& where)
-  {
-    if (v.getType() != XmlRpc::XmlRpcValue::TypeArray)
-      throw DriverConfigError(where + " must be a list of numbers, e.g. [0.0, 0.5], found " + v.toXml());
-    std::vector<double> out;
-    for (int i = 0; i < v.size(); ++i)
-      out.push_back(toDouble(v[i], where + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-
-  static double toDouble(XmlRpc::XmlRpcValue& v, const std::string& where)
-  {
-    if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
-      return static_cast<double>(v);
-    if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
-      return static_cast<int>(v);
-    throw DriverConfigError(where + " must be a number, found " + v.toXml());
-  }
-
-  std::string defaultsUsed() const
-  {
-    std::string s;
-    for (const auto& d : defaults_)
-      s += (s.empty() ? "" : ", ") + d;
-    return s;
-  }
-
-  const ros::NodeHandle& handle() const { return pnh_; }
-
-private:
-  ros::NodeHandle pnh_;
-  std::vector<std::string> defaults_;
-};
+// Every parameter under the node's private namespace.
+YAML::Node privateParams(const ros::NodeHandle& pnh)
+{
+  XmlRpc::XmlRpcValue all;
+  if (!pnh.getParam(pnh.getNamespace(), all) || all.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+    return YAML::Node(YAML::NodeType::Map);
+  return toYaml(all);
+}
 
 std::string stripSlash(std::string s)
 {
@@ -106,7 +78,7 @@ std::string stripSlash(std::string s)
 class RosYoubotIo : public YoubotIo
 {
 public:
-  RosYoubotIo(ros::NodeHandle& nh, const YoubotSettings& s) : settings_(s)
+  explicit RosYoubotIo(ros::NodeHandle& nh)
   {
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     arm_ = nh.advertise<brics_actuator::JointPositions>("arm_1/arm_controller/position_command", 1);
@@ -234,7 +206,6 @@ private:
     has_battery_ = std::isfinite(msg->voltage);
   }
 
-  YoubotSettings settings_;
   ros::Publisher cmd_vel_, arm_, gripper_;
   ros::Subscriber odom_sub_, joints_sub_, battery_sub_;
   std::mutex mutex_;
@@ -248,97 +219,42 @@ private:
   double malformed_stamp_ = 0.0;
 };
 
-ArmPrimitive parsePrimitive(XmlRpc::XmlRpcValue& v, const std::string& where)
-{
-  if (v.getType() != XmlRpc::XmlRpcValue::TypeArray)
-    throw DriverConfigError(where + " must be a list of waypoints like {arm: [5 × rad], gripper: [l, r], dwell: s}");
-  ArmPrimitive p;
-  for (int i = 0; i < v.size(); ++i)
-  {
-    const std::string w = where + "[" + std::to_string(i) + "]";
-    XmlRpc::XmlRpcValue& e = v[i];
-    if (e.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-      throw DriverConfigError(w + " must be a map {arm: [...], gripper: [...], dwell: s}, found " + e.toXml());
-    ArmWaypoint wp;
-    for (auto it = e.begin(); it != e.end(); ++it)
-    {
-      if (it->first == "arm")
-        wp.arm = Params::toDoubles(it->second, w + ".arm");
-      else if (it->first == "gripper")
-        wp.gripper = Params::toDoubles(it->second, w + ".gripper");
-      else if (it->first == "dwell")
-        wp.dwell = Params::toDouble(it->second, w + ".dwell");
-      else
-        throw DriverConfigError(w + ": unknown key '" + it->first + "'; keys are arm, gripper, dwell");
-    }
-    p.push_back(wp);
-  }
-  return p;
-}
-
 }  // namespace
 
 class DriverNode
 {
 public:
-  DriverNode() : nh_(), pnh_("~"), params_(pnh_), tf_listener_(tf_buffer_) {}
+  DriverNode() : nh_(), pnh_("~"), tf_listener_(tf_buffer_) {}
 
   // Throws DriverConfigError; nothing is advertised before it succeeds.
   void setUp()
   {
-    hardware_ = params_.get<std::string>("hardware", "mock");
-    robot_ = params_.get<std::string>("robot", stripSlash(ros::this_node::getNamespace()));
+    // The node reads the common settings; the backend reads its own ~<backend>/… in initialize().
+    Params params(privateParams(pnh_), "~");
+    hardware_ = params.getString("hardware", "mock");
+    const DriverSettings ds = readDriverSettings(params, stripSlash(ros::this_node::getNamespace()));
+    robot_ = ds.robot;
     if (robot_.empty())
       throw DriverConfigError("~robot is empty and the node runs in the root namespace; launch it as "
                               "<group ns=\"ROBOT\"><node name=\"driver\" …/></group> or set ~robot");
     prefix_ = robot_ + "/driver";
-    map_frame_ = params_.get<std::string>("map_frame", "map");
-    base_frame_ = params_.get<std::string>("base_frame", robot_ + "/base_link");
-    odom_frame_ = params_.get<std::string>("odom_frame", robot_ + "/odom");
-    use_localisation_ = params_.get<bool>("use_localisation", true);
+    map_frame_ = params.getString("map_frame", "map");
+    base_frame_ = params.getString("base_frame", robot_ + "/base_link");
+    odom_frame_ = params.getString("odom_frame", robot_ + "/odom");
+    use_localisation_ = params.getBool("use_localisation", true);
+    workspaces_ = readWorkspaces(params);
+    default_cell_size_ = params.getDouble("default_cell_size", 0.5);
+    const double publish_rate = params.getDouble("publish_rate", 10.0);
+    if (!(publish_rate > 0))
+      throw DriverConfigError("~publish_rate must be > 0 Hz, found " + std::to_string(publish_rate));
 
-    DriverSettings ds;
-    ds.robot = robot_;
-    ds.team = params_.get<std::string>("team", "");
-    MotionSettings& m = ds.motion;
-    m.xy_tolerance = params_.getD("motion/xy_tolerance", m.xy_tolerance);
-    m.yaw_tolerance = params_.getD("motion/yaw_tolerance", m.yaw_tolerance);
-    m.max_speed = params_.getD("motion/max_speed", m.max_speed);
-    m.max_accel = params_.getD("motion/max_accel", m.max_accel);
-    m.max_yaw_rate = params_.getD("motion/max_yaw_rate", m.max_yaw_rate);
-    m.kp_xy = params_.getD("motion/kp_xy", m.kp_xy);
-    m.kp_yaw = params_.getD("motion/kp_yaw", m.kp_yaw);
-    m.control_period = 1.0 / params_.getD("motion/control_rate", 1.0 / m.control_period);
-    m.stall_timeout = params_.getD("motion/stall_timeout", m.stall_timeout);
-    m.stall_min_progress = params_.getD("motion/stall_min_progress", m.stall_min_progress);
-    m.pose_timeout = params_.getD("motion/pose_timeout", m.pose_timeout);
-    TaskTimeouts& t = ds.timeouts;
-    t.move = params_.getD("timeouts/move", t.move);
-    t.change_tool = params_.getD("timeouts/change_tool", t.change_tool);
-    t.process = params_.getD("timeouts/process", t.process);
-    t.charge = params_.getD("timeouts/charge", t.charge);
-    t.stop = params_.getD("timeouts/stop", t.stop);
-    if (pnh_.hasParam("initial_pose"))
+    BackendSettings backend;
+    if (hardware_ == "youbot")  // the youBot backend talks through the youBot's topics
     {
-      const std::vector<double> ip = params_.getList("initial_pose", {}, 3);
-      ds.has_initial_pose = true;
-      ds.initial_pose.x = ip[0];
-      ds.initial_pose.y = ip[1];
-      ds.initial_pose.yaw = ip[2];
+      youbot_io_.reset(new RosYoubotIo(nh_));
+      backend.youbot_io = youbot_io_.get();
     }
-    readWorkspaces();
-    default_cell_size_ = params_.getD("default_cell_size", 0.5);
-
-    BackendSettings bs;
-    readMock(bs.mock);
-    readYoubot(bs.youbot);
-    readNxt(bs.nxt);
-    if (hardware_ == "youbot")
-    {
-      youbot_io_.reset(new RosYoubotIo(nh_, bs.youbot));
-      bs.youbot_io = youbot_io_.get();
-    }
-    driver_ = makeDriver(hardware_, bs);
+    driver_ = makeDriver(hardware_, backend);
 
     DriverIo io;
     io.now = [] { return ros::Time::now().toSec(); };
@@ -346,23 +262,20 @@ public:
     io.workspace = [this](const std::string& team, WorkspaceGeometry& ws) { return workspace(team, ws); };
     if (use_localisation_)
       io.localisation = [this](StampedPose& p) { return localisation(p); };
-    driver_->initialize(ds, io);
+    driver_->initialize(ds, io, params);
 
-    const std::string unused = params_.defaultsUsed();
-    if (!unused.empty())
-      ROS_INFO("%s: defaults used: %s", prefix_.c_str(), unused.c_str());
+    const std::string defaults = params.defaultsUsed();
+    if (!defaults.empty())
+      ROS_INFO("%s: defaults used: %s", prefix_.c_str(), defaults.c_str());
+    for (const std::string& w : params.warnings())
+      ROS_WARN("%s: %s", prefix_.c_str(), w.c_str());
 
-    if (hardware_ != "youbot")
-      odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
-    if (hardware_ == "nxt")
-      battery_pub_ = nh_.advertise<sensor_msgs::BatteryState>("battery", 1, true);
     status_pub_ = pnh_.advertise<std_msgs::String>("status", 1, true);
     server_.reset(new actionlib::SimpleActionServer<factory_msgs::RobotTaskAction>(
         nh_, "execute", [this](const factory_msgs::RobotTaskGoalConstPtr& g) { onGoal(g); }, false));
     server_->start();
     update_timer_ = nh_.createTimer(ros::Duration(0.05), &DriverNode::onUpdate, this);
-    publish_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.getD("publish_rate", 10.0)),
-                                     &DriverNode::onPublish, this);
+    publish_timer_ = nh_.createTimer(ros::Duration(1.0 / publish_rate), &DriverNode::onPublish, this);
     ROS_INFO("%s: %s backend ready, serving %s", prefix_.c_str(), driver_->backendName().c_str(),
              nh_.resolveName("execute").c_str());
   }
@@ -374,127 +287,6 @@ public:
   }
 
 private:
-  void readWorkspaces()
-  {
-    XmlRpc::XmlRpcValue v;
-    if (!pnh_.getParam("workspaces", v))
-      return;
-    if (v.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-      throw DriverConfigError("~workspaces must map team names to {cell_size: m, origin: [x, y, yaw], size: [W, H]}");
-    for (auto it = v.begin(); it != v.end(); ++it)
-    {
-      const std::string w = "~workspaces/" + it->first;
-      if (it->second.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-        throw DriverConfigError(w + " must be a map {cell_size: m, origin: [x, y, yaw], size: [W, H]}");
-      WorkspaceGeometry ws;
-      for (auto f = it->second.begin(); f != it->second.end(); ++f)
-      {
-        if (f->first == "cell_size")
-          ws.cell_size = Params::toDouble(f->second, w + "/cell_size");
-        else if (f->first == "origin")
-        {
-          std::vector<double> o = Params::toDoubles(f->second, w + "/origin");
-          if (o.size() != 3)
-            throw DriverConfigError(w + "/origin must be [x, y, yaw] in metres and radians, found " +
-                                    std::to_string(o.size()) + " values");
-          ws.origin_x = o[0];
-          ws.origin_y = o[1];
-          ws.origin_yaw = o[2];
-        }
-        else if (f->first == "size")
-        {
-          std::vector<double> s = Params::toDoubles(f->second, w + "/size");
-          if (s.size() != 2)
-            throw DriverConfigError(w + "/size must be [W, H]");
-          ws.width = static_cast<int>(s[0]);
-          ws.height = static_cast<int>(s[1]);
-        }
-        else
-          throw DriverConfigError(w + ": unknown key '" + f->first + "'; keys are cell_size, origin, size");
-      }
-      if (!(ws.cell_size > 0))
-        throw DriverConfigError(w + "/cell_size must be > 0 m");
-      workspaces_[it->first] = ws;
-    }
-  }
-
-  void readMock(MockSettings& s)
-  {
-    s.speed_factor = params_.getD("mock/speed_factor", s.speed_factor);
-    s.action_duration = params_.getD("mock/action_duration", s.action_duration);
-    s.link_down = params_.get<bool>("mock/link_down", s.link_down);
-    s.low_battery = params_.get<bool>("mock/low_battery", s.low_battery);
-    s.can_charge = params_.get<bool>("mock/can_charge", s.can_charge);
-    s.can_manipulate = params_.get<bool>("mock/can_manipulate", s.can_manipulate);
-  }
-
-  void readYoubot(YoubotSettings& s)
-  {
-    if (hardware_ != "youbot")
-      return;
-    s.joint_tolerance = params_.getD("youbot/joint_tolerance", s.joint_tolerance);
-    s.gripper_tolerance = params_.getD("youbot/gripper_tolerance", s.gripper_tolerance);
-    s.waypoint_timeout = params_.getD("youbot/waypoint_timeout", s.waypoint_timeout);
-    s.odom_timeout = params_.getD("youbot/odom_timeout", s.odom_timeout);
-    s.min_battery_v = params_.getD("youbot/min_battery_v", s.min_battery_v);
-    XmlRpc::XmlRpcValue v;
-    if (pnh_.getParam("youbot/primitives", v))
-    {
-      if (v.getType() != XmlRpc::XmlRpcValue::TypeStruct)
-        throw DriverConfigError("~youbot/primitives must map names (change_tool, process/cut, …) to waypoint lists");
-      for (auto it = v.begin(); it != v.end(); ++it)
-      {
-        if (it->second.getType() == XmlRpc::XmlRpcValue::TypeStruct)  // nested: process: {cut: [...]}
-        {
-          for (auto jt = it->second.begin(); jt != it->second.end(); ++jt)
-            s.primitives[it->first + "/" + jt->first] =
-                parsePrimitive(jt->second, "~youbot/primitives/" + it->first + "/" + jt->first);
-        }
-        else
-          s.primitives[it->first] = parsePrimitive(it->second, "~youbot/primitives/" + it->first);
-      }
-    }
-    else
-      ROS_WARN("%s: ~youbot/primitives not set: change_tool and process will be rejected", prefix_.c_str());
-  }
-
-  void readNxt(NxtSettings& s)
-  {
-    if (hardware_ != "nxt")
-      return;
-    s.device = params_.get<std::string>("nxt/device", s.device);
-    s.reply_timeout = params_.getD("nxt/reply_timeout", s.reply_timeout);
-    const std::vector<double> ports = params_.getList("nxt/ports", { 0, 1, 2 }, 3);
-    for (size_t i = 0; i < 3; ++i)
-      s.ports[i] = static_cast<uint8_t>(ports[i]);
-    s.kinematics.wheel_radius = params_.getD("nxt/wheel_radius", s.kinematics.wheel_radius);
-    s.kinematics.base_radius = params_.getD("nxt/base_radius", s.kinematics.base_radius);
-    s.kinematics.gear_ratio = params_.getD("nxt/gear_ratio", s.kinematics.gear_ratio);
-    const std::vector<double> angles = params_.getList("nxt/wheel_angles_deg", { 0, 120, 240 }, 3);
-    const std::vector<double> signs = params_.getList("nxt/motor_signs", { 1, 1, 1 }, 3);
-    for (size_t i = 0; i < 3; ++i)
-    {
-      s.kinematics.wheel_angles[i] = angles[i] * M_PI / 180.0;
-      s.kinematics.motor_signs[i] = static_cast<int>(signs[i]);
-    }
-    s.max_motor_speed_dps = params_.getD("nxt/max_motor_speed_dps", s.max_motor_speed_dps);
-    s.regulated = params_.get<bool>("nxt/regulated", s.regulated);
-    s.min_battery_v = params_.getD("nxt/min_battery_v", s.min_battery_v);
-    s.battery_period = params_.getD("nxt/battery_period", s.battery_period);
-    s.keepalive_period = params_.getD("nxt/keepalive_period", s.keepalive_period);
-    s.reconnect_period = params_.getD("nxt/reconnect_period", s.reconnect_period);
-    s.idle_odometry_period = params_.getD("nxt/idle_odometry_period", s.idle_odometry_period);
-    s.max_protocol_errors = params_.get<int>("nxt/max_protocol_errors", s.max_protocol_errors);
-    s.max_timeouts = params_.get<int>("nxt/max_timeouts", s.max_timeouts);
-    s.tone_hz = static_cast<uint16_t>(params_.get<int>("nxt/tone_hz", s.tone_hz));
-    s.tone_ms = static_cast<uint16_t>(params_.get<int>("nxt/tone_ms", s.tone_ms));
-    s.charge_duration = params_.getD("nxt/charge_duration", s.charge_duration);
-    s.can_manipulate = params_.get<bool>("nxt/can_manipulate", s.can_manipulate);
-    s.manipulate_duration = params_.getD("nxt/manipulate_duration", s.manipulate_duration);
-    battery_empty_v_ = params_.getD("nxt/battery_empty_v", 6.0);
-    battery_full_v_ = params_.getD("nxt/battery_full_v", 9.0);
-  }
-
   bool workspace(const std::string& team, WorkspaceGeometry& ws)
   {
     auto it = workspaces_.find(team);
@@ -551,8 +343,8 @@ private:
       server_->setAborted(result, result.reason);
       return;
     }
-    task.cell_x = goal->to.x;
-    task.cell_y = goal->to.y;
+    task.cell.x = goal->to.x;
+    task.cell.y = goal->to.y;
     task.team = goal->team;
     task.tool = goal->tool;
     task.toy = goal->toy;
@@ -621,13 +413,17 @@ private:
     }
   }
 
+  // odom and battery are advertised once the backend has them: a youBot's come from the
+  // youBot's own driver on the same topics.
   void onPublish(const ros::TimerEvent&)
   {
     const ros::Time now = ros::Time::now();
     Pose2D p;
     Twist2D t;
-    if (odom_pub_ && driver_->odometry(p, t))
+    if (driver_->odometry(p, t))
     {
+      if (!odom_pub_)
+        odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
       nav_msgs::Odometry o;
       o.header.stamp = now;
       o.header.frame_id = odom_frame_;
@@ -641,33 +437,32 @@ private:
       o.twist.twist.angular.z = t.wz;
       odom_pub_.publish(o);
     }
-    auto* nxt = dynamic_cast<NxtDriver*>(driver_.get());
-    double v = 0;
-    if (battery_pub_ && nxt && nxt->batteryVoltage(v))
+    BatteryReading reading;
+    if (driver_->battery(reading))
     {
+      if (!battery_pub_)
+        battery_pub_ = nh_.advertise<sensor_msgs::BatteryState>("battery", 1, true);
       sensor_msgs::BatteryState b;
       b.header.stamp = now;
       b.header.frame_id = base_frame_;
-      b.voltage = static_cast<float>(v);
+      b.voltage = static_cast<float>(reading.voltage);
       b.current = b.charge = b.capacity = b.design_capacity = std::nanf("");
-      b.percentage = static_cast<float>(
-          std::max(0.0, std::min(1.0, (v - battery_empty_v_) / (battery_full_v_ - battery_empty_v_))));
+      b.percentage = static_cast<float>(reading.percentage);
       b.power_supply_status = sensor_msgs::BatteryState::POWER_SUPPLY_STATUS_DISCHARGING;
-      b.power_supply_health = v < 6.5 ? sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_DEAD
-                                      : sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_GOOD;
+      b.power_supply_health = reading.low ? sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_DEAD
+                                          : sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_GOOD;
       b.power_supply_technology = sensor_msgs::BatteryState::POWER_SUPPLY_TECHNOLOGY_UNKNOWN;
-      b.present = nxt->connected();
+      b.present = reading.present;
       battery_pub_.publish(b);
     }
   }
 
   ros::NodeHandle nh_, pnh_;
-  Params params_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   std::string hardware_, robot_, prefix_, map_frame_, base_frame_, odom_frame_;
   bool use_localisation_ = true;
-  double default_cell_size_ = 0.5, battery_empty_v_ = 6.0, battery_full_v_ = 9.0;
+  double default_cell_size_ = 0.5;
   std::map<std::string, WorkspaceGeometry> workspaces_;
   std::unique_ptr<RosYoubotIo> youbot_io_;
   std::unique_ptr<RobotDriver> driver_;

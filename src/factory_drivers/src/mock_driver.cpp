@@ -5,8 +5,18 @@
 
 namespace factory_drivers
 {
-void MockDriver::onInitialize()
+using factory_geometry::normalizeAngle;
+using factory_geometry::Pose2D;
+using factory_geometry::Twist2D;
+
+void MockDriver::onInitialize(const Params& own)
 {
+  mock_.speed_factor = own.getDouble("speed_factor", mock_.speed_factor);
+  mock_.action_duration = own.getDouble("action_duration", mock_.action_duration);
+  mock_.link_down = own.getBool("link_down", mock_.link_down);
+  mock_.low_battery = own.getBool("low_battery", mock_.low_battery);
+  mock_.can_charge = own.getBool("can_charge", mock_.can_charge);
+  mock_.can_manipulate = own.getBool("can_manipulate", mock_.can_manipulate);
   last_ = io_.now();
   std::lock_guard<std::mutex> lock(estimator_mutex_);
   estimator_.updateOdom(odom_, last_);

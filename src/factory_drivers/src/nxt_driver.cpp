@@ -3,20 +3,78 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace factory_drivers
 {
+using factory_geometry::Pose2D;
+using factory_geometry::Twist2D;
 using nxt::NxtBrick;
 using nxt::ProtocolError;
 using nxt::TransportError;
 
+namespace
+{
+void readSettings(const Params& p, NxtSettings& s)
+{
+  s.device = p.getString("device", s.device);
+  s.reply_timeout = p.getDouble("reply_timeout", s.reply_timeout);
+  const std::vector<double> ports = p.getDoubles("ports", { double(s.ports[0]), double(s.ports[1]), double(s.ports[2]) }, 3);
+  for (size_t i = 0; i < 3; ++i)
+  {
+    if (ports[i] < 0 || ports[i] > 255 || ports[i] != std::floor(ports[i]))
+      throw DriverConfigError(p.name("ports") + "[" + std::to_string(i) + "] must be a motor port 0 (A), 1 (B) or 2 (C)");
+    s.ports[i] = static_cast<uint8_t>(ports[i]);
+  }
+  OmniSettings& k = s.kinematics;
+  k.wheel_radius = p.getDouble("wheel_radius", k.wheel_radius);
+  k.base_radius = p.getDouble("base_radius", k.base_radius);
+  k.gear_ratio = p.getDouble("gear_ratio", k.gear_ratio);
+  std::vector<double> angles_deg;
+  for (double a : k.wheel_angles)
+    angles_deg.push_back(a * 180.0 / M_PI);
+  angles_deg = p.getDoubles("wheel_angles_deg", angles_deg, 3);
+  const std::vector<double> signs =
+      p.getDoubles("motor_signs", { double(k.motor_signs[0]), double(k.motor_signs[1]), double(k.motor_signs[2]) }, 3);
+  for (size_t i = 0; i < 3; ++i)
+  {
+    k.wheel_angles[i] = angles_deg[i] * M_PI / 180.0;
+    k.motor_signs[i] = static_cast<int>(signs[i]);
+  }
+  s.max_motor_speed_dps = p.getDouble("max_motor_speed_dps", s.max_motor_speed_dps);
+  s.regulated = p.getBool("regulated", s.regulated);
+  s.min_battery_v = p.getDouble("min_battery_v", s.min_battery_v);
+  s.battery_empty_v = p.getDouble("battery_empty_v", s.battery_empty_v);
+  s.battery_full_v = p.getDouble("battery_full_v", s.battery_full_v);
+  s.battery_period = p.getDouble("battery_period", s.battery_period);
+  s.keepalive_period = p.getDouble("keepalive_period", s.keepalive_period);
+  s.reconnect_period = p.getDouble("reconnect_period", s.reconnect_period);
+  s.idle_odometry_period = p.getDouble("idle_odometry_period", s.idle_odometry_period);
+  s.max_protocol_errors = p.getInt("max_protocol_errors", s.max_protocol_errors);
+  s.max_timeouts = p.getInt("max_timeouts", s.max_timeouts);
+  s.tone_hz = static_cast<uint16_t>(p.getInt("tone_hz", s.tone_hz));
+  s.tone_ms = static_cast<uint16_t>(p.getInt("tone_ms", s.tone_ms));
+  s.charge_duration = p.getDouble("charge_duration", s.charge_duration);
+  s.can_manipulate = p.getBool("can_manipulate", s.can_manipulate);
+  s.manipulate_duration = p.getDouble("manipulate_duration", s.manipulate_duration);
+}
+}  // namespace
+
 NxtDriver::NxtDriver(const NxtSettings& settings, TransportFactory factory)
   : nxt_(settings), factory_(std::move(factory)), kinematics_(settings.kinematics), odometry_(kinematics_)
+{
+  checkSettings();
+}
+
+void NxtDriver::checkSettings() const
 {
   if (!(nxt_.max_motor_speed_dps > 0))
     throw DriverConfigError("nxt/max_motor_speed_dps must be > 0, got " + std::to_string(nxt_.max_motor_speed_dps));
   if (!(nxt_.reply_timeout > 0))
     throw DriverConfigError("nxt/reply_timeout must be > 0 s, got " + std::to_string(nxt_.reply_timeout));
+  if (!(nxt_.battery_full_v > nxt_.battery_empty_v))
+    throw DriverConfigError("nxt/battery_full_v (" + std::to_string(nxt_.battery_full_v) +
+                            " V) must be above nxt/battery_empty_v (" + std::to_string(nxt_.battery_empty_v) + " V)");
   for (size_t i = 0; i < 3; ++i)
   {
     if (nxt_.ports[i] > nxt::PORT_C)
@@ -37,8 +95,19 @@ NxtDriver::~NxtDriver()
     brick_->disconnect();
 }
 
-void NxtDriver::onInitialize()
+void NxtDriver::onInitialize(const Params& own)
 {
+  readSettings(own, nxt_);
+  checkSettings();
+  try
+  {
+    kinematics_ = OmniKinematics(nxt_.kinematics);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw DriverConfigError(own.name("") + "…: " + e.what());
+  }
+  odometry_ = OmniOdometry(kinematics_);
   try
   {
     brick_.reset(new NxtBrick(factory_(nxt_.device), nxt_.reply_timeout));
@@ -58,11 +127,18 @@ bool NxtDriver::connected() const
   return connected_;
 }
 
-bool NxtDriver::batteryVoltage(double& volts) const
+bool NxtDriver::battery(BatteryReading& reading) const
 {
+  const bool link_up = connected();
   std::lock_guard<std::mutex> lock(data_mutex_);
-  volts = battery_v_;
-  return have_battery_;
+  if (!have_battery_)
+    return false;
+  reading.voltage = battery_v_;
+  reading.percentage =
+      std::max(0.0, std::min(1.0, (battery_v_ - nxt_.battery_empty_v) / (nxt_.battery_full_v - nxt_.battery_empty_v)));
+  reading.low = battery_v_ < nxt_.min_battery_v;
+  reading.present = link_up;
+  return true;
 }
 
 bool NxtDriver::odometry(Pose2D& pose, Twist2D& twist) const

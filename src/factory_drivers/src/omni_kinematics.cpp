@@ -6,6 +6,9 @@
 
 namespace factory_drivers
 {
+using factory_geometry::normalizeAngle;
+using factory_geometry::Twist2D;
+
 OmniKinematics::OmniKinematics(const OmniSettings& s) : settings_(s)
 {
   if (!(s.wheel_radius > 0.0) || !(s.base_radius > 0.0) || !(s.gear_ratio > 0.0))

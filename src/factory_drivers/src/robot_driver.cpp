@@ -1,211 +1,17 @@
 #include "factory_drivers/robot_driver.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
-#include <thread>
+
+#include "factory_drivers/motion_controller.h"
 
 namespace factory_drivers
 {
-const char* resultCodeName(ResultCode code)
-{
-  switch (code)
-  {
-    case ResultCode::OK: return "OK";
-    case ResultCode::TIMEOUT: return "TIMEOUT";
-    case ResultCode::STALLED: return "STALLED";
-    case ResultCode::LINK_LOST: return "LINK_LOST";
-    case ResultCode::LOW_BATTERY: return "LOW_BATTERY";
-    case ResultCode::PREEMPTED: return "PREEMPTED";
-    case ResultCode::INVALID_GOAL: return "INVALID_GOAL";
-    case ResultCode::HARDWARE_ERROR: return "HARDWARE_ERROR";
-  }
-  return "?";
-}
+using factory_geometry::formatCell;
+using factory_geometry::Pose2D;
+using factory_geometry::WorkspaceGeometry;
 
-const char* taskKindName(Task::Kind kind)
-{
-  switch (kind)
-  {
-    case Task::Kind::MOVE: return "move";
-    case Task::Kind::CHANGE_TOOL: return "change_tool";
-    case Task::Kind::PROCESS: return "process";
-    case Task::Kind::CHARGE: return "charge";
-    case Task::Kind::STOP: return "stop";
-  }
-  return "?";
-}
-
-bool parseTaskKind(const std::string& name, Task::Kind& kind)
-{
-  for (Task::Kind k : { Task::Kind::MOVE, Task::Kind::CHANGE_TOOL, Task::Kind::PROCESS, Task::Kind::CHARGE,
-                        Task::Kind::STOP })
-    if (name == taskKindName(k))
-    {
-      kind = k;
-      return true;
-    }
-  return false;
-}
-
-std::string describeTask(const Task& t)
-{
-  std::ostringstream os;
-  switch (t.kind)
-  {
-    case Task::Kind::MOVE:
-      os << "move to (" << t.cell_x << "," << t.cell_y << ")";
-      if (!t.team.empty())
-        os << " of " << t.team;
-      break;
-    case Task::Kind::CHANGE_TOOL: os << "change_tool " << t.tool; break;
-    case Task::Kind::PROCESS: os << "process " << t.toy << "/" << t.stage; break;
-    case Task::Kind::CHARGE: os << "charge " << t.target; break;
-    case Task::Kind::STOP: os << "stop"; break;
-  }
-  return os.str();
-}
-
-double TaskTimeouts::forKind(Task::Kind kind) const
-{
-  switch (kind)
-  {
-    case Task::Kind::MOVE: return move;
-    case Task::Kind::CHANGE_TOOL: return change_tool;
-    case Task::Kind::PROCESS: return process;
-    case Task::Kind::CHARGE: return charge;
-    case Task::Kind::STOP: return stop;
-  }
-  return move;
-}
-
-DriverIo defaultIo()
-{
-  DriverIo io;
-  io.now = [] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  };
-  io.sleep = [](double dt) { std::this_thread::sleep_for(std::chrono::duration<double>(dt)); };
-  io.workspace = [](const std::string&, WorkspaceGeometry&) { return false; };
-  return io;
-}
-
-// ---------------------------------------------------------------- PoseEstimator
-void PoseEstimator::updateOdom(const Pose2D& odom_pose, double stamp)
-{
-  odom_ = odom_pose;
-  odom_stamp_ = stamp;
-  const bool first = !has_odom_;
-  has_odom_ = true;
-  if (reanchor_ || (first && !has_anchor_))
-  {
-    reanchor_ = false;
-    // Anchor on the best map pose we have.
-    Pose2D map_pose;
-    if (has_loc_)
-      map_pose = loc_;
-    else if (has_initial_)
-      map_pose = initial_;
-    else
-      return;
-    map_from_odom_ = compose(map_pose, inverse(odom_pose));
-    has_anchor_ = true;
-  }
-}
-
-void PoseEstimator::resetOdomAnchor()
-{
-  if (has_anchor_ && has_odom_)
-  {
-    // Keep the current map estimate as the new initial pose.
-    initial_ = compose(map_from_odom_, odom_);
-    has_initial_ = true;
-  }
-  has_anchor_ = false;
-  has_odom_ = false;
-  reanchor_ = true;
-}
-
-void PoseEstimator::updateLocalisation(const Pose2D& map_pose, double stamp)
-{
-  loc_ = map_pose;
-  loc_stamp_ = stamp;
-  has_loc_ = true;
-  if (has_odom_)
-  {
-    map_from_odom_ = compose(map_pose, inverse(odom_));
-    has_anchor_ = true;
-  }
-}
-
-bool PoseEstimator::estimate(double now, double pose_timeout, Pose2D& out, bool& from_localisation) const
-{
-  if (has_loc_ && now - loc_stamp_ <= pose_timeout)
-  {
-    out = loc_;
-    from_localisation = true;
-    return true;
-  }
-  from_localisation = false;
-  if (has_odom_ && has_anchor_)
-  {
-    out = compose(map_from_odom_, odom_);
-    return true;
-  }
-  if (has_loc_)  // stale localisation, no odometry: better than nothing
-  {
-    out = loc_;
-    return true;
-  }
-  if (has_initial_ && !has_odom_)
-  {
-    out = initial_;
-    return true;
-  }
-  return false;
-}
-
-// ------------------------------------------------------------- MotionController
-Twist2D MotionController::compute(const Pose2D& pose, const Pose2D& target, double yaw_goal, double dt)
-{
-  const double ex = target.x - pose.x, ey = target.y - pose.y;
-  const double d = std::hypot(ex, ey);
-  double speed = std::min({ s_.max_speed, s_.kp_xy * d, std::sqrt(2.0 * s_.max_accel * d) });
-  double vx = 0.0, vy = 0.0;
-  if (d > 1e-6)
-  {
-    vx = speed * ex / d;
-    vy = speed * ey / d;
-  }
-  // Acceleration limit on the map-frame velocity command.
-  const double dvx = vx - last_vx_, dvy = vy - last_vy_;
-  const double dv = std::hypot(dvx, dvy), dv_max = s_.max_accel * dt;
-  if (dv > dv_max && dv > 0.0)
-  {
-    vx = last_vx_ + dvx * dv_max / dv;
-    vy = last_vy_ + dvy * dv_max / dv;
-  }
-  last_vx_ = vx;
-  last_vy_ = vy;
-  double wz = s_.kp_yaw * normalizeAngle(yaw_goal - pose.yaw);
-  wz = std::max(-s_.max_yaw_rate, std::min(s_.max_yaw_rate, wz));
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  Twist2D body;
-  body.vx = c * vx + s * vy;
-  body.vy = -s * vx + c * vy;
-  body.wz = wz;
-  return body;
-}
-
-bool MotionController::reached(const Pose2D& pose, const Pose2D& target, double yaw_goal) const
-{
-  return std::hypot(target.x - pose.x, target.y - pose.y) <= s_.xy_tolerance &&
-         std::fabs(normalizeAngle(yaw_goal - pose.yaw)) <= s_.yaw_tolerance;
-}
-
-// ------------------------------------------------------------------ RobotDriver
 void RobotDriver::TaskContext::check(const std::string& doing) const
 {
   if (driver_.cancel_requested_ || (preempted_ && preempted_()))
@@ -231,7 +37,7 @@ void RobotDriver::TaskContext::feedback(double progress, const std::string& stat
   feedback_(f);
 }
 
-void RobotDriver::initialize(const DriverSettings& settings, const DriverIo& io)
+void RobotDriver::initialize(const DriverSettings& settings, const DriverIo& io, const Params& params)
 {
   settings_ = settings;
   io_ = io;
@@ -248,7 +54,7 @@ void RobotDriver::initialize(const DriverSettings& settings, const DriverIo& io)
   if (!(m.max_speed > 0) || !(m.max_accel > 0) || !(m.control_period > 0) || !(m.xy_tolerance > 0) ||
       !(m.yaw_tolerance > 0))
     throw DriverConfigError("motion: max_speed, max_accel, control_period, xy_tolerance and yaw_tolerance must be > 0");
-  onInitialize();
+  onInitialize(params.scoped(backendName()));
 }
 
 std::string RobotDriver::state() const
@@ -361,15 +167,14 @@ void RobotDriver::moveToCell(TaskContext& ctx)
                                                     "'; set ~workspaces/" + (team.empty() ? "<team>" : team) +
                                                     "/{cell_size, origin} (or publish tf map -> " + team +
                                                     "/workspace)");
-  if (task.cell_x < 1 || task.cell_y < 1 || (ws.width > 0 && task.cell_x > ws.width) ||
-      (ws.height > 0 && task.cell_y > ws.height))
+  // Cells are 1-based even when the grid's size is unknown.
+  if (task.cell.x < 1 || task.cell.y < 1 || !ws.contains(task.cell))
     throw DriverFault(ResultCode::INVALID_GOAL,
-                      "cell (" + std::to_string(task.cell_x) + "," + std::to_string(task.cell_y) +
-                          ") is outside the workspace of " + team + " (x = 1.." +
+                      "cell " + formatCell(task.cell) + " is outside the workspace of " + team + " (x = 1.." +
                           (ws.width > 0 ? std::to_string(ws.width) : std::string("W")) + ", y = 1.." +
                           (ws.height > 0 ? std::to_string(ws.height) : std::string("H")) + ")");
-  const Pose2D target = cellCentre(ws, task.cell_x, task.cell_y);
-  const std::string doing = "moving to (" + std::to_string(task.cell_x) + "," + std::to_string(task.cell_y) + ")";
+  const Pose2D target = ws.cellCentre(task.cell);
+  const std::string doing = "moving to " + formatCell(task.cell);
 
   refreshOdometry();
   Pose2D pose = requirePose();
@@ -388,7 +193,7 @@ void RobotDriver::moveToCell(TaskContext& ctx)
     if (controller.reached(pose, target, yaw_goal))
     {
       stopMotion();
-      ctx.feedback(1.0, "arrived at (" + std::to_string(task.cell_x) + "," + std::to_string(task.cell_y) + ")");
+      ctx.feedback(1.0, "arrived at " + formatCell(task.cell));
       return;
     }
     const double now = io_.now();
@@ -402,7 +207,7 @@ void RobotDriver::moveToCell(TaskContext& ctx)
       char buf[160];
       std::snprintf(buf, sizeof(buf), "no progress for %.1f s (%.2f m from the centre of (%d,%d)); blocked, wheels "
                     "slipping or motors stalled",
-                    now - t_best, d, task.cell_x, task.cell_y);
+                    now - t_best, d, task.cell.x, task.cell.y);
       throw DriverFault(ResultCode::STALLED, describeTask(task) + ": " + buf);
     }
     commandVelocity(controller.compute(pose, target, yaw_goal, dt));

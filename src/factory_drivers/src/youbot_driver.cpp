@@ -6,6 +6,8 @@
 
 namespace factory_drivers
 {
+using factory_geometry::Twist2D;
+
 std::string validateOdometry(double x, double y, double yaw)
 {
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw))
@@ -23,7 +25,77 @@ std::string validateJointState(const std::vector<std::string>& names, size_t pos
   return "";
 }
 
+namespace
+{
+ArmPrimitive parsePrimitive(const YAML::Node& v, const std::string& where)
+{
+  if (!v.IsSequence())
+    throw DriverConfigError(where + " must be a list of waypoints like {arm: [5 × rad], gripper: [l, r], dwell: s}");
+  ArmPrimitive p;
+  for (size_t i = 0; i < v.size(); ++i)
+  {
+    const std::string w = where + "[" + std::to_string(i) + "]";
+    const YAML::Node e = v[i];
+    if (!e.IsMap())
+      throw DriverConfigError(w + " must be a map {arm: [...], gripper: [...], dwell: s}, found " +
+                              Params::describe(e));
+    ArmWaypoint wp;
+    for (const auto& kv : e)
+    {
+      const std::string key = kv.first.as<std::string>();
+      if (key == "arm")
+        wp.arm = Params::toDoubles(kv.second, w + ".arm");
+      else if (key == "gripper")
+        wp.gripper = Params::toDoubles(kv.second, w + ".gripper");
+      else if (key == "dwell")
+        wp.dwell = Params::toDouble(kv.second, w + ".dwell");
+      else
+        throw DriverConfigError(w + ": unknown key '" + key + "'; keys are arm, gripper, dwell");
+    }
+    p.push_back(wp);
+  }
+  return p;
+}
+
+void readSettings(const Params& p, YoubotSettings& s)
+{
+  s.joint_tolerance = p.getDouble("joint_tolerance", s.joint_tolerance);
+  s.gripper_tolerance = p.getDouble("gripper_tolerance", s.gripper_tolerance);
+  s.waypoint_timeout = p.getDouble("waypoint_timeout", s.waypoint_timeout);
+  s.odom_timeout = p.getDouble("odom_timeout", s.odom_timeout);
+  s.min_battery_v = p.getDouble("min_battery_v", s.min_battery_v);
+  const YAML::Node primitives = p.node("primitives");
+  if (!primitives.IsDefined() || primitives.IsNull())
+  {
+    if (s.primitives.empty())
+      p.warn(p.name("primitives") + " not set: change_tool and process will be rejected");
+    return;
+  }
+  if (!primitives.IsMap())
+    throw DriverConfigError(p.name("primitives") + " must map names (change_tool, process/cut, …) to waypoint lists");
+  for (const auto& kv : primitives)
+  {
+    const std::string name = kv.first.as<std::string>();
+    if (kv.second.IsMap())  // nested: process: {cut: [...]}
+    {
+      for (const auto& sub : kv.second)
+      {
+        const std::string key = name + "/" + sub.first.as<std::string>();
+        s.primitives[key] = parsePrimitive(sub.second, p.name("primitives/" + key));
+      }
+    }
+    else
+      s.primitives[name] = parsePrimitive(kv.second, p.name("primitives/" + name));
+  }
+}
+}  // namespace
+
 YoubotDriver::YoubotDriver(const YoubotSettings& settings, YoubotIo& io) : yb_(settings), yio_(io)
+{
+  checkSettings();
+}
+
+void YoubotDriver::checkSettings() const
 {
   for (const auto& kv : yb_.primitives)
     for (size_t i = 0; i < kv.second.size(); ++i)
@@ -39,7 +111,11 @@ YoubotDriver::YoubotDriver(const YoubotSettings& settings, YoubotIo& io) : yb_(s
     }
 }
 
-void YoubotDriver::onInitialize() {}
+void YoubotDriver::onInitialize(const Params& own)
+{
+  readSettings(own, yb_);
+  checkSettings();
+}
 
 bool YoubotDriver::isCurrent() const
 {

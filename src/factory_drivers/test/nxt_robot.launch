@@ -3,6 +3,7 @@
   <arg name="robot"/>
   <arg name="faults" default="{}"/>
   <arg name="initial_pose" default="[0.25, 0.25, 0.0]"/>
+  <arg name="driver_params" default="{}"/>  <!-- extra driver params, e.g. {nxt: {min_battery_v: 8.5}} -->
   <arg name="link" default="/tmp/$(anon factory_drivers_test)_$(arg robot)_nxt"/>  <!-- anon: concurrent test runs do not share a pty link -->
   <group ns="$(arg robot)">
     <node pkg="factory_hardware_mocks" type="mock_nxt_brick" name="mock_nxt_brick" clear_params="true">
@@ -20,6 +21,7 @@
       <param name="team" value="team1"/>
       <param name="nxt/device" value="$(arg link)"/>
       <param name="nxt/charge_duration" value="1.0"/>
+      <rosparam subst_value="true">$(arg driver_params)</rosparam>
     </node>
   </group>
 </launch>

@@ -9,6 +9,9 @@
 
 using namespace factory_drivers;
 using namespace factory_drivers::nxt;
+using factory_geometry::Pose2D;
+using factory_geometry::Twist2D;
+using factory_geometry::WorkspaceGeometry;
 
 namespace
 {
@@ -149,8 +152,8 @@ Task moveTask(int x, int y, double timeout = 0.0)
 {
   Task t;
   t.kind = Task::Kind::MOVE;
-  t.cell_x = x;
-  t.cell_y = y;
+  t.cell.x = x;
+  t.cell.y = y;
   t.timeout_s = timeout;
   return t;
 }
@@ -185,9 +188,11 @@ TEST_F(NxtFixture, MovesToCellCentre)
   ASSERT_TRUE(driver->pose(p));
   EXPECT_NEAR(p.x, 1.25, 0.03);
   EXPECT_NEAR(p.y, 0.75, 0.03);
-  double v = 0;
-  ASSERT_TRUE(driver->batteryVoltage(v));
-  EXPECT_NEAR(v, 8.2, 1e-9);
+  BatteryReading battery;
+  ASSERT_TRUE(driver->battery(battery));
+  EXPECT_NEAR(battery.voltage, 8.2, 1e-9);
+  EXPECT_FALSE(battery.low);  // above the default nxt/min_battery_v 6.5 V
+  EXPECT_TRUE(battery.present);
   EXPECT_TRUE(driver->health().empty()) << driver->health();
 }
 
@@ -475,6 +480,109 @@ TEST(DriverFactory, RejectsUnknownHardware)
     EXPECT_NE(std::string(e.what()).find("mock, youbot, nxt"), std::string::npos);
   }
   EXPECT_THROW(makeDriver("youbot", BackendSettings()), DriverConfigError);
+}
+
+// ---------------------------------------------------------- backend parameters
+// Each backend reads its own ~<backend>/… in onInitialize, and only that.
+TEST(BackendParams, NxtReadsItsOwnSettingsAndJudgesItsBatteryByThem)
+{
+  SimClock clock;
+  std::string opened;
+  NxtDriver driver(NxtSettings(), [&](const std::string& device) {
+    opened = device;
+    return std::unique_ptr<Transport>(new FakeBrick(clock));
+  });
+  const Params params(YAML::Load("nxt: {device: /dev/rfcomm7, min_battery_v: 8.5, battery_empty_v: 7.0}\n"
+                                 "mock: {link_down: true}\nyoubot: {odom_timeout: 3.0}"));
+  driver.initialize(driverSettings(), simIo(clock), params);
+  EXPECT_EQ(opened, "/dev/rfcomm7");
+  BatteryReading battery;
+  ASSERT_TRUE(driver.battery(battery));
+  EXPECT_NEAR(battery.voltage, 8.2, 1e-9);
+  EXPECT_TRUE(battery.low);                       // 8.2 V is below ~nxt/min_battery_v 8.5 V
+  EXPECT_NEAR(battery.percentage, 0.6, 1e-9);     // (8.2 - 7.0) / (9.0 - 7.0)
+  EXPECT_EQ(driver.execute(moveTask(3, 2), nullptr, nullptr).code, ResultCode::LOW_BATTERY);
+  const std::string defaults = params.defaultsUsed();
+  EXPECT_NE(defaults.find("nxt/reply_timeout=0.3"), std::string::npos) << defaults;
+  EXPECT_EQ(defaults.find("mock/"), std::string::npos) << defaults;
+  EXPECT_EQ(defaults.find("youbot/"), std::string::npos) << defaults;
+}
+
+TEST(BackendParams, NxtRejectsBadSettingsByName)
+{
+  SimClock clock;
+  NxtDriver driver(NxtSettings(), [&](const std::string&) { return std::unique_ptr<Transport>(new FakeBrick(clock)); });
+  try
+  {
+    driver.initialize(driverSettings(), simIo(clock), Params(YAML::Load("nxt: {battery_full_v: 5.0}")));
+    FAIL() << "battery_full_v below battery_empty_v accepted";
+  }
+  catch (const DriverConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("nxt/battery_full_v"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BackendParams, MockReadsItsFaultsFromItsOwnNamespace)
+{
+  SimClock clock;
+  auto d = makeDriver("mock", BackendSettings());
+  const Params params(YAML::Load("mock: {link_down: true}\nnxt: {min_battery_v: 99}"));
+  d->initialize(driverSettings(), simIo(clock), params);
+  EXPECT_EQ(d->execute(moveTask(2, 1), nullptr, nullptr).code, ResultCode::LINK_LOST);
+  BatteryReading battery;
+  EXPECT_FALSE(d->battery(battery));  // the mock measures no battery
+  const std::string defaults = params.defaultsUsed();
+  EXPECT_NE(defaults.find("mock/speed_factor=1"), std::string::npos) << defaults;
+  EXPECT_EQ(defaults.find("nxt/"), std::string::npos) << defaults;
+}
+
+TEST(BackendParams, YoubotReadsItsPrimitives)
+{
+  SimClock clock;
+  FakeYoubot io(clock);
+  BackendSettings b;
+  b.youbot_io = &io;
+  auto d = makeDriver("youbot", b);
+  const Params params(YAML::Load("youbot:\n  primitives:\n    change_tool:\n      default:\n"
+                                 "        - {arm: [0, 1, -1, 0.5, 0], gripper: [0.0, 0.0], dwell: 0.2}\n"
+                                 "mock: {link_down: true}"));
+  DriverSettings s = driverSettings();
+  s.robot = "w1";
+  d->initialize(s, simIo(clock), params);
+  Task t;
+  t.kind = Task::Kind::CHANGE_TOOL;
+  t.tool = "cut";
+  const TaskResult r = d->execute(t, nullptr, nullptr);
+  EXPECT_TRUE(r.success()) << r.reason;
+  EXPECT_EQ(io.arm_commands, 1);
+  EXPECT_TRUE(params.warnings().empty());
+  EXPECT_EQ(params.defaultsUsed().find("mock/"), std::string::npos) << params.defaultsUsed();
+
+  auto bare = makeDriver("youbot", b);
+  const Params none;
+  bare->initialize(s, simIo(clock), none);
+  ASSERT_EQ(none.warnings().size(), 1u);
+  EXPECT_EQ(none.warnings()[0], "~youbot/primitives not set: change_tool and process will be rejected");
+}
+
+TEST(BackendParams, YoubotRejectsABadPrimitiveByName)
+{
+  SimClock clock;
+  FakeYoubot io(clock);
+  BackendSettings b;
+  b.youbot_io = &io;
+  auto d = makeDriver("youbot", b);
+  try
+  {
+    d->initialize(driverSettings(), simIo(clock),
+                  Params(YAML::Load("youbot: {primitives: {process: {cut: [{arm: [1, 2], hand: 3}]}}}")));
+    FAIL() << "a waypoint with an unknown key was accepted";
+  }
+  catch (const DriverConfigError& e)
+  {
+    EXPECT_STREQ(e.what(), "~youbot/primitives/process/cut[0]: unknown key 'hand'; keys are arm, gripper, dwell");
+  }
 }
 
 TEST(PoseEstimator, FallsBackToOdometry)

@@ -1,11 +1,12 @@
-// Three-omniwheel kinematics and odometry; workspace geometry.
+// Three-omniwheel kinematics and odometry (the workspace geometry is tested in factory_geometry).
 #include <cmath>
 #include <gtest/gtest.h>
 
-#include "factory_drivers/geometry.h"
 #include "factory_drivers/omni_kinematics.h"
 
 using namespace factory_drivers;
+using factory_geometry::Pose2D;
+using factory_geometry::Twist2D;
 
 TEST(OmniKinematics, RoundTrip)
 {
@@ -104,39 +105,6 @@ TEST(OmniOdometry, WrapsAndRebaselines)
   odo.update({ { 123456, -999, 42 } }, 0.1);  // a brick that rebooted: no jump
   EXPECT_DOUBLE_EQ(odo.pose().x, before.x);
   EXPECT_DOUBLE_EQ(odo.pose().y, before.y);
-}
-
-TEST(Geometry, CellCentre)
-{
-  WorkspaceGeometry ws;
-  ws.cell_size = 0.5;
-  Pose2D c = cellCentre(ws, 1, 1);
-  EXPECT_DOUBLE_EQ(c.x, 0.25);
-  EXPECT_DOUBLE_EQ(c.y, 0.25);
-  c = cellCentre(ws, 5, 3);
-  EXPECT_DOUBLE_EQ(c.x, 2.25);
-  EXPECT_DOUBLE_EQ(c.y, 1.25);
-  ws.origin_x = 4.0;
-  ws.origin_y = 1.0;
-  ws.origin_yaw = M_PI / 2;
-  c = cellCentre(ws, 2, 1);  // local (0.75, 0.25) rotated by 90 deg
-  EXPECT_NEAR(c.x, 4.0 - 0.25, 1e-12);
-  EXPECT_NEAR(c.y, 1.0 + 0.75, 1e-12);
-  int x = 0, y = 0;
-  cellOf(ws, c.x, c.y, x, y);
-  EXPECT_EQ(x, 2);
-  EXPECT_EQ(y, 1);
-}
-
-TEST(Geometry, ComposeInverse)
-{
-  const Pose2D a{ 1.0, -2.0, 0.7 };
-  const Pose2D i = compose(a, inverse(a));
-  EXPECT_NEAR(i.x, 0.0, 1e-12);
-  EXPECT_NEAR(i.y, 0.0, 1e-12);
-  EXPECT_NEAR(i.yaw, 0.0, 1e-12);
-  EXPECT_NEAR(normalizeAngle(3 * M_PI), M_PI, 1e-12);
-  EXPECT_NEAR(normalizeAngle(-3 * M_PI / 2), M_PI / 2, 1e-12);
 }
 
 int main(int argc, char** argv)

@@ -25,18 +25,19 @@ struct MockSettings
 class MockDriver : public RobotDriver
 {
 public:
-  explicit MockDriver(const MockSettings& settings) : mock_(settings) {}
+  explicit MockDriver(const MockSettings& settings = MockSettings()) : mock_(settings) {}
 
   bool isCurrent() const override { return !mock_.link_down; }
   std::string health() const override;
   std::string backendName() const override { return "mock"; }
-  bool odometry(Pose2D& pose, Twist2D& twist) const override;
+  bool odometry(factory_geometry::Pose2D& pose, factory_geometry::Twist2D& twist) const override;
 
 protected:
-  void onInitialize() override;
+  // Reads ~mock/… (speed factor, action duration, injected faults, capabilities).
+  void onInitialize(const Params& own) override;
   void checkHardware() override;
   void refreshOdometry() override;
-  void commandVelocity(const Twist2D& body) override;
+  void commandVelocity(const factory_geometry::Twist2D& body) override;
   void stopMotion() override;
   void changeTool(TaskContext& ctx) override;
   void process(TaskContext& ctx) override;
@@ -48,8 +49,8 @@ private:
 
   MockSettings mock_;
   mutable std::mutex sim_mutex_;
-  Pose2D odom_;
-  Twist2D command_;
+  factory_geometry::Pose2D odom_;
+  factory_geometry::Twist2D command_;
   double last_ = 0.0;
 };
 

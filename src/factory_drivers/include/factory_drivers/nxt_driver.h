@@ -25,6 +25,8 @@ struct NxtSettings
   double max_motor_speed_dps = 800.0;   // [deg/s] motor speed at power 100 (speed regulation)
   bool regulated = true;                // use the brick's speed regulation
   double min_battery_v = 6.5;           // [V] below: LOW_BATTERY
+  double battery_empty_v = 6.0;         // [V] 0 % in BatteryReading::percentage
+  double battery_full_v = 9.0;          // [V] 100 %
   double battery_period = 1.0;          // [s] battery polling
   double keepalive_period = 30.0;       // [s]
   double reconnect_period = 1.0;        // [s]
@@ -43,26 +45,29 @@ class NxtDriver : public RobotDriver
 public:
   using TransportFactory = std::function<std::unique_ptr<nxt::Transport>(const std::string&)>;
 
-  explicit NxtDriver(const NxtSettings& settings, TransportFactory factory = nxt::makeTransport);
+  // DriverConfigError (or std::invalid_argument for the kinematics) on bad settings.
+  explicit NxtDriver(const NxtSettings& settings = NxtSettings(), TransportFactory factory = nxt::makeTransport);
   ~NxtDriver() override;
 
   bool isCurrent() const override;
   std::string health() const override;
   void update() override;
   std::string backendName() const override { return "nxt"; }
-  bool odometry(Pose2D& pose, Twist2D& twist) const override;
+  bool odometry(factory_geometry::Pose2D& pose, factory_geometry::Twist2D& twist) const override;
+  // The last GETBATTERYLEVEL; low below nxt/min_battery_v.
+  bool battery(BatteryReading& reading) const override;
 
-  // Last battery reading [V]; false before the first one.
-  bool batteryVoltage(double& volts) const;
+  const NxtSettings& settings() const { return nxt_; }
   bool connected() const;
   // Number of successful (re)connections.
   int connections() const { return connections_; }
 
 protected:
-  void onInitialize() override;
+  // Reads ~nxt/…, checks it, opens the device and connects.
+  void onInitialize(const Params& own) override;
   void checkHardware() override;
   void refreshOdometry() override;
-  void commandVelocity(const Twist2D& body) override;
+  void commandVelocity(const factory_geometry::Twist2D& body) override;
   void stopMotion() override;
   void charge(TaskContext& ctx) override;
   void changeTool(TaskContext& ctx) override;
@@ -79,6 +84,7 @@ private:
   void readOdometry();
   void dwell(TaskContext& ctx, double duration, const std::string& doing);
   void markLost(const std::string& why);
+  void checkSettings() const;
 
   NxtSettings nxt_;
   TransportFactory factory_;
@@ -96,7 +102,7 @@ private:
   bool have_battery_ = false;
   double battery_v_ = 0.0;
   OmniOdometry odometry_;
-  Twist2D twist_;
+  factory_geometry::Twist2D twist_;
 };
 
 }  // namespace factory_drivers

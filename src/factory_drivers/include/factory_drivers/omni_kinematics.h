@@ -12,7 +12,7 @@
 #include <array>
 #include <cstdint>
 
-#include "factory_drivers/geometry.h"
+#include "factory_geometry/workspace_geometry.h"
 
 namespace factory_drivers
 {
@@ -32,12 +32,12 @@ public:
   explicit OmniKinematics(const OmniSettings& settings = OmniSettings());
 
   // Motor speeds [rad/s] for a body twist.
-  std::array<double, 3> motorSpeeds(const Twist2D& body) const;
+  std::array<double, 3> motorSpeeds(const factory_geometry::Twist2D& body) const;
   // Body twist for motor speeds [rad/s] (least squares is exact: 3x3).
-  Twist2D bodyTwist(const std::array<double, 3>& motor_speeds) const;
+  factory_geometry::Twist2D bodyTwist(const std::array<double, 3>& motor_speeds) const;
   // Body displacement (dx, dy in the body frame at the start, dyaw) for motor
   // angle increments [rad].
-  Twist2D bodyDisplacement(const std::array<double, 3>& motor_deltas) const;
+  factory_geometry::Twist2D bodyDisplacement(const std::array<double, 3>& motor_deltas) const;
 
   const OmniSettings& settings() const { return settings_; }
 
@@ -58,16 +58,15 @@ public:
   void resetBaseline() { have_baseline_ = false; }
   // Feeds absolute tacho counts [deg]; returns the body twist over dt_s
   // (zero on the first call or if dt_s <= 0).
-  Twist2D update(const std::array<int32_t, 3>& counts_deg, double dt_s);
+  factory_geometry::Twist2D update(const std::array<int32_t, 3>& counts_deg, double dt_s);
 
-  const Pose2D& pose() const { return pose_; }
-  void setPose(const Pose2D& pose) { pose_ = pose; }
+  const factory_geometry::Pose2D& pose() const { return pose_; }
 
 private:
   OmniKinematics kinematics_;
   std::array<int32_t, 3> last_{ { 0, 0, 0 } };
   bool have_baseline_ = false;
-  Pose2D pose_;
+  factory_geometry::Pose2D pose_;
 };
 
 }  // namespace factory_drivers

@@ -45,7 +45,7 @@ class YoubotIo
 {
 public:
   virtual ~YoubotIo() = default;
-  virtual void sendBaseVelocity(const Twist2D& body) = 0;
+  virtual void sendBaseVelocity(const factory_geometry::Twist2D& body) = 0;
   virtual void sendArmPositions(const std::vector<std::string>& joints, const std::vector<double>& rad) = 0;
   virtual void sendGripperPositions(const std::vector<std::string>& joints, const std::vector<double>& m) = 0;
   // Latest odometry (odom frame); false if none yet.
@@ -61,6 +61,7 @@ public:
 class YoubotDriver : public RobotDriver
 {
 public:
+  // DriverConfigError for a primitive with the wrong number of joints.
   YoubotDriver(const YoubotSettings& settings, YoubotIo& io);
 
   bool isCurrent() const override;
@@ -68,15 +69,17 @@ public:
   std::string backendName() const override { return "youbot"; }
 
 protected:
-  void onInitialize() override;
+  // Reads ~youbot/… (tolerances, timeouts, the arm primitives) and checks the primitives.
+  void onInitialize(const Params& own) override;
   void checkHardware() override;
   void refreshOdometry() override;
-  void commandVelocity(const Twist2D& body) override;
+  void commandVelocity(const factory_geometry::Twist2D& body) override;
   void stopMotion() override;
   void changeTool(TaskContext& ctx) override;
   void process(TaskContext& ctx) override;
 
 private:
+  void checkSettings() const;
   const ArmPrimitive* findPrimitive(const std::string& kind, const std::string& detail) const;
   void runPrimitive(TaskContext& ctx, const ArmPrimitive& primitive, const std::string& name);
 
