@@ -19,7 +19,7 @@
     <arg name="bag" value="$(arg bag)"/>
   </include>
 
-  <node name="team_launcher" pkg="factory_bringup" type="team_launcher" output="screen"
+  <node name="team_launcher" clear_params="true" pkg="factory_bringup" type="team_launcher" output="screen"
         required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="hardware" value="$(arg hardware)"/>
@@ -33,6 +33,6 @@
     <arg name="wait_for_teams" value="$(arg wait_for_teams)"/>
   </include>
 
-  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz"
+  <node if="$(arg rviz)" name="rviz" clear_params="true" pkg="rviz" type="rviz"
         args="-d $(find factory_config)/rviz/factory.rviz"/>
 </launch>

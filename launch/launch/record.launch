@@ -7,6 +7,6 @@
   <arg name="topics" default="/mediator/(plan|status)|/[a-z][a-z0-9_]*/(plan|obstacles|obstacle_grid|execution/status|robot_poses)|/factory/markers|/tf|/tf_static|/rosout_agg"/>
   <!-- -O FILE, or -o factory: rosbag adds the date; relative paths are in ~/.ros. -->
   <arg name="output" value="$(eval ('-O ' + arg('bag')) if arg('bag') else '-o factory')"/>
-  <node name="factory_recorder" pkg="rosbag" type="record" output="log"
+  <node name="factory_recorder" clear_params="true" pkg="rosbag" type="record" output="log"
         args="$(arg output) --regex '$(arg topics)'"/>
 </launch>

@@ -12,10 +12,10 @@
   <arg name="play_args" value="--clock --rate=$(arg rate) $(arg loop_flag) $(arg bag)"/>
 
   <param name="use_sim_time" value="true"/>
-  <node if="$(arg rviz)" name="factory_player" pkg="rosbag" type="play" output="screen"
+  <node if="$(arg rviz)" name="factory_player" clear_params="true" pkg="rosbag" type="play" output="screen"
         args="$(arg play_args)"/>
-  <node unless="$(arg rviz)" name="factory_player" pkg="rosbag" type="play" output="screen"
+  <node unless="$(arg rviz)" name="factory_player" clear_params="true" pkg="rosbag" type="play" output="screen"
         required="true" args="$(arg play_args)"/>
-  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz"
+  <node if="$(arg rviz)" name="rviz" clear_params="true" pkg="rviz" type="rviz"
         args="-d $(find factory_config)/rviz/factory.rviz"/>
 </launch>

@@ -19,7 +19,7 @@
   </include>
 
   <group ns="$(arg team)">
-    <node name="team_planner" pkg="factory_planning" type="team_planner" output="screen"
+    <node name="team_planner" clear_params="true" pkg="factory_planning" type="team_planner" output="screen"
           required="true" launch-prefix="$(arg launch_prefix)">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
@@ -27,13 +27,13 @@
       <rosparam command="load" file="$(find factory_config)/planning/team_planner.yaml"/>
     </node>
     <!-- One latched topic for every team's markers, so rviz needs one display. -->
-    <node if="$(arg markers)" name="plan_markers" pkg="factory_monitoring" type="plan_markers"
+    <node if="$(arg markers)" name="plan_markers" clear_params="true" pkg="factory_monitoring" type="plan_markers"
           output="log">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <remap from="markers" to="/factory/markers"/>
     </node>
-    <node if="$(arg execute)" name="executor" pkg="factory_execution" type="executor"
+    <node if="$(arg execute)" name="executor" clear_params="true" pkg="factory_execution" type="executor"
           output="screen" launch-prefix="$(arg launch_prefix)">
       <rosparam command="load" file="$(find factory_execution)/config/executor.yaml"/>
       <rosparam if="$(eval workspaces != '')" command="load" file="$(arg workspaces)"/>

@@ -4,7 +4,7 @@
   <arg name="scenario"/>                 <!-- scenario YAML file -->
   <arg name="team"/>                     <!-- team name, also the namespace -->
   <group ns="$(arg team)">
-    <node name="workspace_publisher" pkg="factory_planning" type="workspace_publisher"
+    <node name="workspace_publisher" clear_params="true" pkg="factory_planning" type="workspace_publisher"
           output="screen" required="true">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
