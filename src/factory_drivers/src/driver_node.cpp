@@ -40,15 +40,13 @@ YAML::Node toYaml(XmlRpc::XmlRpcValue& v)
     case XmlRpc::XmlRpcValue::TypeInt: return YAML::Node(static_cast<int>(v));
     case XmlRpc::XmlRpcValue::TypeDouble: return YAML::Node(static_cast<double>(v));
     case XmlRpc::XmlRpcValue::TypeString: return YAML::Node(static_cast<std::string>(v));
-    case XmlRpc::XmlRpcValue::TypeArray:
-    {
+    case XmlRpc::XmlRpcValue::TypeArray: {
       YAML::Node list(YAML::NodeType::Sequence);
       for (int i = 0; i < v.size(); ++i)
         list.push_back(toYaml(v[i]));
       return list;
     }
-    case XmlRpc::XmlRpcValue::TypeStruct:
-    {
+    case XmlRpc::XmlRpcValue::TypeStruct: {
       YAML::Node map(YAML::NodeType::Map);
       for (auto it = v.begin(); it != v.end(); ++it)
         map[it->first] = toYaml(it->second);

@@ -11,9 +11,15 @@ NxtBrick::NxtBrick(std::unique_ptr<Transport> transport, double reply_timeout_s)
     throw std::invalid_argument("NxtBrick needs a transport");
 }
 
-void NxtBrick::connect() { transport_->open(); }
+void NxtBrick::connect()
+{
+  transport_->open();
+}
 
-void NxtBrick::disconnect() { transport_->close(); }
+void NxtBrick::disconnect()
+{
+  transport_->close();
+}
 
 Bytes NxtBrick::transact(const Bytes& request, uint8_t opcode)
 {
@@ -57,9 +63,15 @@ void NxtBrick::resetMotorPosition(uint8_t port, bool relative)
                     RESET_MOTOR_POSITION);
 }
 
-uint16_t NxtBrick::getBatteryLevel() { return decodeGetBatteryLevel(transact(encodeGetBatteryLevel(), GET_BATTERY_LEVEL)); }
+uint16_t NxtBrick::getBatteryLevel()
+{
+  return decodeGetBatteryLevel(transact(encodeGetBatteryLevel(), GET_BATTERY_LEVEL));
+}
 
-uint32_t NxtBrick::keepAlive() { return decodeKeepAlive(transact(encodeKeepAlive(true), KEEP_ALIVE)); }
+uint32_t NxtBrick::keepAlive()
+{
+  return decodeKeepAlive(transact(encodeKeepAlive(true), KEEP_ALIVE));
+}
 
 }  // namespace nxt
 }  // namespace factory_drivers

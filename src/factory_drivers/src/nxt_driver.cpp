@@ -19,11 +19,13 @@ void readSettings(const Params& p, NxtSettings& s)
 {
   s.device = p.getString("device", s.device);
   s.reply_timeout = p.getDouble("reply_timeout", s.reply_timeout);
-  const std::vector<double> ports = p.getDoubles("ports", { double(s.ports[0]), double(s.ports[1]), double(s.ports[2]) }, 3);
+  const std::vector<double> ports = p.getDoubles("ports",
+                                                 { double(s.ports[0]), double(s.ports[1]), double(s.ports[2]) }, 3);
   for (size_t i = 0; i < 3; ++i)
   {
     if (ports[i] < 0 || ports[i] > 255 || ports[i] != std::floor(ports[i]))
-      throw DriverConfigError(p.name("ports") + "[" + std::to_string(i) + "] must be a motor port 0 (A), 1 (B) or 2 (C)");
+      throw DriverConfigError(p.name("ports") + "[" + std::to_string(i) +
+                              "] must be a motor port 0 (A), 1 (B) or 2 (C)");
     s.ports[i] = static_cast<uint8_t>(ports[i]);
   }
   OmniSettings& k = s.kinematics;
@@ -333,13 +335,18 @@ void NxtDriver::checkHardware()
   if (have_battery_ && battery_v_ < nxt_.min_battery_v)
   {
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "NXT battery at %.2f V, below ~nxt/min_battery_v %.2f V; replace or recharge "
-                  "the batteries", battery_v_, nxt_.min_battery_v);
+    std::snprintf(buf, sizeof(buf),
+                  "NXT battery at %.2f V, below ~nxt/min_battery_v %.2f V; replace or recharge "
+                  "the batteries",
+                  battery_v_, nxt_.min_battery_v);
     throw DriverFault(ResultCode::LOW_BATTERY, buf);
   }
 }
 
-void NxtDriver::refreshOdometry() { readOdometry(); }
+void NxtDriver::refreshOdometry()
+{
+  readOdometry();
+}
 
 void NxtDriver::commandVelocity(const Twist2D& body)
 {

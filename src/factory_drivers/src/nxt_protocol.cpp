@@ -203,11 +203,20 @@ Bytes encodeResetMotorPosition(uint8_t port, bool relative, bool reply)
   return out;
 }
 
-Bytes encodeGetBatteryLevel() { return header(GET_BATTERY_LEVEL, true); }
+Bytes encodeGetBatteryLevel()
+{
+  return header(GET_BATTERY_LEVEL, true);
+}
 
-Bytes encodeStopSoundPlayback(bool reply) { return header(STOP_SOUND_PLAYBACK, reply); }
+Bytes encodeStopSoundPlayback(bool reply)
+{
+  return header(STOP_SOUND_PLAYBACK, reply);
+}
 
-Bytes encodeKeepAlive(bool reply) { return header(KEEP_ALIVE, reply); }
+Bytes encodeKeepAlive(bool reply)
+{
+  return header(KEEP_ALIVE, reply);
+}
 
 void checkReply(const Bytes& reply, uint8_t opcode, size_t expected_size)
 {
@@ -234,7 +243,10 @@ void checkReply(const Bytes& reply, uint8_t opcode, size_t expected_size)
                                                             " (truncated or padded); got " + hexDump(reply));
 }
 
-void decodeStatusReply(const Bytes& reply, uint8_t opcode) { checkReply(reply, opcode, STATUS_REPLY_SIZE); }
+void decodeStatusReply(const Bytes& reply, uint8_t opcode)
+{
+  checkReply(reply, opcode, STATUS_REPLY_SIZE);
+}
 
 OutputState decodeGetOutputState(const Bytes& reply)
 {

@@ -60,7 +60,10 @@ Twist2D OmniKinematics::bodyTwist(const std::array<double, 3>& w) const
   return t;
 }
 
-Twist2D OmniKinematics::bodyDisplacement(const std::array<double, 3>& d) const { return bodyTwist(d); }
+Twist2D OmniKinematics::bodyDisplacement(const std::array<double, 3>& d) const
+{
+  return bodyTwist(d);
+}
 
 Twist2D OmniOdometry::update(const std::array<int32_t, 3>& counts, double dt_s)
 {

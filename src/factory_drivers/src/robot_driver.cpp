@@ -20,8 +20,8 @@ void RobotDriver::TaskContext::check(const std::string& doing) const
   {
     char buf[64];
     std::snprintf(buf, sizeof(buf), "%.1f s", deadline_ - driver_.task_start_);
-    throw DriverFault(ResultCode::TIMEOUT, describeTask(task_) + " not done within its timeout of " + buf +
-                                               " (still " + doing + ")");
+    throw DriverFault(ResultCode::TIMEOUT,
+                      describeTask(task_) + " not done within its timeout of " + buf + " (still " + doing + ")");
   }
 }
 
@@ -163,10 +163,9 @@ void RobotDriver::moveToCell(TaskContext& ctx)
   const std::string team = task.team.empty() ? settings_.team : task.team;
   WorkspaceGeometry ws;
   if (team.empty() || !io_.workspace(team, ws))
-    throw DriverFault(ResultCode::INVALID_GOAL, "unknown workspace of team '" + team +
-                                                    "'; set ~workspaces/" + (team.empty() ? "<team>" : team) +
-                                                    "/{cell_size, origin} (or publish tf map -> " + team +
-                                                    "/workspace)");
+    throw DriverFault(ResultCode::INVALID_GOAL,
+                      "unknown workspace of team '" + team + "'; set ~workspaces/" + (team.empty() ? "<team>" : team) +
+                          "/{cell_size, origin} (or publish tf map -> " + team + "/workspace)");
   // Cells are 1-based even when the grid's size is unknown.
   if (task.cell.x < 1 || task.cell.y < 1 || !ws.contains(task.cell))
     throw DriverFault(ResultCode::INVALID_GOAL,
@@ -205,7 +204,8 @@ void RobotDriver::moveToCell(TaskContext& ctx)
     else if (now - t_best > settings_.motion.stall_timeout)
     {
       char buf[160];
-      std::snprintf(buf, sizeof(buf), "no progress for %.1f s (%.2f m from the centre of (%d,%d)); blocked, wheels "
+      std::snprintf(buf, sizeof(buf),
+                    "no progress for %.1f s (%.2f m from the centre of (%d,%d)); blocked, wheels "
                     "slipping or motors stalled",
                     now - t_best, d, task.cell.x, task.cell.y);
       throw DriverFault(ResultCode::STALLED, describeTask(task) + ": " + buf);

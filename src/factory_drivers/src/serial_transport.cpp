@@ -44,7 +44,10 @@ SerialTransport::SerialTransport(std::string device, int baud) : device_(std::mo
   baudConstant(baud_);  // validate early
 }
 
-SerialTransport::~SerialTransport() { close(); }
+SerialTransport::~SerialTransport()
+{
+  close();
+}
 
 void SerialTransport::open()
 {
@@ -85,8 +88,7 @@ void SerialTransport::open()
   {
     const int err = errno;
     ::close(fd);
-    throw TransportError(TransportError::Kind::IO, "NXT device " + device_ + " is not a tty (" +
-                                                       std::strerror(err) +
+    throw TransportError(TransportError::Kind::IO, "NXT device " + device_ + " is not a tty (" + std::strerror(err) +
                                                        "); give a serial port, /dev/rfcommN or a pty");
   }
   fd_ = fd;
@@ -200,9 +202,8 @@ Bytes SerialTransport::receive(double timeout_s)
     if (e.kind() == TransportError::Kind::TIMEOUT)
     {
       flushInput();
-      throw TransportError(TransportError::Kind::FRAMING,
-                           std::string(e.what()) + "; the length prefix announced " + std::to_string(n) +
-                               " bytes (truncated telegram)");
+      throw TransportError(TransportError::Kind::FRAMING, std::string(e.what()) + "; the length prefix announced " +
+                                                              std::to_string(n) + " bytes (truncated telegram)");
     }
     throw;
   }

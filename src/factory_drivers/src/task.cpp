@@ -35,8 +35,8 @@ const char* taskKindName(Task::Kind kind)
 
 bool parseTaskKind(const std::string& name, Task::Kind& kind)
 {
-  for (Task::Kind k : { Task::Kind::MOVE, Task::Kind::CHANGE_TOOL, Task::Kind::PROCESS, Task::Kind::CHARGE,
-                        Task::Kind::STOP })
+  for (Task::Kind k :
+       { Task::Kind::MOVE, Task::Kind::CHANGE_TOOL, Task::Kind::PROCESS, Task::Kind::CHARGE, Task::Kind::STOP })
     if (name == taskKindName(k))
     {
       kind = k;

@@ -16,7 +16,10 @@ struct UsbTransport::Impl
 
 namespace
 {
-std::string usbError(int code) { return std::string(libusb_error_name(code)) + " (" + libusb_strerror(static_cast<libusb_error>(code)) + ")"; }
+std::string usbError(int code)
+{
+  return std::string(libusb_error_name(code)) + " (" + libusb_strerror(static_cast<libusb_error>(code)) + ")";
+}
 }  // namespace
 
 UsbTransport::UsbTransport(UsbSettings settings) : settings_(settings), impl_(new Impl) {}
@@ -35,7 +38,10 @@ std::string UsbTransport::describe() const
   return buf;
 }
 
-bool UsbTransport::isOpen() const { return impl_->handle != nullptr && impl_->claimed; }
+bool UsbTransport::isOpen() const
+{
+  return impl_->handle != nullptr && impl_->claimed;
+}
 
 void UsbTransport::open()
 {
@@ -81,7 +87,8 @@ void UsbTransport::open()
     impl_->handle = nullptr;
     throw TransportError(r == LIBUSB_ERROR_ACCESS ? TransportError::Kind::PERMISSION : TransportError::Kind::IO,
                          "cannot open " + describe() + ": " + usbError(r) +
-                             (r == LIBUSB_ERROR_ACCESS ? "; add a udev rule giving your user access to 0694:0002" : ""));
+                             (r == LIBUSB_ERROR_ACCESS ? "; add a udev rule giving your user access to 0694:0002"
+                                                       : ""));
   }
   libusb_set_auto_detach_kernel_driver(impl_->handle, 1);
   const int c = libusb_claim_interface(impl_->handle, settings_.interface);

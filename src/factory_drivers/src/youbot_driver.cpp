@@ -156,8 +156,10 @@ void YoubotDriver::checkHardware()
   if (now - odom.stamp > yb_.odom_timeout)
   {
     char buf[200];
-    std::snprintf(buf, sizeof(buf), "youBot link lost: no odom for %.1f s (timeout ~youbot/odom_timeout %.1f s); "
-                  "check the EtherCAT connection and the youBot driver", now - odom.stamp, yb_.odom_timeout);
+    std::snprintf(buf, sizeof(buf),
+                  "youBot link lost: no odom for %.1f s (timeout ~youbot/odom_timeout %.1f s); "
+                  "check the EtherCAT connection and the youBot driver",
+                  now - odom.stamp, yb_.odom_timeout);
     throw DriverFault(ResultCode::LINK_LOST, buf);
   }
   std::string reason;
@@ -184,9 +186,15 @@ void YoubotDriver::refreshOdometry()
   }
 }
 
-void YoubotDriver::commandVelocity(const Twist2D& body) { yio_.sendBaseVelocity(body); }
+void YoubotDriver::commandVelocity(const Twist2D& body)
+{
+  yio_.sendBaseVelocity(body);
+}
 
-void YoubotDriver::stopMotion() { yio_.sendBaseVelocity(Twist2D()); }
+void YoubotDriver::stopMotion()
+{
+  yio_.sendBaseVelocity(Twist2D());
+}
 
 const ArmPrimitive* YoubotDriver::findPrimitive(const std::string& kind, const std::string& detail) const
 {

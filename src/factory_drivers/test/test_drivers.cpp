@@ -57,8 +57,7 @@ public:
         else
           power_[t[2]] = static_cast<int8_t>(t[3]);
         break;
-      case GET_OUTPUT_STATE:
-      {
+      case GET_OUTPUT_STATE: {
         r.push_back(t[2]);
         r.push_back(static_cast<uint8_t>(power_[t[2]]));
         r.insert(r.end(), { 0x07, 0x01, 0x00, 0x20 });
@@ -499,8 +498,8 @@ TEST(BackendParams, NxtReadsItsOwnSettingsAndJudgesItsBatteryByThem)
   BatteryReading battery;
   ASSERT_TRUE(driver.battery(battery));
   EXPECT_NEAR(battery.voltage, 8.2, 1e-9);
-  EXPECT_TRUE(battery.low);                       // 8.2 V is below ~nxt/min_battery_v 8.5 V
-  EXPECT_NEAR(battery.percentage, 0.6, 1e-9);     // (8.2 - 7.0) / (9.0 - 7.0)
+  EXPECT_TRUE(battery.low);                    // 8.2 V is below ~nxt/min_battery_v 8.5 V
+  EXPECT_NEAR(battery.percentage, 0.6, 1e-9);  // (8.2 - 7.0) / (9.0 - 7.0)
   EXPECT_EQ(driver.execute(moveTask(3, 2), nullptr, nullptr).code, ResultCode::LOW_BATTERY);
   const std::string defaults = params.defaultsUsed();
   EXPECT_NE(defaults.find("nxt/reply_timeout=0.3"), std::string::npos) << defaults;

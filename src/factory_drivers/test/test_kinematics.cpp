@@ -14,8 +14,8 @@ TEST(OmniKinematics, RoundTrip)
   s.motor_signs = { { 1, -1, 1 } };
   s.gear_ratio = 2.0;
   OmniKinematics k(s);
-  for (const Twist2D& t : { Twist2D{ 0.1, 0.0, 0.0 }, Twist2D{ 0.0, -0.2, 0.0 }, Twist2D{ 0.0, 0.0, 1.0 },
-                            Twist2D{ 0.13, -0.07, 0.4 } })
+  for (const Twist2D& t :
+       { Twist2D{ 0.1, 0.0, 0.0 }, Twist2D{ 0.0, -0.2, 0.0 }, Twist2D{ 0.0, 0.0, 1.0 }, Twist2D{ 0.13, -0.07, 0.4 } })
   {
     const Twist2D r = k.bodyTwist(k.motorSpeeds(t));
     EXPECT_NEAR(r.vx, t.vx, 1e-9);

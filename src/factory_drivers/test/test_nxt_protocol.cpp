@@ -41,8 +41,7 @@ TEST(NxtEncode, SetOutputState)
   c.turn_ratio = 0;
   c.run_state = RUN_STATE_RUNNING;
   c.tacho_limit = 360;  // 0x00000168
-  EXPECT_EQ(encodeSetOutputState(c),
-            (Bytes{ 0x00, 0x04, 0x01, 0xB5, 0x05, 0x01, 0x00, 0x20, 0x68, 0x01, 0x00, 0x00 }));
+  EXPECT_EQ(encodeSetOutputState(c), (Bytes{ 0x00, 0x04, 0x01, 0xB5, 0x05, 0x01, 0x00, 0x20, 0x68, 0x01, 0x00, 0x00 }));
   c.port = PORT_ALL;
   c.power = 100;
   c.mode = MODE_MOTOR_ON | MODE_BRAKE;
@@ -102,15 +101,15 @@ TEST(NxtDecode, BatteryAndKeepAlive)
 TEST(NxtDecode, GetOutputState)
 {
   const Bytes reply{ 0x02, 0x06, 0x00,
-                     0x01,                    // port B
-                     0x32,                    // power 50
-                     0x07,                    // MOTORON | BRAKE | REGULATED
-                     0x01,                    // speed regulation
-                     0x9C,                    // turn ratio -100
-                     0x20,                    // running
-                     0x00, 0x00, 0x00, 0x00,  // tacho limit 0
-                     0xF6, 0xFF, 0xFF, 0xFF,  // tacho count -10
-                     0xD0, 0x02, 0x00, 0x00,  // block tacho count 720
+                     0x01,                      // port B
+                     0x32,                      // power 50
+                     0x07,                      // MOTORON | BRAKE | REGULATED
+                     0x01,                      // speed regulation
+                     0x9C,                      // turn ratio -100
+                     0x20,                      // running
+                     0x00, 0x00, 0x00, 0x00,    // tacho limit 0
+                     0xF6, 0xFF, 0xFF, 0xFF,    // tacho count -10
+                     0xD0, 0x02, 0x00, 0x00,    // block tacho count 720
                      0xA0, 0x86, 0x01, 0x00 };  // rotation count 100000
   const OutputState s = decodeGetOutputState(reply);
   EXPECT_EQ(s.port, 1);
@@ -165,12 +164,23 @@ TEST(NxtDecode, RejectsMalformedReplies)
 TEST(NxtDecode, RejectsEveryErrorStatus)
 {
   const std::vector<std::pair<uint8_t, std::string>> codes{
-    { 0x20, "PENDING" },        { 0x40, "QUEUE_EMPTY" },        { 0xBD, "REQUEST_FAILED" },
-    { 0xBE, "UNKNOWN_OPCODE" }, { 0xBF, "INSANE_PACKET" },      { 0xC0, "OUT_OF_RANGE" },
-    { 0xDD, "COMM_BUS_ERROR" }, { 0xDE, "NO_FREE_MEMORY" },     { 0xDF, "INVALID_CONNECTION" },
-    { 0xE0, "NOT_CONFIGURED" }, { 0xEC, "NO_ACTIVE_PROGRAM" },  { 0xED, "ILLEGAL_SIZE" },
-    { 0xEE, "ILLEGAL_MAILBOX" }, { 0xEF, "INVALID_FIELD" },     { 0xF0, "BAD_IO" },
-    { 0xFB, "INSUFFICIENT_MEMORY" }, { 0xFF, "BAD_ARGUMENTS" },
+    { 0x20, "PENDING" },
+    { 0x40, "QUEUE_EMPTY" },
+    { 0xBD, "REQUEST_FAILED" },
+    { 0xBE, "UNKNOWN_OPCODE" },
+    { 0xBF, "INSANE_PACKET" },
+    { 0xC0, "OUT_OF_RANGE" },
+    { 0xDD, "COMM_BUS_ERROR" },
+    { 0xDE, "NO_FREE_MEMORY" },
+    { 0xDF, "INVALID_CONNECTION" },
+    { 0xE0, "NOT_CONFIGURED" },
+    { 0xEC, "NO_ACTIVE_PROGRAM" },
+    { 0xED, "ILLEGAL_SIZE" },
+    { 0xEE, "ILLEGAL_MAILBOX" },
+    { 0xEF, "INVALID_FIELD" },
+    { 0xF0, "BAD_IO" },
+    { 0xFB, "INSUFFICIENT_MEMORY" },
+    { 0xFF, "BAD_ARGUMENTS" },
   };
   for (const auto& c : codes)
   {

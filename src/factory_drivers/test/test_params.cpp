@@ -60,10 +60,13 @@ TEST(Params, WrongKindsNameTheParameterAndWhatWasFound)
 {
   const Params p = load("nxt: {reply_timeout: soon, max_timeouts: 2.5, ports: [0, 1], regulated: maybe}");
   const Params nxt = p.scoped("nxt");
-  EXPECT_EQ(configError([&] { nxt.getDouble("reply_timeout", 0.3); }), "~nxt/reply_timeout must be a number, found soon");
+  EXPECT_EQ(configError([&] { nxt.getDouble("reply_timeout", 0.3); }),
+            "~nxt/reply_timeout must be a number, found soon");
   EXPECT_EQ(configError([&] { nxt.getInt("max_timeouts", 2); }), "~nxt/max_timeouts must be an integer, found 2.5");
   EXPECT_EQ(configError([&] { nxt.getBool("regulated", true); }), "~nxt/regulated must be true or false, found maybe");
-  EXPECT_EQ(configError([&] { nxt.getDoubles("ports", { 0, 1, 2 }, 3); }),
+  EXPECT_EQ(configError([&] {
+              nxt.getDoubles("ports", { 0, 1, 2 }, 3);
+            }),
             "~nxt/ports must be a list of 3 numbers, found 2");
   EXPECT_EQ(configError([&] { p.getDouble("nxt", 1.0); }), "~nxt must be a number, found {reply_timeout: soon, "
                                                            "max_timeouts: 2.5, ports: [0, 1], regulated: maybe}");
@@ -92,8 +95,7 @@ TEST(DriverSettings, ReadsTheCommonSettings)
   EXPECT_DOUBLE_EQ(s.initial_pose.y, 0.75);
   EXPECT_DOUBLE_EQ(s.initial_pose.yaw, 1.5);
   Params bad = load("initial_pose: [0.25, 0.75]");
-  EXPECT_EQ(configError([&] { readDriverSettings(bad, "w1"); }),
-            "~initial_pose must be a list of 3 numbers, found 2");
+  EXPECT_EQ(configError([&] { readDriverSettings(bad, "w1"); }), "~initial_pose must be a list of 3 numbers, found 2");
 }
 
 TEST(DriverSettings, ReadsWorkspacesAndRejectsBadOnes)

@@ -106,7 +106,10 @@ public:
     return "";
   }
 
-  void start() { worker_ = std::thread([this] { run(); }); }
+  void start()
+  {
+    worker_ = std::thread([this] { run(); });
+  }
 
   void stop()
   {
@@ -122,7 +125,8 @@ private:
     if (!pnh_.getParam("workspaces/" + settings_.team, v))
     {
       ROS_WARN("%s: no ~workspaces/%s (cell_size, origin): deviation checks are off, and replans need "
-               "every robot to have moved", prefix_.c_str(), settings_.team.c_str());
+               "every robot to have moved",
+               prefix_.c_str(), settings_.team.c_str());
       settings_.check_deviation = false;
       return "";
     }
@@ -394,8 +398,9 @@ private:
   {
     if (replans_ >= settings_.max_replans)
     {
-      error = settings_.max_replans == 0 ? "replanning is off (~max_replans 0)"
-                                         : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")";
+      error = settings_.max_replans == 0
+                  ? "replanning is off (~max_replans 0)"
+                  : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")";
       return false;
     }
     factory_msgs::Replan srv;
@@ -443,7 +448,8 @@ private:
     if (!called || !srv.response.ok)
     {
       replanning_ = false;
-      error = "replan failed: " + (called ? srv.response.error : "the call to " + replan_client_.getService() + " failed");
+      error = "replan failed: " +
+              (called ? srv.response.error : "the call to " + replan_client_.getService() + " failed");
       return false;
     }
     StepSchedule next = toSchedule(srv.response.plan);
@@ -482,8 +488,8 @@ private:
       return false;
     try
     {
-      const geometry_msgs::TransformStamped tf =
-          tf_buffer_.lookupTransform(map_frame_, robot + "/base_link", ros::Time(0), ros::Duration(0.5));
+      const geometry_msgs::TransformStamped tf = tf_buffer_.lookupTransform(map_frame_, robot + "/base_link",
+                                                                            ros::Time(0), ros::Duration(0.5));
       c = frame_.cellAt(tf.transform.translation.x, tf.transform.translation.y);
       return true;
     }
@@ -659,8 +665,7 @@ private:
         snprintf(buf, sizeof(buf), "deviation: %s is %.2f m from the centre of %s after its move (tolerance %.2f m)",
                  d.robot.c_str(), d.distance_m, formatCell(d.expected).c_str(), settings_.deviation_tolerance_m);
         // Replan from where the robot really is.
-        tracker_.setCell(planned[i].robot,
-                         frame_.cellAt(tf.transform.translation.x, tf.transform.translation.y));
+        tracker_.setCell(planned[i].robot, frame_.cellAt(tf.transform.translation.x, tf.transform.translation.y));
         cancelAll();
         pending_ = buf;
         return false;

@@ -149,8 +149,9 @@ private:
     if (msg->width != s.width || msg->height != s.height ||
         (msg->cell_size > 0.0 && std::abs(msg->cell_size - s.cell_size_m) > 1e-6))
     {
-      ROS_ERROR_THROTTLE(5.0, "%sobstacles: grid %dx%d with %.3f m cells does not match the workspace %dx%d with "
-                              "%.3f m cells; message ignored",
+      ROS_ERROR_THROTTLE(5.0,
+                         "%sobstacles: grid %dx%d with %.3f m cells does not match the workspace %dx%d with "
+                         "%.3f m cells; message ignored",
                          prefix_.c_str(), msg->width, msg->height, msg->cell_size, s.width, s.height, s.cell_size_m);
       return;
     }

@@ -51,9 +51,9 @@ ff::RobotFootprint disc(double radius, double max_speed = 1.0, double max_accel 
   return robot;
 }
 
-std::unique_ptr<ff::Workspace> makeWorkspace(int width, int height, double cell_size, const std::vector<PyCell>& obstacles,
-                            std::uint32_t seed, double max_planning_time, unsigned int max_iterations,
-                            bool simplify)
+std::unique_ptr<ff::Workspace> makeWorkspace(int width, int height, double cell_size,
+                                             const std::vector<PyCell>& obstacles, std::uint32_t seed,
+                                             double max_planning_time, unsigned int max_iterations, bool simplify)
 {
   ff::WorkspaceSettings settings;
   settings.width = width;
@@ -86,16 +86,17 @@ PYBIND11_MODULE(_core, m)
       .def_readonly("budget_exhausted", &ff::PathResult::budget_exhausted,
                     "True if RRT-Connect hit its iteration/time bound without finding a path.")
       .def_readonly("length", &ff::PathResult::length_m, "[m] shortened path length; inf if infeasible.")
-      .def_property_readonly("waypoints",
-                             [](const ff::PathResult& r) {
-                               std::vector<std::pair<double, double>> out;
-                               for (const factory_geometry::Point2D& p : r.waypoints)
-                               {
-                                 out.emplace_back(p.x, p.y);
-                               }
-                               return out;
-                             },
-                             "[(x, y), ...] in metres, workspace frame, from start to goal centre.")
+      .def_property_readonly(
+          "waypoints",
+          [](const ff::PathResult& r) {
+            std::vector<std::pair<double, double>> out;
+            for (const factory_geometry::Point2D& p : r.waypoints)
+            {
+              out.emplace_back(p.x, p.y);
+            }
+            return out;
+          },
+          "[(x, y), ...] in metres, workspace frame, from start to goal centre.")
       .def("__bool__", [](const ff::PathResult& r) { return r.feasible; })
       .def("__repr__", [](const ff::PathResult& r) {
         return "PathResult(feasible=" + std::string(r.feasible ? "True" : "False") +
@@ -140,9 +141,8 @@ PYBIND11_MODULE(_core, m)
           "cell_free", [](const ff::Workspace& w, double r, const PyCell& c) { return w.cellFree(r, toCell(c)); },
           py::arg("radius"), py::arg("cell"), "The disc at the cell centre touches no wall or obstacle.")
       .def(
-          "add_perceived_obstacle",
-          [](ff::Workspace& w, const PyCell& c) { return w.addPerceivedObstacle(toCell(c)); }, py::arg("cell"),
-          "Add an occupied cell; False if it already was an obstacle. Flushes the cache.")
+          "add_perceived_obstacle", [](ff::Workspace& w, const PyCell& c) { return w.addPerceivedObstacle(toCell(c)); },
+          py::arg("cell"), "Add an occupied cell; False if it already was an obstacle. Flushes the cache.")
       .def(
           "add_perceived_box",
           [](ff::Workspace& w, double min_x, double min_y, double max_x, double max_y) {

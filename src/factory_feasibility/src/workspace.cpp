@@ -116,10 +116,7 @@ public:
   {
   }
 
-  bool isValid(const ob::State* state) const override
-  {
-    return world_.pointFree(toPoint(state));
-  }
+  bool isValid(const ob::State* state) const override { return world_.pointFree(toPoint(state)); }
 
 private:
   DiscWorld world_;
@@ -149,8 +146,7 @@ public:
     return ok;
   }
 
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override
   {
     if (checkMotion(s1, s2))
     {

@@ -6,11 +6,11 @@
 #include "factory_feasibility/geometry.h"
 
 using factory_feasibility::Box;
-using factory_geometry::Point2D;
 using factory_feasibility::minDistanceLinearMotion;
 using factory_feasibility::pointBoxDistance;
 using factory_feasibility::segmentBoxDistance;
 using factory_feasibility::trapezoidTime;
+using factory_geometry::Point2D;
 
 TEST(Geometry, PointBoxDistance)
 {
@@ -37,8 +37,8 @@ TEST(Geometry, SegmentBoxDistanceReachedAtCorner)
 TEST(Geometry, SegmentBoxDistanceParallelAndCrossing)
 {
   const Box box{ 1.0, 1.0, 2.0, 2.0 };
-  EXPECT_NEAR(segmentBoxDistance({ 0.0, 0.7 }, { 3.0, 0.7 }, box), 0.3, 1e-12);  // passes below
-  EXPECT_DOUBLE_EQ(segmentBoxDistance({ 0.0, 1.5 }, { 3.0, 1.5 }, box), 0.0);    // crosses
+  EXPECT_NEAR(segmentBoxDistance({ 0.0, 0.7 }, { 3.0, 0.7 }, box), 0.3, 1e-12);             // passes below
+  EXPECT_DOUBLE_EQ(segmentBoxDistance({ 0.0, 1.5 }, { 3.0, 1.5 }, box), 0.0);               // crosses
   EXPECT_NEAR(segmentBoxDistance({ 3.0, 3.0 }, { 4.0, 5.0 }, box), std::sqrt(2.0), 1e-12);  // endpoint closest
 }
 

@@ -10,13 +10,13 @@
 #include "factory_feasibility/workspace.h"
 
 using factory_feasibility::Box;
-using factory_geometry::Cell;
 using factory_feasibility::Move;
 using factory_feasibility::PathResult;
 using factory_feasibility::PlannerSettings;
 using factory_feasibility::RobotFootprint;
 using factory_feasibility::Workspace;
 using factory_feasibility::WorkspaceSettings;
+using factory_geometry::Cell;
 
 namespace
 {
@@ -118,7 +118,7 @@ TEST(CornerCutting, MovesAroundCentralObstacle)
 TEST(Walls, BoundaryIsAWall)
 {
   Workspace ws(grid(3, 3, 1.0));
-  EXPECT_TRUE(ws.cellFree(0.5, { 1, 1 }));   // touching the wall is allowed
+  EXPECT_TRUE(ws.cellFree(0.5, { 1, 1 }));    // touching the wall is allowed
   EXPECT_FALSE(ws.cellFree(0.51, { 1, 1 }));  // overlapping it is not
   EXPECT_TRUE(ws.cellFree(0.51, { 2, 2 }));
   EXPECT_FALSE(ws.pathExists(disc(0.51), { 1, 1 }, { 2, 2 }));
@@ -315,7 +315,7 @@ TEST(Cache, HitsMissesAndInvalidation)
   const RobotFootprint robot = disc(0.3);
   EXPECT_TRUE(ws.pathExists(robot, { 1, 1 }, { 5, 3 }));
   EXPECT_TRUE(ws.pathExists(robot, { 1, 1 }, { 5, 3 }));
-  EXPECT_TRUE(ws.pathExists(robot, { 5, 3 }, { 1, 1 }));  // symmetric key
+  EXPECT_TRUE(ws.pathExists(robot, { 5, 3 }, { 1, 1 }));      // symmetric key
   EXPECT_TRUE(ws.pathExists(disc(0.2), { 1, 1 }, { 5, 3 }));  // other radius: other key
   auto s = ws.stats();
   EXPECT_EQ(s.checks, 4U);

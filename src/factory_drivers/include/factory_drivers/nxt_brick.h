@@ -17,7 +17,7 @@ class NxtBrick
 public:
   NxtBrick(std::unique_ptr<Transport> transport, double reply_timeout_s = 0.5);
 
-  void connect();     // opens the transport
+  void connect();  // opens the transport
   void disconnect();
   bool connected() const { return transport_->isOpen(); }
   std::string describe() const { return transport_->describe(); }

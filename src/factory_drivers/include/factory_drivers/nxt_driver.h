@@ -18,26 +18,26 @@ namespace factory_drivers
 {
 struct NxtSettings
 {
-  std::string device = "/dev/rfcomm0";  // tty / pty path, or usb / usb:N
-  double reply_timeout = 0.3;           // [s]
+  std::string device = "/dev/rfcomm0";                                        // tty / pty path, or usb / usb:N
+  double reply_timeout = 0.3;                                                 // [s]
   std::array<uint8_t, 3> ports{ { nxt::PORT_A, nxt::PORT_B, nxt::PORT_C } };  // motor of wheel 0, 1, 2
   OmniSettings kinematics;
-  double max_motor_speed_dps = 800.0;   // [deg/s] motor speed at power 100 (speed regulation)
-  bool regulated = true;                // use the brick's speed regulation
-  double min_battery_v = 6.5;           // [V] below: LOW_BATTERY
-  double battery_empty_v = 6.0;         // [V] 0 % in BatteryReading::percentage
-  double battery_full_v = 9.0;          // [V] 100 %
-  double battery_period = 1.0;          // [s] battery polling
-  double keepalive_period = 30.0;       // [s]
-  double reconnect_period = 1.0;        // [s]
-  double idle_odometry_period = 0.2;    // [s] odometry polling while idle
-  int max_protocol_errors = 3;          // malformed replies in a row before HARDWARE_ERROR
-  int max_timeouts = 2;                 // reply timeouts in a row before the link counts as lost
-  uint16_t tone_hz = 880;               // [Hz] charge / process signal
-  uint16_t tone_ms = 200;               // [ms]
-  double charge_duration = 2.0;         // [s]
-  bool can_manipulate = false;          // accept change_tool / process as timed dwell primitives
-  double manipulate_duration = 1.0;     // [s]
+  double max_motor_speed_dps = 800.0;  // [deg/s] motor speed at power 100 (speed regulation)
+  bool regulated = true;               // use the brick's speed regulation
+  double min_battery_v = 6.5;          // [V] below: LOW_BATTERY
+  double battery_empty_v = 6.0;        // [V] 0 % in BatteryReading::percentage
+  double battery_full_v = 9.0;         // [V] 100 %
+  double battery_period = 1.0;         // [s] battery polling
+  double keepalive_period = 30.0;      // [s]
+  double reconnect_period = 1.0;       // [s]
+  double idle_odometry_period = 0.2;   // [s] odometry polling while idle
+  int max_protocol_errors = 3;         // malformed replies in a row before HARDWARE_ERROR
+  int max_timeouts = 2;                // reply timeouts in a row before the link counts as lost
+  uint16_t tone_hz = 880;              // [Hz] charge / process signal
+  uint16_t tone_ms = 200;              // [ms]
+  double charge_duration = 2.0;        // [s]
+  bool can_manipulate = false;         // accept change_tool / process as timed dwell primitives
+  double manipulate_duration = 1.0;    // [s]
 };
 
 class NxtDriver : public RobotDriver
@@ -96,8 +96,7 @@ private:
   std::string protocol_error_;
   int protocol_errors_ = 0, timeouts_ = 0;
   int connections_ = 0;
-  double last_reply_ = -1e9, last_attempt_ = -1e9, last_battery_ = -1e9, last_keepalive_ = -1e9,
-         last_odom_ = -1e9;
+  double last_reply_ = -1e9, last_attempt_ = -1e9, last_battery_ = -1e9, last_keepalive_ = -1e9, last_odom_ = -1e9;
   mutable std::mutex data_mutex_;  // battery and odometry below
   bool have_battery_ = false;
   double battery_v_ = 0.0;

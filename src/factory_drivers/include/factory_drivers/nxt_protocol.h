@@ -129,13 +129,13 @@ std::string hexDump(const Bytes& bytes, size_t max_bytes = 32);
 // Arguments of SETOUTPUTSTATE (0x04).
 struct OutputCommand
 {
-  uint8_t port = PORT_A;       // 0..2 or PORT_ALL
-  int8_t power = 0;            // -100..100
+  uint8_t port = PORT_A;  // 0..2 or PORT_ALL
+  int8_t power = 0;       // -100..100
   uint8_t mode = MODE_MOTOR_ON | MODE_BRAKE | MODE_REGULATED;
   uint8_t regulation = REGULATION_MOTOR_SPEED;
-  int8_t turn_ratio = 0;       // -100..100
+  int8_t turn_ratio = 0;  // -100..100
   uint8_t run_state = RUN_STATE_RUNNING;
-  uint32_t tacho_limit = 0;    // [deg] 0 = run forever
+  uint32_t tacho_limit = 0;  // [deg] 0 = run forever
 };
 
 // Decoded GETOUTPUTSTATE (0x06) reply.
@@ -147,10 +147,10 @@ struct OutputState
   uint8_t regulation = 0;
   int8_t turn_ratio = 0;
   uint8_t run_state = 0;
-  uint32_t tacho_limit = 0;        // [deg]
-  int32_t tacho_count = 0;         // [deg] since the last reset of the motor counter
-  int32_t block_tacho_count = 0;   // [deg] relative to the last programmed movement
-  int32_t rotation_count = 0;      // [deg] since the last absolute RESETMOTORPOSITION
+  uint32_t tacho_limit = 0;       // [deg]
+  int32_t tacho_count = 0;        // [deg] since the last reset of the motor counter
+  int32_t block_tacho_count = 0;  // [deg] relative to the last programmed movement
+  int32_t rotation_count = 0;     // [deg] since the last absolute RESETMOTORPOSITION
 };
 
 // ---- command telegrams (no length prefix); std::invalid_argument names a

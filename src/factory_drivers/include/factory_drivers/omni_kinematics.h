@@ -18,11 +18,11 @@ namespace factory_drivers
 {
 struct OmniSettings
 {
-  double wheel_radius = 0.024;                      // [m]
-  double base_radius = 0.085;                       // [m] centre to wheel contact
+  double wheel_radius = 0.024;                                                            // [m]
+  double base_radius = 0.085;                                                             // [m] centre to wheel contact
   std::array<double, 3> wheel_angles{ { 0.0, 2.0943951023931953, 4.1887902047863905 } };  // [rad]
-  std::array<int, 3> motor_signs{ { 1, 1, 1 } };    // +1 / -1: motor direction per wheel
-  double gear_ratio = 1.0;                          // motor turns per wheel turn
+  std::array<int, 3> motor_signs{ { 1, 1, 1 } };  // +1 / -1: motor direction per wheel
+  double gear_ratio = 1.0;                        // motor turns per wheel turn
 };
 
 class OmniKinematics

@@ -59,8 +59,8 @@ struct TaskResult
 
 struct TaskFeedback
 {
-  double progress = 0.0;           // 0..1
-  std::string state;               // "moving to (3,2)", "arm: tool pose", …
+  double progress = 0.0;          // 0..1
+  std::string state;              // "moving to (3,2)", "arm: tool pose", …
   factory_geometry::Pose2D pose;  // map
 };
 

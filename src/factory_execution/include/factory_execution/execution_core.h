@@ -117,7 +117,7 @@ private:
 // Team workspace geometry (as in the drivers' workspaces.yaml).
 struct WorkspaceFrame
 {
-  double cell_size = 0.5;  // [m]
+  double cell_size = 0.5;                                   // [m]
   double origin_x = 0.0, origin_y = 0.0, origin_yaw = 0.0;  // [m, m, rad] in map
   // Map coordinates of the centre of `c`.
   void centre(const Cell& c, double& x, double& y) const;
@@ -157,11 +157,11 @@ std::string formatCell(const Cell& c);
 // One robot's state as sent to the team planner's `replan` (factory_msgs/RobotState).
 struct RobotSnapshot
 {
-  std::string robot;       // plan name (borrowed robots as `borrowed:<type>:<k>`)
+  std::string robot;  // plan name (borrowed robots as `borrowed:<type>:<k>`)
   Cell cell;
   bool cell_known = false;  // false: no executed move and no seeded cell
   std::string tool = "none";
-  int battery = -1;        // -1: unknown / not modelled (the planner then assumes full)
+  int battery = -1;  // -1: unknown / not modelled (the planner then assumes full)
 };
 
 // The team's state as far as execution got: each robot's cell (executed moves or a seeded

@@ -24,7 +24,8 @@ double distance(const factory_geometry::Point2D& a, const factory_geometry::Poin
 double pointBoxDistance(const factory_geometry::Point2D& p, const Box& box);
 
 /// Distance from p to the closed segment [a, b].
-double pointSegmentDistance(const factory_geometry::Point2D& p, const factory_geometry::Point2D& a, const factory_geometry::Point2D& b);
+double pointSegmentDistance(const factory_geometry::Point2D& p, const factory_geometry::Point2D& a,
+                            const factory_geometry::Point2D& b);
 
 /// True if the closed segment [a, b] touches the closed box (Liang-Barsky clipping).
 bool segmentIntersectsBox(const factory_geometry::Point2D& a, const factory_geometry::Point2D& b, const Box& box);
@@ -36,7 +37,8 @@ double segmentBoxDistance(const factory_geometry::Point2D& a, const factory_geom
 /// Minimum over t in [0, 1] of |p(t) - q(t)| for p(t) = p0 + t (p1 - p0) and
 /// q(t) = q0 + t (q1 - q0): both points move linearly over the same interval (closed form).
 /// If t_min is not null it receives the first time where the minimum is reached.
-double minDistanceLinearMotion(const factory_geometry::Point2D& p0, const factory_geometry::Point2D& p1, const factory_geometry::Point2D& q0, const factory_geometry::Point2D& q1,
+double minDistanceLinearMotion(const factory_geometry::Point2D& p0, const factory_geometry::Point2D& p1,
+                               const factory_geometry::Point2D& q0, const factory_geometry::Point2D& q1,
                                double* t_min = nullptr);
 
 /// Rest-to-rest time [s] to travel length_m [m] with a trapezoidal velocity profile limited

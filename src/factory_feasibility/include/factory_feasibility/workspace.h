@@ -26,28 +26,28 @@ namespace factory_feasibility
 /// workspace frame and its boundary is a wall.
 struct WorkspaceSettings
 {
-  int width = 0;                  // W: columns
-  int height = 0;                 // H: rows
-  double cell_size_m = 0.5;       // [m] edge length of one cell
-  std::vector<factory_geometry::Cell> obstacles;    // static obstacle cells (each occupies its whole cell)
+  int width = 0;                                  // W: columns
+  int height = 0;                                 // H: rows
+  double cell_size_m = 0.5;                       // [m] edge length of one cell
+  std::vector<factory_geometry::Cell> obstacles;  // static obstacle cells (each occupies its whole cell)
 };
 
 /// How the sampling-based planner is bounded and seeded.
 struct PlannerSettings
 {
-  std::uint32_t seed = 20170529;     // base seed; every query derives its own seed from it
-  double max_planning_time_s = 1.0;  // [s] wall-clock cap per RRT-Connect run (safety net)
+  std::uint32_t seed = 20170529;        // base seed; every query derives its own seed from it
+  double max_planning_time_s = 1.0;     // [s] wall-clock cap per RRT-Connect run (safety net)
   unsigned int max_iterations = 20000;  // RRT-Connect iterations per query (deterministic bound)
-  bool simplify = true;              // shorten RRT paths (OMPL simplifier + exact shortcutting)
-  double tolerance_m = 1e-9;         // [m] clearance rounding: distance >= radius - tolerance is free
+  bool simplify = true;                 // shorten RRT paths (OMPL simplifier + exact shortcutting)
+  double tolerance_m = 1e-9;            // [m] clearance rounding: distance >= radius - tolerance is free
 };
 
 /// A holonomic disc robot.
 struct RobotFootprint
 {
-  double radius_m = 0.15;        // [m]
-  double max_speed = 0.25;       // [m/s]
-  double max_accel = 0.5;        // [m/s^2]
+  double radius_m = 0.15;   // [m]
+  double max_speed = 0.25;  // [m/s]
+  double max_accel = 0.5;   // [m/s^2]
 };
 
 /// One robot's straight move in a plan step; from == to is a robot that waits.
@@ -62,22 +62,22 @@ struct Move
 struct PathResult
 {
   bool feasible = false;
-  bool straight = false;         // the straight segment is free, no sampling was needed
-  bool budget_exhausted = false; // RRT-Connect stopped at its iteration/time bound without a path
-  double length_m = 0.0;         // [m] length of the (shortened) path; +inf if infeasible
-  std::vector<factory_geometry::Point2D> waypoints; // from centre ... to centre, empty if infeasible
+  bool straight = false;                             // the straight segment is free, no sampling was needed
+  bool budget_exhausted = false;                     // RRT-Connect stopped at its iteration/time bound without a path
+  double length_m = 0.0;                             // [m] length of the (shortened) path; +inf if infeasible
+  std::vector<factory_geometry::Point2D> waypoints;  // from centre ... to centre, empty if infeasible
 };
 
 /// Counters of a workspace; every public query counts as one check.
 struct FeasibilityStats
 {
-  std::uint64_t checks = 0;          // path, straight, time and move queries
+  std::uint64_t checks = 0;  // path, straight, time and move queries
   std::uint64_t cache_hits = 0;
   std::uint64_t cache_misses = 0;
-  std::uint64_t planner_runs = 0;    // RRT-Connect invocations
+  std::uint64_t planner_runs = 0;  // RRT-Connect invocations
   std::uint64_t planner_budget_exhausted = 0;
   std::uint64_t concurrent_checks = 0;  // pairs tested by concurrentMotionCollides
-  std::uint64_t invalidations = 0;   // cache flushes caused by obstacle changes
+  std::uint64_t invalidations = 0;      // cache flushes caused by obstacle changes
 };
 
 class Workspace
@@ -112,7 +112,8 @@ public:
   bool cellFree(double radius_m, const factory_geometry::Cell& cell) const;
   /// Exact check of the straight move between cell centres: the swept disc stays inside the
   /// walls and its segment keeps distance >= radius from every obstacle box.
-  bool straightSegmentFree(const RobotFootprint& robot, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
+  bool straightSegmentFree(const RobotFootprint& robot, const factory_geometry::Cell& from,
+                           const factory_geometry::Cell& to);
   /// The DESIGN section 4 move rule: `to` is one of the 8 neighbours of `from` (or `from`
   /// itself), neither is an obstacle cell, and the straight move is free for the footprint
   /// (so a diagonal that cuts the corner of an obstacle is infeasible).
@@ -123,7 +124,8 @@ public:
   PathResult plan(const RobotFootprint& robot, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
   /// Seconds to drive the shortened path rest to rest with the robot's trapezoidal profile;
   /// +inf if no path exists.
-  double timeEstimate(const RobotFootprint& robot, const factory_geometry::Cell& from, const factory_geometry::Cell& to);
+  double timeEstimate(const RobotFootprint& robot, const factory_geometry::Cell& from,
+                      const factory_geometry::Cell& to);
   /// Pairs (i, j), i < j, of moves whose discs overlap at some time of the common interval
   /// [0, 1] when every robot moves linearly from its `from` to its `to` centre.
   std::vector<std::pair<std::size_t, std::size_t>> concurrentMotionCollides(const std::vector<Move>& moves);
@@ -159,7 +161,7 @@ private:
   PlannerSettings planner_;
   std::vector<factory_geometry::Cell> perceived_cells_;
   std::vector<Box> perceived_boxes_;
-  std::vector<Box> boxes_;  // static cells + perceived cells + perceived boxes
+  std::vector<Box> boxes_;                // static cells + perceived cells + perceived boxes
   std::map<Key, PathResult> path_cache_;  // stored in canonical direction
   std::map<Key, bool> straight_cache_;
   FeasibilityStats stats_;
