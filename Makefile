@@ -17,7 +17,7 @@ CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=$(PYTHON) \
               -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
               -DCATKIN_ENABLE_TESTING=ON
 
-.PHONY: all setup apt venv build demo test bench lint clean
+.PHONY: all setup apt venv build demo test bench lint format clean
 
 all: build
 
@@ -57,8 +57,14 @@ bench: build
 	@mkdir -p $(OUT)
 	source $(WS)/devel/setup.bash && rosrun factory_planning cogfactory bench all --json $(OUT)/bench.json
 
-lint: build
-	source $(WS)/devel/setup.bash && catkin_lint -W2 --strict $(ROOT)/catkin_ws/src
+# catkin_lint (offline rosdep database from tests/lint/), ruff (if ruff.toml is there) and
+# clang-format --dry-run; ends naming each linter that failed.
+lint: setup
+	tests/scripts/lint
+
+# Applies .clang-format to the C++ tree (what `make lint` checks).
+format:
+	git ls-files --cached --others --exclude-standard -- '*.cpp' '*.h' '*.hpp' '*.cc' | xargs -r clang-format -i
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel $(OUT)

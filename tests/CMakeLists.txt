@@ -3,7 +3,7 @@ project(factory_tests)
 find_package(catkin REQUIRED)
 catkin_package()
 
-install(PROGRAMS scripts/run_all_tests scripts/summarize_results
+install(PROGRAMS scripts/lint scripts/run_all_tests scripts/summarize_results
         DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
