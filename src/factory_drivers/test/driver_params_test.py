@@ -13,7 +13,6 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 import unittest
 from typing import List
 
@@ -28,8 +27,9 @@ BACKENDS = ('mock', 'youbot', 'nxt')
 def start_driver(namespace: str, params: dict) -> subprocess.Popen:
     rospy.set_param(f'/{namespace}/driver', params)
     # stdbuf: line-buffered output through the pipe, so 'ready' is seen when it is printed.
-    return subprocess.Popen(['stdbuf', '-oL', 'rosrun', 'factory_drivers', 'driver_node', '__name:=driver', f'__ns:=/{namespace}'],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    command = ['rosrun', 'factory_drivers', 'driver_node', '__name:=driver', f'__ns:=/{namespace}']
+    return subprocess.Popen(['stdbuf', '-oL'] + command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True, start_new_session=True)
 
 
 def read_until_ready(proc: subprocess.Popen, timeout: float) -> List[str]:
