@@ -76,7 +76,9 @@ std::string stripSlash(std::string s)
 class RosYoubotIo : public YoubotIo
 {
 public:
-  explicit RosYoubotIo(ros::NodeHandle& nh)
+  // Advertises and subscribes; called once the driver is configured, so a bad configuration
+  // exits before anything is advertised.
+  void connect(ros::NodeHandle& nh)
   {
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     arm_ = nh.advertise<brics_actuator::JointPositions>("arm_1/arm_controller/position_command", 1);
@@ -92,17 +94,20 @@ public:
     t.linear.x = b.vx;
     t.linear.y = b.vy;
     t.angular.z = b.wz;
-    cmd_vel_.publish(t);
+    if (cmd_vel_)  // not before connect()
+      cmd_vel_.publish(t);
   }
 
   void sendArmPositions(const std::vector<std::string>& joints, const std::vector<double>& rad) override
   {
-    arm_.publish(positions(joints, rad, "rad"));
+    if (arm_)
+      arm_.publish(positions(joints, rad, "rad"));
   }
 
   void sendGripperPositions(const std::vector<std::string>& joints, const std::vector<double>& m) override
   {
-    gripper_.publish(positions(joints, m, "m"));
+    if (gripper_)
+      gripper_.publish(positions(joints, m, "m"));
   }
 
   bool latestOdom(StampedPose& odom) override
@@ -249,7 +254,7 @@ public:
     BackendSettings backend;
     if (hardware_ == "youbot")  // the youBot backend talks through the youBot's topics
     {
-      youbot_io_.reset(new RosYoubotIo(nh_));
+      youbot_io_.reset(new RosYoubotIo());
       backend.youbot_io = youbot_io_.get();
     }
     driver_ = makeDriver(hardware_, backend);
@@ -268,6 +273,8 @@ public:
     for (const std::string& w : params.warnings())
       ROS_WARN("%s: %s", prefix_.c_str(), w.c_str());
 
+    if (youbot_io_)
+      youbot_io_->connect(nh_);
     status_pub_ = pnh_.advertise<std_msgs::String>("status", 1, true);
     server_.reset(new actionlib::SimpleActionServer<factory_msgs::RobotTaskAction>(
         nh_, "execute", [this](const factory_msgs::RobotTaskGoalConstPtr& g) { onGoal(g); }, false));

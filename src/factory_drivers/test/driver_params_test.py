@@ -6,6 +6,7 @@
 - Backends own their settings: a driver_node started for one backend reads (and logs as
   defaults) no parameter of another backend. Each backend is started here as a child process
   with a fresh private namespace, and its "defaults used:" log line is read from its output.
+- A parameter of the wrong form ends the node with exit code 2 and a message naming it.
 """
 import os
 import signal
@@ -87,6 +88,20 @@ class DriverParamsTest(unittest.TestCase):
                 else:
                     self.assertNotIn(f'{other}/', defaults[0],
                                      f'{hardware} backend read the parameters of the {other} backend')
+
+    def test_bad_parameter_is_fatal_and_named(self) -> None:
+        bad_waypoint = {'arm': [1, 2], 'hand': 3}
+        proc = start_driver('params_bad', {'hardware': 'youbot', 'team': 'team1',
+                                           'youbot': {'primitives': {'process': {'cut': [bad_waypoint]}}}})
+        try:
+            lines = read_until_ready(proc, 60.0)
+            code = proc.wait(30.0)
+        finally:
+            stop(proc)
+        output = '\n'.join(lines)
+        self.assertEqual(code, 2, output)
+        self.assertIn("~youbot/primitives/process/cut[0]: unknown key 'hand'; keys are arm, gripper, dwell", output)
+        self.assertNotIn('backend ready', output)
 
 
 if __name__ == '__main__':
