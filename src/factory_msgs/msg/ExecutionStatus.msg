@@ -1,7 +1,7 @@
 # Progress of one team's executor (published on <team>/execution/status).
 string IDLE = idle
 string RUNNING = running
-# WAITING: waiting for a borrowed robot or the step barrier
+# WAITING: waiting for a borrowed robot, or for a robot's action server to come back
 string WAITING = waiting
 string REPLANNING = replanning
 string DONE = done

@@ -7,3 +7,5 @@ Commitment[] commitments  # lend/borrow commitments the plan respects
 TimedAction[] actions # sorted by t, then robot
 string[] cost_names   # secondary costs reported, e.g. actions, early, fuel, time
 float64[] cost_values # value of each cost in cost_names (same order)
+string[] robots       # the team's own robots (its scenario entry, lent ones included); empty if unknown
+string[] robot_types  # type of each robot in `robots` (same order); the executor checks lends against them

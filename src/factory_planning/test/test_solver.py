@@ -166,6 +166,21 @@ def test_host_keeps_cells_robots_and_toys_need_free(caplog):
     host.close()
 
 
+def test_host_replans_keep_the_robots_current_cells_free_not_their_starts():
+    from factory_planning.instance import RobotState, TeamState
+    scenario = tiny_scenario(robots=TWO_WORKERS, toys=[{"id": "t1", "slot": 2}])
+    host = TeamPlannerHost(scenario)
+    host.assign([], horizon=10)
+    # w2 left its start (3,1) for (3,2); an obstacle now stands on (3,1), none under w2
+    state = TeamState(robots={"w1": RobotState((1, 1)), "w2": RobotState((3, 2))})
+    host.replan(1, state, extra_obstacles={(3, 1), (3, 2)})
+    assert host.planner.team.workspace.obstacles == frozenset({(3, 1)})
+    planner = host.planner
+    host.replan(1, state, extra_obstacles={(3, 1)})      # the same obstacles: no rebuild
+    assert host.planner is planner
+    host.close()
+
+
 def test_host_replans_with_the_assigned_commitments_and_extra_obstacles():
     from factory_planning.instance import RobotState, TeamState
     from factory_planning.protocol import Commitment

@@ -44,6 +44,7 @@ class TeamPlannerHost:
         self._make_planner = make_planner
         self._lock = threading.Lock()
         self.perceived: FrozenSet[Cell] = frozenset()
+        self._usable: FrozenSet[Cell] = frozenset()   # perceived obstacles the planner has
         self.commitments: List[Commitment] = []
         self.planner = make_planner(scenario, self.team.name, jobs)
 
@@ -65,11 +66,12 @@ class TeamPlannerHost:
     def replan(self, from_step: int, state: TeamState,
                extra_obstacles: Iterable[Cell] = ()) -> TeamPlan:
         """A plan from the executor's tracked state; `extra_obstacles` (cells found blocked at
-        run time) join the perceived ones first."""
+        run time) join the perceived ones first. The robots' current cells stay free, not their
+        start cells."""
         extra = frozenset(extra_obstacles)
         with self._lock:
             if extra:
-                self._rebuild(self.perceived | extra)
+                self._rebuild(self.perceived | extra, {rs.cell for rs in state.robots.values()})
             return self.planner.replan(from_step, state, self.commitments,
                                        timeout_s=self.optimize_timeout_s)
 
@@ -94,25 +96,33 @@ class TeamPlannerHost:
             self._rebuild(cells)
         return True
 
-    def _rebuild(self, cells: FrozenSet[Cell]) -> None:
-        """A new planner with the perceived obstacles; cells a robot or a toy needs are kept
-        free (a warning says so), since no plan could exist otherwise. The replaced planner
-        and its worker processes are closed."""
+    def _rebuild(self, cells: FrozenSet[Cell],
+                 robot_cells: Optional[Iterable[Cell]] = None) -> None:
+        """A new planner with the perceived obstacles (grid and motion checker); cells a robot
+        or a toy needs are kept free (a warning says so), since no plan could exist otherwise.
+        `robot_cells`: where the robots stand (a replan), else their start cells. No rebuild if
+        the planner already has exactly these obstacles. The replaced planner and its worker
+        processes are closed."""
         ws = self.team.workspace
-        needed = {ws.pit_stop} | {r.start for r in self.team.robots} | {
-            ws.line_cell(t.slot) for t in self.team.toys}
+        robots = ({r.start for r in self.team.robots} if robot_cells is None
+                  else set(robot_cells))
+        needed = {ws.pit_stop} | robots | {ws.line_cell(t.slot) for t in self.team.toys}
         ignored = sorted(c for c in cells if c in needed or not ws.inside(c))
         if ignored:
-            _log.warning("%s: perceived obstacles at %s ignored: the pit stop, robot start "
-                         "cells and line cells must stay free", self.team.name, ignored)
+            _log.warning("%s: perceived obstacles at %s ignored: the pit stop, %s and line "
+                         "cells must stay free", self.team.name, ignored,
+                         "robot start cells" if robot_cells is None else "the robots' cells")
         usable = frozenset(c for c in cells if c not in ignored)
+        self.perceived = cells
+        if usable == self._usable:
+            return
         team = dataclasses.replace(self.team, workspace=dataclasses.replace(
             ws, obstacles=ws.obstacles | usable))
         scenario = dataclasses.replace(self.scenario, teams=(team,))
         replacement = self._make_planner(scenario, team.name, self.jobs)
         old, self.planner = self.planner, replacement
         old.close()
-        self.perceived = cells
+        self._usable = usable
         _log.info("%s: %d perceived obstacle(s) now in the planning facts", self.team.name,
                   len(usable))
 

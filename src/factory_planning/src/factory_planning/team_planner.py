@@ -300,6 +300,8 @@ def lower_bound(team: Team, scenario: Scenario) -> int:
     ws = team.workspace
     cells = [c for c in ws.cells() if ws.free(c)]
     dist = shortest_paths(cells, allowed_moves(ws))
+    if any(r.start not in dist for r in team.robots):
+        return 0        # a start cell perceived blocked at run time (replans): no useful bound
     inf = 10 ** 6
     pit = ws.pit_stop
 
