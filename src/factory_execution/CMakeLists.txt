@@ -4,18 +4,21 @@ project(factory_execution)
 set(CMAKE_CXX_STANDARD 14)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS actionlib factory_msgs roscpp std_msgs tf2_ros)
+find_package(catkin REQUIRED COMPONENTS actionlib actionlib_msgs factory_geometry factory_msgs roscpp std_msgs tf2_ros)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS actionlib factory_msgs roscpp std_msgs tf2_ros
+  CATKIN_DEPENDS actionlib actionlib_msgs factory_geometry factory_msgs roscpp std_msgs tf2_ros
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-# ROS-free core: step schedule, step barrier, binding of borrowed robots, deviations.
-add_library(${PROJECT_NAME}_core src/execution_core.cpp)
+# ROS-free core: the Executor control loop behind ExecutorIo, and its building blocks (step
+# schedule and checks, step barrier, binding of borrowed robots, tracked state). Only
+# factory_geometry, no ROS.
+add_library(${PROJECT_NAME}_core src/execution_core.cpp src/executor.cpp)
+target_link_libraries(${PROJECT_NAME}_core ${factory_geometry_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 # The thin node, one per team: <team>/executor.
@@ -36,4 +39,7 @@ if(CATKIN_ENABLE_TESTING)
   # Unit tests: no roscore.
   catkin_add_gtest(test_execution_core test/test_execution_core.cpp)
   target_link_libraries(test_execution_core ${PROJECT_NAME}_core)
+  # The Executor driven through a scripted fake ExecutorIo and a fake clock.
+  catkin_add_gtest(test_executor test/test_executor.cpp)
+  target_link_libraries(test_executor ${PROJECT_NAME}_core)
 endif()

@@ -1,9 +1,8 @@
 #include "factory_execution/execution_core.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdlib>
-#include <sstream>
+#include <tuple>
 
 namespace factory_execution
 {
@@ -11,7 +10,59 @@ namespace
 {
 const char kBorrowedPrefix[] = "borrowed:";
 const size_t kBorrowedPrefixLen = sizeof(kBorrowedPrefix) - 1;
+
+std::string stepWhere(int t, const std::string& robot)
+{
+  return "step " + std::to_string(t) + " " + robot + ": ";
+}
 }  // namespace
+
+Cell makeCell(int x, int y)
+{
+  Cell c;
+  c.x = x;
+  c.y = y;
+  return c;
+}
+
+bool adjacentOrSame(const Cell& a, const Cell& b)
+{
+  return std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1;
+}
+
+bool operator==(const Commitment& a, const Commitment& b)
+{
+  return a.kind == b.kind && a.robot_type == b.robot_type && a.count == b.count && a.step == b.step;
+}
+
+bool operator<(const Commitment& a, const Commitment& b)
+{
+  return std::tie(a.step, a.kind, a.robot_type, a.count) < std::tie(b.step, b.kind, b.robot_type, b.count);
+}
+
+std::string describe(const Commitment& c)
+{
+  return c.kind + " " + std::to_string(c.count) + " " + c.robot_type + " at step " + std::to_string(c.step);
+}
+
+namespace
+{
+bool sameAction(const PlanAction& a, const PlanAction& b)
+{
+  return a.t == b.t && a.robot == b.robot && a.action == b.action && a.to == b.to && a.tool == b.tool &&
+         a.toy == b.toy && a.stage == b.stage && a.target == b.target && a.team == b.team;
+}
+}  // namespace
+
+bool samePlan(const PlanData& a, const PlanData& b)
+{
+  if (a.makespan != b.makespan || a.actions.size() != b.actions.size() || !compareCommitments(a.commitments, b.commitments).empty())
+    return false;
+  for (size_t i = 0; i < a.actions.size(); ++i)
+    if (!sameAction(a.actions[i], b.actions[i]))
+      return false;
+  return true;
+}
 
 bool isBorrowedName(const std::string& name)
 {
@@ -38,11 +89,6 @@ int borrowedIndex(const std::string& name)
   return std::atoi(k.c_str());
 }
 
-std::string formatCell(const Cell& c)
-{
-  return "(" + std::to_string(c.x) + "," + std::to_string(c.y) + ")";
-}
-
 // ---------------------------------------------------------------- StepSchedule
 
 StepSchedule::StepSchedule(const std::vector<PlanAction>& actions, int makespan) : makespan_(makespan)
@@ -52,29 +98,29 @@ StepSchedule::StepSchedule(const std::vector<PlanAction>& actions, int makespan)
     last = std::max(last, a.t);
   steps_.resize(static_cast<size_t>(std::max(0, last + 1)));
   for (const auto& a : actions)
+  {
     if (a.t >= 0)
       steps_[static_cast<size_t>(a.t)].push_back(a);
+    else
+      negative_.push_back(a);
+  }
   for (auto& s : steps_)
     std::stable_sort(s.begin(), s.end(), [](const PlanAction& a, const PlanAction& b) { return a.robot < b.robot; });
-  // Negative steps are kept aside only for validate().
-  for (const auto& a : actions)
-    if (a.t < 0)
-      empty_.push_back(a);
 }
 
 std::string StepSchedule::validate() const
 {
   if (makespan_ < 0)
     return "makespan " + std::to_string(makespan_) + " is negative";
-  if (!empty_.empty())
-    return "step " + std::to_string(empty_.front().t) + " " + empty_.front().robot + ": negative step";
+  if (!negative_.empty())
+    return stepWhere(negative_.front().t, negative_.front().robot) + "negative step";
   std::set<std::string> lent;
   for (size_t t = 0; t < steps_.size(); ++t)
   {
     std::set<std::string> seen;
     for (const auto& a : steps_[t])
     {
-      const std::string where = "step " + std::to_string(t) + " " + a.robot + ": ";
+      const std::string where = stepWhere(static_cast<int>(t), a.robot);
       if (static_cast<int>(t) >= makespan_)
         return where + a.action + " at or after the makespan " + std::to_string(makespan_);
       if (!seen.insert(a.robot).second)
@@ -125,6 +171,191 @@ int StepSchedule::firstStep(const std::string& robot) const
       if (a.robot == robot)
         return static_cast<int>(t);
   return -1;
+}
+
+std::vector<std::string> StepSchedule::taskRobots() const
+{
+  std::set<std::string> names;
+  for (const auto& s : steps_)
+    for (const auto& a : s)
+      if (a.action != "lend")
+        names.insert(a.robot);
+  return std::vector<std::string>(names.begin(), names.end());
+}
+
+std::string validateReplan(const StepSchedule& s, int from_step)
+{
+  const std::string invalid = s.validate();
+  if (!invalid.empty())
+    return invalid;
+  for (int t = 0; t < from_step && t < s.makespan(); ++t)
+    if (!s.actionsAt(t).empty())
+      return stepWhere(t, s.actionsAt(t).front().robot) + "action before the replan step " + std::to_string(from_step);
+  if (s.makespan() < from_step)
+    return "makespan " + std::to_string(s.makespan()) + " is before the replan step " + std::to_string(from_step);
+  return "";
+}
+
+// ---------------------------------------------------------------- commitments
+
+std::string checkCommitments(const StepSchedule& s, const std::vector<Commitment>& commitments,
+                             const std::map<std::string, std::string>& robot_types,
+                             const std::set<std::string>& arrived, int from_step)
+{
+  // Lends: the committed count per (step, type) against the lend actions done at that step.
+  std::map<std::pair<int, std::string>, int> committed, done;
+  std::map<int, int> committed_at;
+  for (const auto& c : commitments)
+    if (c.kind == "lend" && c.step >= from_step)
+    {
+      committed[{ c.step, c.robot_type }] += c.count;
+      committed_at[c.step] += c.count;
+    }
+  const bool typed = !robot_types.empty();
+  std::map<int, int> done_at;
+  for (int t = from_step; t < s.makespan(); ++t)
+    for (const auto& a : s.actionsAt(t))
+    {
+      if (a.action != "lend")
+        continue;
+      if (isBorrowedName(a.robot))
+        return stepWhere(t, a.robot) + "lends a borrowed robot; only own robots are lent";
+      if (!committed_at.count(t))
+        return stepWhere(t, a.robot) + "lend without a commitment at that step";
+      ++done_at[t];
+      if (typed)
+      {
+        auto it = robot_types.find(a.robot);
+        const std::string type = it == robot_types.end() ? "?" : it->second;
+        if (!committed.count({ t, type }))
+          return stepWhere(t, a.robot) + "lends a robot of type " + type + ", not a committed type";
+        ++done[{ t, type }];
+      }
+    }
+  for (const auto& c : commitments)
+  {
+    if (c.kind != "lend" || c.step < from_step)
+      continue;
+    const int want = typed ? committed[{ c.step, c.robot_type }] : committed_at[c.step];
+    const int got = typed ? done[{ c.step, c.robot_type }] : done_at[c.step];
+    if (got != want)
+      return describe(c) + ": the plan lends " + std::to_string(got) + (typed ? " " + c.robot_type : std::string()) +
+             " robot(s) at step " + std::to_string(c.step) + ", committed " + std::to_string(want);
+  }
+  // Borrows: borrowed:<type>:<k> that have not arrived come in the order of the commitments.
+  std::map<std::string, std::vector<int>> arrivals;  // type -> arrival step of each robot, k order
+  for (const auto& c : commitments)
+    if (c.kind == "borrow")
+      for (int i = 0; i < c.count; ++i)
+        arrivals[c.robot_type].push_back(c.step);
+  for (auto& kv : arrivals)
+    std::sort(kv.second.begin(), kv.second.end());
+  for (const auto& name : s.borrowedRobots())
+  {
+    if (arrived.count(name))
+      continue;
+    const std::string type = borrowedType(name);
+    const int k = borrowedIndex(name);
+    const auto it = arrivals.find(type);
+    if (it == arrivals.end() || k > static_cast<int>(it->second.size()))
+      return stepWhere(s.firstStep(name), name) + "no borrow commitment brings this robot (" +
+             std::to_string(it == arrivals.end() ? 0 : it->second.size()) + " " + type + " committed)";
+    const int arrive = it->second[static_cast<size_t>(k - 1)];
+    if (s.firstStep(name) < arrive)
+      return stepWhere(s.firstStep(name), name) + "acts before its arrival at step " + std::to_string(arrive) +
+             " (borrow " + type + " at step " + std::to_string(arrive) + ")";
+  }
+  return "";
+}
+
+std::string compareCommitments(const std::vector<Commitment>& expected, const std::vector<Commitment>& got)
+{
+  std::vector<Commitment> a = expected, b = got;
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  std::vector<Commitment> missing, extra;
+  std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(missing));
+  std::set_difference(b.begin(), b.end(), a.begin(), a.end(), std::back_inserter(extra));
+  std::string out;
+  for (const auto& c : missing)
+    out += (out.empty() ? "" : "; ") + describe(c) + " is missing";
+  for (const auto& c : extra)
+    out += (out.empty() ? "" : "; ") + describe(c) + " is new";
+  return out;
+}
+
+// ---------------------------------------------------------------- plan against cells and state
+
+std::string PlanHit::describe() const
+{
+  if (!found)
+    return "";
+  if (passes)
+    return robot + "'s diagonal move " + formatCell(from) + "->" + formatCell(to) + " at step " +
+           std::to_string(step) + " passes " + formatCell(cell);
+  return robot + " enters " + formatCell(cell) + " at step " + std::to_string(step);
+}
+
+PlanHit findOnPlan(const StepSchedule& s, int from_step, const std::map<std::string, Cell>& start,
+                   const std::set<Cell>& cells, bool corners)
+{
+  PlanHit hit;
+  if (cells.empty())
+    return hit;
+  std::map<std::string, Cell> at = start;
+  for (int t = from_step; t < s.makespan(); ++t)
+    for (const auto& a : s.actionsAt(t))
+    {
+      if (a.action != "move")
+        continue;
+      const auto own = start.find(a.robot);
+      auto under = [&](const Cell& c) { return own != start.end() && own->second == c; };
+      const auto prev = at.find(a.robot);
+      if (cells.count(a.to) && !under(a.to))
+      {
+        hit.found = true;
+        hit.robot = a.robot;
+        hit.step = t;
+        hit.cell = a.to;
+        hit.to = a.to;
+        if (prev != at.end())
+          hit.from = prev->second;
+        return hit;
+      }
+      if (corners && prev != at.end() && std::abs(prev->second.x - a.to.x) == 1 && std::abs(prev->second.y - a.to.y) == 1)
+      {
+        for (const Cell& corner : { makeCell(prev->second.x, a.to.y), makeCell(a.to.x, prev->second.y) })
+          if (cells.count(corner) && !under(corner))
+          {
+            hit.found = true;
+            hit.passes = true;
+            hit.robot = a.robot;
+            hit.step = t;
+            hit.cell = corner;
+            hit.from = prev->second;
+            hit.to = a.to;
+            return hit;
+          }
+      }
+      at[a.robot] = a.to;
+    }
+  return hit;
+}
+
+std::string checkAgainstState(const StepSchedule& s, int from_step, const std::map<std::string, Cell>& start)
+{
+  std::set<std::string> checked;
+  for (int t = from_step; t < s.makespan(); ++t)
+    for (const auto& a : s.actionsAt(t))
+    {
+      if (a.action != "move" || !checked.insert(a.robot).second)
+        continue;
+      const auto it = start.find(a.robot);
+      if (it != start.end() && !adjacentOrSame(it->second, a.to))
+        return stepWhere(t, a.robot) + "first move goes to " + formatCell(a.to) + ", not a neighbour of " +
+               formatCell(it->second) + " where the robot is";
+    }
+  return "";
 }
 
 // ---------------------------------------------------------------- BindingTable
@@ -186,6 +417,14 @@ std::string BindingTable::resolve(const std::string& name) const
   return it == real_.end() ? name : it->second;
 }
 
+std::string BindingTable::planName(const std::string& robot) const
+{
+  for (const auto& kv : real_)
+    if (kv.second == robot)
+      return kv.first;
+  return robot;
+}
+
 // ---------------------------------------------------------------- StepBarrier
 
 void StepBarrier::start(int step, const std::vector<std::string>& robots)
@@ -193,6 +432,7 @@ void StepBarrier::start(int step, const std::vector<std::string>& robots)
   step_ = step;
   busy_ = std::set<std::string>(robots.begin(), robots.end());
   failure_.clear();
+  failed_robot_.clear();
 }
 
 bool StepBarrier::finish(const std::string& robot, bool success, const std::string& reason)
@@ -204,63 +444,8 @@ bool StepBarrier::finish(const std::string& robot, bool success, const std::stri
     // Drivers often name the robot themselves: do not say it twice.
     const std::string prefix = robot + ": ";
     failure_ = reason.compare(0, prefix.size(), prefix) == 0 ? reason : prefix + reason;
+    failed_robot_ = robot;
   }
-  return true;
-}
-
-// ---------------------------------------------------------------- deviations
-
-void WorkspaceFrame::centre(const Cell& c, double& x, double& y) const
-{
-  const double lx = (c.x - 0.5) * cell_size, ly = (c.y - 0.5) * cell_size;
-  x = origin_x + std::cos(origin_yaw) * lx - std::sin(origin_yaw) * ly;
-  y = origin_y + std::sin(origin_yaw) * lx + std::cos(origin_yaw) * ly;
-}
-
-Cell WorkspaceFrame::cellAt(double x, double y) const
-{
-  const double dx = x - origin_x, dy = y - origin_y;
-  const double lx = std::cos(origin_yaw) * dx + std::sin(origin_yaw) * dy;
-  const double ly = -std::sin(origin_yaw) * dx + std::cos(origin_yaw) * dy;
-  Cell c;
-  c.x = static_cast<int>(std::floor(lx / cell_size)) + 1;
-  c.y = static_cast<int>(std::floor(ly / cell_size)) + 1;
-  return c;
-}
-
-bool DeviationDetector::expected(const std::string& robot, Cell& c) const
-{
-  auto it = expected_.find(robot);
-  if (it == expected_.end())
-    return false;
-  c = it->second;
-  return true;
-}
-
-void DeviationDetector::apply(const std::vector<PlanAction>& actions)
-{
-  for (const auto& a : actions)
-  {
-    if (a.action == "move")
-      setExpected(a.robot, a.to);
-    else if (a.action == "lend")
-      forget(a.robot);
-  }
-}
-
-bool DeviationDetector::check(const std::string& robot, double x, double y, Deviation& out) const
-{
-  Cell c;
-  if (!expected(robot, c))
-    return false;
-  double cx, cy;
-  frame_.centre(c, cx, cy);
-  const double d = std::hypot(x - cx, y - cy);
-  if (d <= tolerance_m_)
-    return false;
-  out.robot = robot;
-  out.expected = c;
-  out.distance_m = d;
   return true;
 }
 
@@ -268,7 +453,7 @@ bool DeviationDetector::check(const std::string& robot, double x, double y, Devi
 
 void StateTracker::addRobot(const std::string& robot)
 {
-  entry(robot);
+  entry(robot).added = true;
 }
 
 void StateTracker::setCell(const std::string& robot, const Cell& c)
@@ -286,6 +471,7 @@ void StateTracker::setCapacity(const std::string& robot, int capacity)
 void StateTracker::apply(const PlanAction& a)
 {
   Entry& e = entry(a.robot);
+  e.added = true;
   if (a.action == "move")
   {
     e.cell = a.to;
@@ -319,10 +505,24 @@ void StateTracker::apply(const std::vector<PlanAction>& actions)
     apply(a);
 }
 
+void StateTracker::remove(const std::string& robot)
+{
+  entry(robot).removed = true;
+}
+
 bool StateTracker::present(const std::string& robot) const
 {
   auto it = robots_.find(robot);
-  return it != robots_.end() && !it->second.lent;
+  return it != robots_.end() && it->second.added && !it->second.lent && !it->second.removed;
+}
+
+bool StateTracker::cell(const std::string& robot, Cell& out) const
+{
+  auto it = robots_.find(robot);
+  if (it == robots_.end() || !it->second.cell_known)
+    return false;
+  out = it->second.cell;
+  return true;
 }
 
 std::vector<RobotSnapshot> StateTracker::robots() const
@@ -330,7 +530,7 @@ std::vector<RobotSnapshot> StateTracker::robots() const
   std::vector<RobotSnapshot> out;
   for (const auto& kv : robots_)
   {
-    if (kv.second.lent)
+    if (!present(kv.first))
       continue;
     RobotSnapshot s;
     s.robot = kv.first;
@@ -343,7 +543,17 @@ std::vector<RobotSnapshot> StateTracker::robots() const
   return out;
 }
 
-StepFailure classifyFailedStep(int step, const std::vector<PlanAction>& actions, const std::set<std::string>& ok)
+std::map<std::string, Cell> StateTracker::cells() const
+{
+  std::map<std::string, Cell> out;
+  for (const auto& kv : robots_)
+    if (present(kv.first) && kv.second.cell_known)
+      out[kv.first] = kv.second.cell;
+  return out;
+}
+
+StepFailure classifyFailedStep(int step, const std::vector<PlanAction>& actions, const std::set<std::string>& ok,
+                               const std::set<std::string>& blocked_robots)
 {
   StepFailure f;
   f.step = step;
@@ -351,24 +561,10 @@ StepFailure classifyFailedStep(int step, const std::vector<PlanAction>& actions,
   {
     if (a.action == "lend" || ok.count(a.robot))
       f.succeeded.push_back(a);
-    else if (a.action == "move")
+    else if (a.action == "move" && blocked_robots.count(a.robot))
       f.blocked.push_back(a.to);
   }
   return f;
-}
-
-std::string validateReplan(const StepSchedule& s, int from_step)
-{
-  const std::string invalid = s.validate();
-  if (!invalid.empty())
-    return invalid;
-  for (int t = 0; t < from_step && t < s.makespan(); ++t)
-    if (!s.actionsAt(t).empty())
-      return "step " + std::to_string(t) + ": " + s.actionsAt(t).front().robot + ": action before the replan step " +
-             std::to_string(from_step);
-  if (s.makespan() < from_step)
-    return "makespan " + std::to_string(s.makespan()) + " is before the replan step " + std::to_string(from_step);
-  return "";
 }
 
 }  // namespace factory_execution

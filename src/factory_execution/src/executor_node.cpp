@@ -1,12 +1,12 @@
-// executor: thin ROS adapter around the execution core, one per team
-// (<team>/executor). Takes the team's latched `plan`, waits for the start
-// signal, sends every step's actions to /<robot>/execute (RobotTask), waits
-// for all of them (step barrier), publishes lend actions as transfer_out and
-// binds borrowed robots on robot_arrived, and reports on latched
-// `execution/status`. When a task fails or a robot deviates it asks the team
-// planner's `replan` with the tracked state and goes on with the new plan
-// (at most ~max_replans times). See docs/execution.md.
+// executor: the per-team executor node (<team>/executor). Wiring only: params -> ExecutorSettings,
+// messages <-> core types, actionlib clients for /<robot>/execute, poses from tf or robot_poses,
+// the team planner's `replan` service, and the latched `execution/status`. The control loop and
+// every decision about failures live in the ROS-free Executor (executor.h). See
+// docs/execution.md.
 #include <atomic>
+#include <chrono>
+#include <cmath>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,9 +16,12 @@
 #include <vector>
 
 #include <actionlib/client/simple_action_client.h>
+#include <actionlib_msgs/GoalStatusArray.h>
 #include <factory_msgs/ExecutionStatus.h>
+#include <factory_msgs/ObstacleGrid.h>
 #include <factory_msgs/Plan.h>
 #include <factory_msgs/Replan.h>
+#include <factory_msgs/RobotPoseArray.h>
 #include <factory_msgs/RobotTaskAction.h>
 #include <factory_msgs/TransferEvent.h>
 #include <ros/ros.h>
@@ -26,700 +29,631 @@
 #include <tf2_ros/transform_listener.h>
 #include <xmlrpcpp/XmlRpcException.h>
 
-#include "factory_execution/execution_core.h"
+#include "factory_execution/executor.h"
 
 namespace factory_execution
 {
+namespace
+{
 using Client = actionlib::SimpleActionClient<factory_msgs::RobotTaskAction>;
+using SteadyClock = std::chrono::steady_clock;
 
-class ExecutorNode
+double steadyNow()
+{
+  return std::chrono::duration<double>(SteadyClock::now().time_since_epoch()).count();
+}
+
+double number(XmlRpc::XmlRpcValue& v)
+{
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
+    return static_cast<int>(v);
+  return static_cast<double>(v);
+}
+
+Cell toCell(const factory_msgs::Cell& m)
+{
+  return makeCell(m.x, m.y);
+}
+
+factory_msgs::Cell toMsg(const Cell& c)
+{
+  factory_msgs::Cell m;
+  m.x = c.x;
+  m.y = c.y;
+  return m;
+}
+
+PlanData toPlanData(const factory_msgs::Plan& msg, std::string& warning)
+{
+  PlanData p;
+  p.makespan = msg.makespan;
+  for (const auto& m : msg.actions)
+  {
+    PlanAction a;
+    a.t = m.t;
+    a.robot = m.robot;
+    a.action = m.action;
+    a.to = toCell(m.to);
+    a.tool = m.tool;
+    a.toy = m.toy;
+    a.stage = m.stage;
+    a.target = m.target;
+    a.team = m.team;
+    p.actions.push_back(a);
+  }
+  for (const auto& m : msg.commitments)
+  {
+    Commitment c;
+    c.kind = m.kind;
+    c.robot_type = m.robot_type;
+    c.count = m.count;
+    c.step = m.step;
+    p.commitments.push_back(c);
+  }
+  if (msg.robots.size() == msg.robot_types.size())
+  {
+    for (size_t i = 0; i < msg.robots.size(); ++i)
+      p.robot_types[msg.robots[i]] = msg.robot_types[i];
+  }
+  else
+    warning = "plan: " + std::to_string(msg.robots.size()) + " robots but " + std::to_string(msg.robot_types.size()) +
+              " robot_types; the types are ignored (lends are checked by count only)";
+  return p;
+}
+}  // namespace
+
+// ExecutorIo over ROS. Callbacks (spinner threads) buffer inputs; the Executor's thread reads them.
+class RosExecutorIo : public ExecutorIo
 {
 public:
-  ExecutorNode() : nh_(), pnh_("~"), tf_listener_(tf_buffer_) {}
-
-  // Returns an error line; nothing is advertised before the params are good.
-  std::string setUp()
+  RosExecutorIo(ros::NodeHandle& nh, const std::string& team, const std::string& map_frame, bool poses_from_topic)
+    : nh_(nh), team_(team), map_frame_(map_frame), poses_from_topic_(poses_from_topic), tf_listener_(tf_buffer_)
   {
-    std::vector<std::string> defaults;
-    auto getD = [&](const std::string& name, double def) {
-      double v;
-      if (pnh_.getParam(name, v))
-        return v;
-      defaults.push_back(name + "=" + std::to_string(def));
-      return def;
-    };
-    std::string ns = ros::this_node::getNamespace();
-    while (!ns.empty() && ns.front() == '/')
-      ns.erase(0, 1);
-    pnh_.param<std::string>("team", settings_.team, ns);
-    if (settings_.team.empty())
-      return "~team is empty and the node runs in the root namespace; launch it in <group ns=\"TEAM\">";
-    prefix_ = settings_.team;
-    settings_.step_duration_s = getD("step_duration", settings_.step_duration_s);
-    settings_.step_timeout_s = getD("step_timeout", settings_.step_timeout_s);
-    settings_.arrival_timeout_s = getD("arrival_timeout", settings_.arrival_timeout_s);
-    settings_.server_timeout_s = getD("server_timeout", settings_.server_timeout_s);
-    settings_.goal_timeout_s = getD("goal_timeout", settings_.goal_timeout_s);
-    settings_.deviation_tolerance_m = getD("deviation_tolerance", settings_.deviation_tolerance_m);
-    pnh_.param("check_deviation", settings_.check_deviation, settings_.check_deviation);
-    pnh_.param("max_replans", settings_.max_replans, settings_.max_replans);
-    replan_wait_s_ = getD("replan_wait", replan_wait_s_);
-    std::map<std::string, int> capacities;
-    if (pnh_.getParam("batteries", capacities))
-      for (const auto& kv : capacities)
-        tracker_.setCapacity(kv.first, kv.second);
-    pnh_.param<std::string>("start", start_mode_, "mediator");
-    settle_s_ = getD("settle", 1.0);
-    map_frame_ = pnh_.param<std::string>("map_frame", "map");
-    if (start_mode_ != "mediator" && start_mode_ != "plan")
-      return "~start: '" + start_mode_ + "' is not one of mediator, plan";
-    if (!(settings_.step_duration_s >= 0) || !(settings_.step_timeout_s > 0))
-      return "~step_duration must be >= 0 s and ~step_timeout > 0 s";
-    if (settings_.max_replans < 0)
-      return "~max_replans must be >= 0";
-    {
-      // The workspace also gives the cells of robots that have not moved yet (replans).
-      const bool check = settings_.check_deviation;
-      settings_.check_deviation = true;  // readWorkspace turns it off without a workspace
-      const std::string err = readWorkspace();
-      if (!err.empty())
-        return err;
-      have_frame_ = settings_.check_deviation;
-      settings_.check_deviation = check && have_frame_;
-    }
-    if (!defaults.empty())
-    {
-      std::string s;
-      for (const auto& d : defaults)
-        s += (s.empty() ? "" : ", ") + d;
-      ROS_INFO("%s: executor defaults used: %s", prefix_.c_str(), s.c_str());
-    }
+  }
+
+  void advertise()
+  {
     status_pub_ = nh_.advertise<factory_msgs::ExecutionStatus>("execution/status", 1, true);
     transfer_pub_ = nh_.advertise<factory_msgs::TransferEvent>("transfer_events", 10);
-    plan_sub_ = nh_.subscribe("plan", 1, &ExecutorNode::onPlan, this);
-    transfer_sub_ = nh_.subscribe("transfer_events", 20, &ExecutorNode::onTransfer, this);
-    replan_client_ = nh_.serviceClient<factory_msgs::Replan>("replan");
-    if (start_mode_ == "mediator")
-      mediator_sub_ = nh_.subscribe("mediator_status", 1, &ExecutorNode::onMediator, this);
-    publish(factory_msgs::ExecutionStatus::IDLE, 0, {},
-            start_mode_ == "mediator" ? "waiting for the plan and the mediator" : "waiting for the plan");
-    return "";
+    plan_sub_ = nh_.subscribe("plan", 1, &RosExecutorIo::onPlan, this);
+    transfer_sub_ = nh_.subscribe("transfer_events", 20, &RosExecutorIo::onTransfer, this);
+    mediator_sub_ = nh_.subscribe("mediator_status", 1, &RosExecutorIo::onMediator, this);
+    obstacles_sub_ = nh_.subscribe("obstacles", 1, &RosExecutorIo::onObstacles, this);
+    if (poses_from_topic_)
+      poses_sub_ = nh_.subscribe("robot_poses", 5, &RosExecutorIo::onPoses, this);
   }
 
-  void start()
-  {
-    worker_ = std::thread([this] { run(); });
-  }
+  void stop() { stopping_ = true; }
 
-  void stop()
+  // --- clock ---
+  double now() override { return steadyNow(); }
+  void sleep(double seconds) override
   {
-    stopping_ = true;
-    if (worker_.joinable())
-      worker_.join();
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::max(0.0, seconds)));
   }
+  bool shuttingDown() override { return stopping_ || !ros::ok(); }
 
-private:
-  std::string readWorkspace()
+  // --- inputs ---
+  bool takePlan(PlanData& plan) override
   {
-    XmlRpc::XmlRpcValue v;
-    if (!pnh_.getParam("workspaces/" + settings_.team, v))
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!new_plan_)
+      return false;
+    new_plan_ = false;
+    plan = plan_;
+    return true;
+  }
+  std::string mediatorStatus() override
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return mediator_status_;
+  }
+  std::vector<Arrival> takeArrivals() override
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Arrival> out;
+    out.swap(arrivals_);
+    return out;
+  }
+  bool takeObstacles(ObstacleSnapshot& obstacles) override
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!new_obstacles_)
+      return false;
+    new_obstacles_ = false;
+    obstacles = obstacles_;
+    return true;
+  }
+  bool robotPose(const std::string& robot, PoseSample& pose) override
+  {
+    if (poses_from_topic_)
     {
-      ROS_WARN("%s: no ~workspaces/%s (cell_size, origin): deviation checks are off, and replans need "
-               "every robot to have moved",
-               prefix_.c_str(), settings_.team.c_str());
-      settings_.check_deviation = false;
-      return "";
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = poses_.find(robot);
+      if (it == poses_.end())
+        return false;
+      pose = it->second.first;
+      pose.age_s = (ros::Time::now() - it->second.second).toSec();
+      return true;
     }
     try
     {
-      frame_.cell_size = number(v["cell_size"]);
-      XmlRpc::XmlRpcValue& o = v["origin"];
-      if (o.getType() != XmlRpc::XmlRpcValue::TypeArray || o.size() != 3)
-        return "~workspaces/" + settings_.team + "/origin must be [x, y, yaw] (m, m, rad)";
-      frame_.origin_x = number(o[0]);
-      frame_.origin_y = number(o[1]);
-      frame_.origin_yaw = number(o[2]);
+      const geometry_msgs::TransformStamped tf =
+          tf_buffer_.lookupTransform(map_frame_, robot + "/base_link", ros::Time(0), ros::Duration(0.05));
+      pose.x = tf.transform.translation.x;
+      pose.y = tf.transform.translation.y;
+      const auto& q = tf.transform.rotation;
+      pose.yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+      pose.age_s = (ros::Time::now() - tf.header.stamp).toSec();
+      return true;
     }
-    catch (const XmlRpc::XmlRpcException& e)
+    catch (const tf2::TransformException& e)
     {
-      return "~workspaces/" + settings_.team + " must be {cell_size: m, origin: [x, y, yaw]}: " + e.getMessage();
+      ROS_DEBUG_THROTTLE(5.0, "%s: no tf %s -> %s/base_link: %s", team_.c_str(), map_frame_.c_str(), robot.c_str(),
+                         e.what());
+      return false;
     }
-    if (!(frame_.cell_size > 0))
-      return "~workspaces/" + settings_.team + "/cell_size must be > 0 m";
-    return "";
   }
 
-  static double number(XmlRpc::XmlRpcValue& v)
+  // --- action servers ---
+  ServerLink server(const std::string& robot) override
   {
-    if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
-      return static_cast<int>(v);
-    return static_cast<double>(v);
+    ServerLink l;
+    Client* c = client(robot);
+    l.connected = c->isServerConnected();
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = status_seen_.find(robot);
+    l.status_age_s = it == status_seen_.end() ? 1e9 : steadyNow() - it->second;
+    return l;
+  }
+  void sendTask(const std::string& robot, const RobotTask& task) override
+  {
+    factory_msgs::RobotTaskGoal g;
+    g.action = task.action;
+    g.to = toMsg(task.to);
+    g.team = task.team;
+    g.tool = task.tool;
+    g.toy = task.toy;
+    g.stage = task.stage;
+    g.target = task.target;
+    g.step = task.step;
+    g.timeout = task.timeout_s;
+    client(robot)->sendGoal(g);
+    sent_.insert(robot);
+  }
+  TaskPoll pollTask(const std::string& robot) override
+  {
+    TaskPoll p;
+    if (!sent_.count(robot))
+      return p;
+    Client* c = client(robot);
+    const actionlib::SimpleClientGoalState st = c->getState();
+    using S = actionlib::SimpleClientGoalState;
+    if (st == S::PENDING)
+      p.state = TaskState::PENDING;
+    else if (st == S::ACTIVE)
+      p.state = TaskState::ACTIVE;
+    else if (st == S::LOST)
+      p.state = TaskState::LOST;
+    else
+    {
+      const auto result = c->getResult();
+      const bool ok = st == S::SUCCEEDED && result && result->success;
+      p.state = ok ? TaskState::SUCCEEDED : TaskState::FAILED;
+      p.reason = result && !result->reason.empty() ? result->reason : st.getText();
+      if (p.reason.empty())
+        p.reason = st.toString();
+    }
+    return p;
+  }
+  void cancelTask(const std::string& robot) override
+  {
+    if (!sent_.count(robot))
+      return;
+    Client* c = client(robot);
+    if (!c->getState().isDone())
+      c->cancelGoal();
+  }
+  std::string serverName(const std::string& robot) override { return "/" + robot + "/execute"; }
+
+  // --- outputs ---
+  void publishStatus(const StatusReport& s) override
+  {
+    factory_msgs::ExecutionStatus m;
+    m.header.stamp = ros::Time::now();
+    m.team = team_;
+    m.state = s.state;
+    m.step = s.step;
+    m.makespan = s.makespan;
+    m.busy_robots = s.busy;
+    m.detail = s.detail;
+    status_pub_.publish(m);
+  }
+  void publishTransferOut(const std::string& robot, const std::string& to_team, int step) override
+  {
+    factory_msgs::TransferEvent e;
+    e.header.stamp = ros::Time::now();
+    e.event = factory_msgs::TransferEvent::TRANSFER_OUT;
+    e.robot = robot;
+    e.from_team = team_;
+    e.to_team = to_team;  // empty in a team's own plan: the mediator fills it in
+    e.step = step;
+    transfer_pub_.publish(e);
+  }
+  ReplanReply replan(const ReplanRequest& request, double wait_s, double timeout_s) override
+  {
+    ReplanReply reply;
+    ros::ServiceClient probe = nh_.serviceClient<factory_msgs::Replan>("replan");
+    if (!probe.waitForExistence(ros::Duration(wait_s)))
+    {
+      reply.error = "no replan: service " + probe.getService() + " not available (waited " +
+                    std::to_string(static_cast<int>(wait_s)) + " s, ~replan_wait)";
+      return reply;
+    }
+    factory_msgs::Replan srv;
+    srv.request.from_step = request.from_step;
+    for (const auto& r : request.robots)
+    {
+      factory_msgs::RobotState m;
+      m.robot = r.robot;
+      m.cell = toMsg(r.cell);
+      m.tool = r.tool;
+      m.battery = r.battery;
+      srv.request.robots.push_back(m);
+    }
+    srv.request.done = request.done;
+    for (const auto& c : request.extra_obstacles)
+      srv.request.extra_obstacles.push_back(toMsg(c));
+    // ros::ServiceClient::call has no timeout: call in a thread, wait bounded, abandon a late answer.
+    const std::string service = probe.getService();
+    auto result = std::make_shared<std::promise<std::pair<bool, factory_msgs::Replan>>>();
+    std::future<std::pair<bool, factory_msgs::Replan>> answer = result->get_future();
+    ros::NodeHandle nh = nh_;
+    std::thread([nh, srv, result]() mutable {
+      ros::ServiceClient client = nh.serviceClient<factory_msgs::Replan>("replan");
+      const bool called = client.call(srv);
+      result->set_value({ called, srv });
+    }).detach();
+    const auto deadline = SteadyClock::now() + std::chrono::duration<double>(timeout_s);
+    while (answer.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready)
+    {
+      if (shuttingDown())
+      {
+        reply.error = "shutting down";
+        return reply;
+      }
+      if (SteadyClock::now() > deadline)
+      {
+        reply.error = "no answer from " + service + " within " + std::to_string(static_cast<int>(timeout_s)) +
+                      " s (~replan_timeout)";
+        return reply;
+      }
+    }
+    const auto got = answer.get();
+    if (!got.first)
+    {
+      reply.error = "the call to " + service + " failed";
+      return reply;
+    }
+    if (!got.second.response.ok)
+    {
+      reply.error = got.second.response.error.empty() ? "the planner found no plan" : got.second.response.error;
+      return reply;
+    }
+    std::string warning;
+    reply.plan = toPlanData(got.second.response.plan, warning);
+    if (!warning.empty())
+      ROS_WARN("%s: %s", team_.c_str(), warning.c_str());
+    reply.ok = true;
+    return reply;
+  }
+  void log(LogLevel level, const std::string& text) override
+  {
+    switch (level)
+    {
+      case LogLevel::DEBUG:
+        ROS_DEBUG("%s", text.c_str());
+        break;
+      case LogLevel::INFO:
+        ROS_INFO("%s", text.c_str());
+        break;
+      case LogLevel::WARN:
+        ROS_WARN("%s", text.c_str());
+        break;
+      case LogLevel::ERROR:
+        ROS_ERROR("%s", text.c_str());
+        break;
+    }
+  }
+
+private:
+  Client* client(const std::string& robot)
+  {
+    std::lock_guard<std::mutex> lock(clients_mutex_);
+    auto it = clients_.find(robot);
+    if (it != clients_.end())
+      return it->second.get();
+    clients_[robot].reset(new Client(nh_, "/" + robot + "/execute", false));
+    // Our own view of the server's status stream: a silent server (hung driver) is a lost one.
+    const boost::function<void(const actionlib_msgs::GoalStatusArray::ConstPtr&)> seen =
+        [this, robot](const actionlib_msgs::GoalStatusArray::ConstPtr&) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          status_seen_[robot] = steadyNow();
+        };
+    status_subs_.push_back(nh_.subscribe<actionlib_msgs::GoalStatusArray>("/" + robot + "/execute/status", 1, seen));
+    return clients_[robot].get();
   }
 
   void onPlan(const factory_msgs::Plan::ConstPtr& msg)
   {
+    std::string warning;
+    PlanData p = toPlanData(*msg, warning);
+    if (!warning.empty())
+      ROS_WARN("%s: %s", team_.c_str(), warning.c_str());
     std::lock_guard<std::mutex> lock(mutex_);
-    if (running_ && replanning_)
-      return;  // the planner also latches the plan it answers a replan with
-    if (running_)
-    {
-      ROS_WARN("%s: a new plan (makespan %d) arrived while executing; it is ignored", prefix_.c_str(), msg->makespan);
-      return;
-    }
-    plan_ = msg;
+    plan_ = p;
+    new_plan_ = true;
   }
-
   void onMediator(const std_msgs::String::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> lock(mutex_);
     mediator_status_ = msg->data;
   }
-
   void onTransfer(const factory_msgs::TransferEvent::ConstPtr& msg)
   {
-    if (msg->event != factory_msgs::TransferEvent::ROBOT_ARRIVED || msg->to_team != settings_.team)
+    if (msg->event != factory_msgs::TransferEvent::ROBOT_ARRIVED || msg->to_team != team_)
       return;
+    Arrival a;
+    a.robot = msg->robot;
+    a.robot_type = msg->robot_type;
+    a.from_team = msg->from_team;
+    a.borrowed_as = msg->borrowed_as;
     std::lock_guard<std::mutex> lock(mutex_);
-    arrivals_.push_back(*msg);
+    arrivals_.push_back(a);
   }
-
-  void publish(const std::string& state, int step, const std::vector<std::string>& busy, const std::string& detail)
+  void onObstacles(const factory_msgs::ObstacleGrid::ConstPtr& msg)
   {
-    factory_msgs::ExecutionStatus s;
-    s.header.stamp = ros::Time::now();
-    s.team = settings_.team;
-    s.state = state;
-    s.step = step;
-    s.makespan = schedule_.makespan();
-    s.busy_robots = busy;
-    s.detail = detail;
-    status_pub_.publish(s);
-    if (state != last_state_ || detail != last_detail_)
+    if (!msg->team.empty() && msg->team != team_)
     {
-      if (state == factory_msgs::ExecutionStatus::FAILED)
-        ROS_ERROR("%s: execution failed: %s", prefix_.c_str(), detail.c_str());
-      else if (state != factory_msgs::ExecutionStatus::RUNNING || step == 0)
-        ROS_INFO("%s: %s: %s", prefix_.c_str(), state.c_str(), detail.c_str());
-      else
-        ROS_DEBUG("%s: %s: %s", prefix_.c_str(), state.c_str(), detail.c_str());
+      ROS_WARN_THROTTLE(10.0, "%s: obstacles: a grid of team '%s' on this team's topic is ignored", team_.c_str(),
+                        msg->team.c_str());
+      return;
     }
-    last_state_ = state;
-    last_detail_ = detail;
-  }
-
-  bool alive() const { return ros::ok() && !stopping_; }
-
-  // Sleeps in small slices; false if the node is shutting down.
-  bool pause(double s)
-  {
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(std::max(0.0, s));
-    while (alive() && ros::WallTime::now() < until)
-      ros::WallDuration(std::min(0.05, std::max(0.0, (until - ros::WallTime::now()).toSec()))).sleep();
-    return alive();
-  }
-
-  Client* client(const std::string& robot)
-  {
-    auto it = clients_.find(robot);
-    if (it != clients_.end())
-      return it->second.get();
-    clients_[robot].reset(new Client(nh_, "/" + robot + "/execute", false));
-    return clients_[robot].get();
-  }
-
-  bool waitForServer(const std::string& robot, int step)
-  {
-    Client* c = client(robot);
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(settings_.server_timeout_s);
-    while (alive() && !c->isServerConnected())
-    {
-      if (ros::WallTime::now() > until)
-      {
-        fail(step, robot + ": action server /" + robot + "/execute not available after " +
-                       std::to_string(static_cast<int>(settings_.server_timeout_s)) + " s; is its driver running?");
-        return false;
-      }
-      ros::WallDuration(0.1).sleep();
-    }
-    return alive();
-  }
-
-  void cancelAll()
-  {
-    for (auto& kv : clients_)
-      if (kv.second->isServerConnected() && !kv.second->getState().isDone())
-        kv.second->cancelGoal();
-  }
-
-  void fail(int step, const std::string& detail)
-  {
-    cancelAll();
-    publish(factory_msgs::ExecutionStatus::FAILED, step, {}, "step " + std::to_string(step) + ": " + detail);
-  }
-
-  // Binds the arrivals received so far; false (status failed) on a bad arrival.
-  bool processArrivals(int step)
-  {
-    std::vector<factory_msgs::TransferEvent> arrived;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      arrived.swap(arrivals_);
-    }
-    const std::vector<std::string> expected = schedule_.borrowedRobots();
-    for (const auto& e : arrived)
-    {
-      std::string error;
-      const std::string name = bindings_.bind(expected, e.borrowed_as, e.robot_type, e.robot, error);
-      if (name.empty())
-      {
-        fail(step, error);
-        return false;
-      }
-      ROS_INFO("%s: %s arrived from %s, bound as %s", prefix_.c_str(), e.robot.c_str(), e.from_team.c_str(),
-               name.c_str());
-    }
-    return true;
-  }
-
-  bool waitForStart()
-  {
-    ros::WallTime ready;
-    bool have = false;
-    while (alive())
-    {
-      bool ok;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        ok = plan_ && (start_mode_ == "plan" || mediator_status_.compare(0, 4, "done") == 0);
-        if (mediator_status_.compare(0, 5, "error") == 0)
-        {
-          const std::string why = mediator_status_;
-          publish(factory_msgs::ExecutionStatus::FAILED, 0, {}, "not started: mediator reports " + why);
-          return false;
-        }
-      }
-      if (ok && !have)
-      {
-        have = true;
-        ready = ros::WallTime::now();
-      }
-      // The team's plan is published before the mediator's status; settle so
-      // the assigned plan (not an earlier one) is the one taken.
-      if (have && (ros::WallTime::now() - ready).toSec() >= settle_s_)
-        break;
-      ros::WallDuration(0.05).sleep();
-    }
-    if (!alive())
-      return false;
+    ObstacleSnapshot g;
+    for (const auto& c : msg->static_cells)
+      g.static_cells.insert(toCell(c));
+    for (const auto& c : msg->perceived_cells)
+      g.perceived_cells.insert(toCell(c));
     std::lock_guard<std::mutex> lock(mutex_);
-    running_ = true;
-    schedule_ = toSchedule(*plan_);
-    return true;
+    obstacles_ = g;
+    new_obstacles_ = true;
   }
-
-  static StepSchedule toSchedule(const factory_msgs::Plan& plan)
+  void onPoses(const factory_msgs::RobotPoseArray::ConstPtr& msg)
   {
-    std::vector<PlanAction> actions;
-    for (const auto& m : plan.actions)
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& p : msg->poses)
     {
-      PlanAction a;
-      a.t = m.t;
-      a.robot = m.robot;
-      a.action = m.action;
-      a.to.x = m.to.x;
-      a.to.y = m.to.y;
-      a.tool = m.tool;
-      a.toy = m.toy;
-      a.stage = m.stage;
-      a.target = m.target;
-      a.team = m.team;
-      actions.push_back(a);
-    }
-    return StepSchedule(actions, plan.makespan);
-  }
-
-  void run()
-  {
-    if (!waitForStart())
-      return;
-    const std::string invalid = schedule_.validate();
-    if (!invalid.empty())
-    {
-      fail(0, "plan rejected: " + invalid);
-      return;
-    }
-    ROS_INFO("%s: executing plan: makespan %d, %zu robot(s), step %.2f s, up to %d replan(s)", prefix_.c_str(),
-             schedule_.makespan(), schedule_.robots().size(), settings_.step_duration_s, settings_.max_replans);
-    for (const auto& r : schedule_.robots())
-      if (!isBorrowedName(r))
+      const std::string& frame = p.header.frame_id.empty() ? msg->header.frame_id : p.header.frame_id;
+      if (!frame.empty() && frame != map_frame_)
       {
-        if (!waitForServer(r, 0))
-          return;
-        tracker_.addRobot(r);
-      }
-    DeviationDetector deviations(frame_, settings_.deviation_tolerance_m);
-    const ros::WallTime started = ros::WallTime::now();
-    std::string history;  // "; replanned at step 1 (fw1: …)"
-    for (int t = 0; t < schedule_.makespan() && alive(); ++t)
-    {
-      const ros::WallTime step_start = ros::WallTime::now();
-      pending_.clear();
-      if (!runStep(t, deviations))
-      {
-        if (pending_.empty() || !alive())
-          return;  // not a task failure (status already failed), or shutting down
-        const std::string why = pending_;
-        std::string error;
-        if (!replan(t, why, deviations, error))
-        {
-          fail(t, why + "; " + error);
-          return;
-        }
-        history += "; replanned at step " + std::to_string(t) + " (" + why + ")";
-        --t;  // the new plan's actions start at t
+        ROS_WARN_THROTTLE(10.0, "%s: robot_poses: %s's pose is in frame '%s', not '%s'; ignored", team_.c_str(),
+                          p.robot.c_str(), frame.c_str(), map_frame_.c_str());
         continue;
       }
-      if (!pause(settings_.step_duration_s - (ros::WallTime::now() - step_start).toSec()))
-        return;
-    }
-    if (!alive())
-      return;
-    char detail[160];
-    snprintf(detail, sizeof(detail), "all %d step(s) executed in %.1f s", schedule_.makespan(),
-             (ros::WallTime::now() - started).toSec());
-    publish(factory_msgs::ExecutionStatus::DONE, schedule_.makespan(), {},
-            detail + (replans_ ? ", after " + std::to_string(replans_) + " replan(s)" + history : std::string()));
-  }
-
-  // A task of step t failed (`why`): asks the team planner for a plan from t with the tracked
-  // state and takes it. False with `error` set if there is none (no replans left, no service,
-  // the planner's reason, a bad plan).
-  bool replan(int t, const std::string& why, DeviationDetector& deviations, std::string& error)
-  {
-    if (replans_ >= settings_.max_replans)
-    {
-      error = settings_.max_replans == 0
-                  ? "replanning is off (~max_replans 0)"
-                  : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")";
-      return false;
-    }
-    factory_msgs::Replan srv;
-    srv.request.from_step = t;
-    for (const auto& kv : bindings_.bindings())
-      if (!tracker_.present(kv.first))
-        tracker_.addRobot(kv.first);  // an arrived borrowed robot that has not acted yet
-    for (const auto& snap : tracker_.robots())
-    {
-      factory_msgs::RobotState r;
-      r.robot = snap.robot;
-      Cell c = snap.cell;
-      if (!snap.cell_known && !localisedCell(bindings_.resolve(snap.robot), c))
+      if (!std::isfinite(p.pose.position.x) || !std::isfinite(p.pose.position.y))
       {
-        error = "cannot replan: the cell of " + snap.robot + " is unknown (no executed move, no localisation)";
-        return false;
-      }
-      r.cell.x = c.x;
-      r.cell.y = c.y;
-      r.tool = snap.tool;
-      r.battery = snap.battery;
-      srv.request.robots.push_back(r);
-    }
-    srv.request.done = tracker_.done();
-    for (const auto& c : blocked_)
-    {
-      factory_msgs::Cell m;
-      m.x = c.x;
-      m.y = c.y;
-      srv.request.extra_obstacles.push_back(m);
-    }
-    publish(factory_msgs::ExecutionStatus::REPLANNING, t, {},
-            "step " + std::to_string(t) + ": replanning (" + std::to_string(replans_ + 1) + "/" +
-                std::to_string(settings_.max_replans) + ") after " + why);
-    ROS_WARN("%s: step %d: asking %s for a new plan (%zu robot(s), %zu stage(s) done, %zu blocked cell(s))",
-             prefix_.c_str(), t, replan_client_.getService().c_str(), srv.request.robots.size(),
-             srv.request.done.size(), blocked_.size());
-    if (!replan_client_.waitForExistence(ros::Duration(replan_wait_s_)))
-    {
-      error = "no replan: service " + replan_client_.getService() + " not available";
-      return false;
-    }
-    replanning_ = true;
-    const bool called = replan_client_.call(srv);
-    if (!called || !srv.response.ok)
-    {
-      replanning_ = false;
-      error = "replan failed: " +
-              (called ? srv.response.error : "the call to " + replan_client_.getService() + " failed");
-      return false;
-    }
-    StepSchedule next = toSchedule(srv.response.plan);
-    const std::string invalid = validateReplan(next, t);
-    if (!invalid.empty())
-    {
-      replanning_ = false;
-      error = "replanned plan rejected: " + invalid;
-      return false;
-    }
-    ++replans_;
-    schedule_ = next;
-    for (const auto& r : schedule_.robots())
-      if (!isBorrowedName(r) && !waitForServer(r, t))
-      {
-        error = "new plan: no action server /" + r + "/execute";
-        return false;
-      }
-    for (const auto& snap : srv.request.robots)
-    {
-      Cell c;
-      c.x = snap.cell.x;
-      c.y = snap.cell.y;
-      tracker_.setCell(snap.robot, c);
-      deviations.setExpected(bindings_.resolve(snap.robot), c);
-    }
-    ROS_WARN("%s: step %d: replanned (%d/%d): new makespan %d", prefix_.c_str(), t, replans_, settings_.max_replans,
-             schedule_.makespan());
-    return true;
-  }
-
-  // The workspace cell a robot's localisation puts it in.
-  bool localisedCell(const std::string& robot, Cell& c)
-  {
-    if (!have_frame_)
-      return false;
-    try
-    {
-      const geometry_msgs::TransformStamped tf = tf_buffer_.lookupTransform(map_frame_, robot + "/base_link",
-                                                                            ros::Time(0), ros::Duration(0.5));
-      c = frame_.cellAt(tf.transform.translation.x, tf.transform.translation.y);
-      return true;
-    }
-    catch (const tf2::TransformException&)
-    {
-      return false;
-    }
-  }
-
-  // A task failure: the state keeps what succeeded, failed moves' targets count as blocked.
-  void taskFailed(int t, const std::vector<PlanAction>& planned, const std::set<std::string>& ok,
-                  const std::string& why)
-  {
-    cancelAll();
-    std::set<std::string> ok_plan;  // plan names
-    for (const auto& a : planned)
-      if (ok.count(bindings_.resolve(a.robot)))
-        ok_plan.insert(a.robot);
-    const StepFailure f = classifyFailedStep(t, planned, ok_plan);
-    tracker_.apply(f.succeeded);
-    for (const auto& c : f.blocked)
-    {
-      bool known = false;
-      for (const auto& b : blocked_)
-        known = known || (b.x == c.x && b.y == c.y);
-      if (!known)
-        blocked_.push_back(c);
-    }
-    pending_ = why;
-  }
-
-  bool runStep(int t, DeviationDetector& deviations)
-  {
-    const std::vector<PlanAction>& planned = schedule_.actionsAt(t);
-    // Borrowed robots must have arrived before their first action.
-    for (const auto& a : planned)
-    {
-      if (!isBorrowedName(a.robot))
-        continue;
-      const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(settings_.arrival_timeout_s);
-      bool announced = false;
-      while (alive())
-      {
-        if (!processArrivals(t))
-          return false;
-        if (bindings_.isBound(a.robot))
-          break;
-        if (!announced)
-        {
-          publish(factory_msgs::ExecutionStatus::WAITING, t, {}, "waiting for " + a.robot + " to arrive");
-          announced = true;
-        }
-        if (ros::WallTime::now() > until)
-        {
-          fail(t, a.robot + " did not arrive within " + std::to_string(static_cast<int>(settings_.arrival_timeout_s)) +
-                      " s (no robot_arrived for team " + settings_.team + ")");
-          return false;
-        }
-        ros::WallDuration(0.05).sleep();
-      }
-      if (!alive() || !waitForServer(bindings_.resolve(a.robot), t))
-        return false;
-    }
-    if (!processArrivals(t))
-      return false;
-    // Resolve names, publish lends, send the goals.
-    std::vector<PlanAction> actions;
-    std::vector<std::string> busy;
-    for (PlanAction a : planned)
-    {
-      a.robot = bindings_.resolve(a.robot);
-      a.target = bindings_.resolve(a.target);
-      actions.push_back(a);
-      if (a.action == "lend")
-      {
-        factory_msgs::TransferEvent e;
-        e.header.stamp = ros::Time::now();
-        e.event = factory_msgs::TransferEvent::TRANSFER_OUT;
-        e.robot = a.robot;
-        e.from_team = settings_.team;
-        e.to_team = a.team;  // empty in a team's own plan: the mediator fills it in
-        e.step = t;
-        transfer_pub_.publish(e);
-        ROS_INFO("%s: step %d: %s lent (transfer_out)", prefix_.c_str(), t, a.robot.c_str());
+        ROS_WARN_THROTTLE(10.0, "%s: robot_poses: %s's pose is not finite; ignored", team_.c_str(), p.robot.c_str());
         continue;
       }
-      factory_msgs::RobotTaskGoal g;
-      g.action = a.action;
-      g.to.x = a.to.x;
-      g.to.y = a.to.y;
-      g.team = settings_.team;
-      g.tool = a.tool;
-      g.toy = a.toy;
-      g.stage = a.stage;
-      g.target = a.target;
-      g.step = t;
-      g.timeout = settings_.goal_timeout_s;
-      client(a.robot)->sendGoal(g);
-      busy.push_back(a.robot);
+      PoseSample s;
+      s.x = p.pose.position.x;
+      s.y = p.pose.position.y;
+      const auto& q = p.pose.orientation;
+      s.yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+      const ros::Time stamp = p.header.stamp.isZero() ? msg->header.stamp : p.header.stamp;
+      poses_[p.robot] = { s, stamp };
     }
-    StepBarrier barrier;
-    barrier.start(t, busy);
-    std::set<std::string> ok_robots;
-    publish(factory_msgs::ExecutionStatus::RUNNING, t, busy,
-            "step " + std::to_string(t) + ": " + std::to_string(busy.size()) + " task(s)");
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(settings_.step_timeout_s);
-    while (alive() && !barrier.complete())
-    {
-      for (const auto& r : barrier.busy())
-      {
-        Client* c = client(r);
-        const actionlib::SimpleClientGoalState st = c->getState();
-        if (!st.isDone())
-          continue;
-        const auto result = c->getResult();
-        const bool ok = st == actionlib::SimpleClientGoalState::SUCCEEDED && result && result->success;
-        std::string reason = result && !result->reason.empty() ? result->reason : st.getText();
-        if (reason.empty())
-          reason = st.toString();
-        barrier.finish(r, ok, reason);
-        if (ok)
-          ok_robots.insert(r);
-      }
-      if (barrier.failed())
-      {
-        taskFailed(t, planned, ok_robots, barrier.failure());
-        return false;
-      }
-      if (ros::WallTime::now() > until)
-      {
-        std::string names;
-        for (const auto& r : barrier.busy())
-          names += (names.empty() ? "" : ", ") + r;
-        taskFailed(t, planned, ok_robots,
-                   "step barrier: " + names + " not done within " +
-                       std::to_string(static_cast<int>(settings_.step_timeout_s)) + " s (~step_timeout)");
-        return false;
-      }
-      ros::WallDuration(0.02).sleep();
-    }
-    if (!alive())
-      return false;
-    deviations.apply(actions);
-    tracker_.apply(planned);
-    if (settings_.check_deviation)
-      return checkDeviations(planned, actions, deviations);
-    return true;
   }
 
-  bool checkDeviations(const std::vector<PlanAction>& planned, const std::vector<PlanAction>& actions,
-                       const DeviationDetector& deviations)
-  {
-    for (size_t i = 0; i < actions.size(); ++i)
-    {
-      const PlanAction& a = actions[i];
-      if (a.action != "move")
-        continue;
-      geometry_msgs::TransformStamped tf;
-      try
-      {
-        tf = tf_buffer_.lookupTransform(map_frame_, a.robot + "/base_link", ros::Time(0), ros::Duration(0.1));
-      }
-      catch (const tf2::TransformException& e)
-      {
-        ROS_WARN_THROTTLE(10.0, "%s: no localisation of %s (%s); deviation not checked", prefix_.c_str(),
-                          a.robot.c_str(), e.what());
-        continue;
-      }
-      Deviation d;
-      if (deviations.check(a.robot, tf.transform.translation.x, tf.transform.translation.y, d))
-      {
-        char buf[200];
-        snprintf(buf, sizeof(buf), "deviation: %s is %.2f m from the centre of %s after its move (tolerance %.2f m)",
-                 d.robot.c_str(), d.distance_m, formatCell(d.expected).c_str(), settings_.deviation_tolerance_m);
-        // Replan from where the robot really is.
-        tracker_.setCell(planned[i].robot, frame_.cellAt(tf.transform.translation.x, tf.transform.translation.y));
-        cancelAll();
-        pending_ = buf;
-        return false;
-      }
-    }
-    return true;
-  }
-
-  ros::NodeHandle nh_, pnh_;
+  ros::NodeHandle nh_;
+  std::string team_, map_frame_;
+  bool poses_from_topic_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  ExecutorSettings settings_;
-  WorkspaceFrame frame_;
-  std::string prefix_, start_mode_, map_frame_;
-  double settle_s_ = 1.0;
   ros::Publisher status_pub_, transfer_pub_;
-  ros::Subscriber plan_sub_, transfer_sub_, mediator_sub_;
-  std::mutex mutex_;
-  factory_msgs::Plan::ConstPtr plan_;
+  ros::Subscriber plan_sub_, transfer_sub_, mediator_sub_, obstacles_sub_, poses_sub_;
+  std::vector<ros::Subscriber> status_subs_;
+  std::mutex mutex_;  // everything the callbacks write
+  PlanData plan_;
+  bool new_plan_ = false;
   std::string mediator_status_;
-  std::vector<factory_msgs::TransferEvent> arrivals_;
-  bool running_ = false;
-  std::atomic<bool> replanning_{ false };
-  StepSchedule schedule_;
-  StateTracker tracker_;
-  std::vector<Cell> blocked_;  // cells found blocked at run time (extra_obstacles)
-  std::string pending_;        // a replannable failure of the current step
-  int replans_ = 0;
-  double replan_wait_s_ = 5.0;
-  bool have_frame_ = false;
-  ros::ServiceClient replan_client_;
-  BindingTable bindings_;
+  std::vector<Arrival> arrivals_;
+  ObstacleSnapshot obstacles_;
+  bool new_obstacles_ = false;
+  std::map<std::string, std::pair<PoseSample, ros::Time>> poses_;
+  std::map<std::string, double> status_seen_;
+  std::mutex clients_mutex_;
   std::map<std::string, std::unique_ptr<Client>> clients_;
-  std::string last_state_, last_detail_;
-  std::thread worker_;
+  std::set<std::string> sent_;  // robots that were sent a goal (the executor's thread only)
   std::atomic<bool> stopping_{ false };
 };
+
+// Params -> settings; one error line if they are bad (nothing is advertised then).
+class ParamReader
+{
+public:
+  explicit ParamReader(ros::NodeHandle& pnh) : pnh_(pnh) {}
+
+  double seconds(const std::string& name, double def)
+  {
+    double v;
+    if (pnh_.getParam(name, v))
+      return v;
+    int i;
+    if (pnh_.getParam(name, i))
+      return i;
+    defaults_.push_back(name + "=" + trimmed(def));
+    return def;
+  }
+  std::string defaults() const
+  {
+    std::string s;
+    for (const auto& d : defaults_)
+      s += (s.empty() ? "" : ", ") + d;
+    return s;
+  }
+
+private:
+  static std::string trimmed(double v)
+  {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%g", v);
+    return buf;
+  }
+  ros::NodeHandle& pnh_;
+  std::vector<std::string> defaults_;
+};
+
+std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeometry& geometry, bool& have_geometry,
+                         std::map<std::string, int>& capacities, std::string& pose_source, std::string& map_frame,
+                         std::string& defaults)
+{
+  ParamReader p(pnh);
+  std::string ns = ros::this_node::getNamespace();
+  while (!ns.empty() && ns.front() == '/')
+    ns.erase(0, 1);
+  pnh.param<std::string>("team", s.team, ns);
+  if (s.team.empty())
+    return "~team is empty and the node runs in the root namespace; launch it in <group ns=\"TEAM\">";
+  pnh.param<std::string>("start", s.start_mode, s.start_mode);
+  if (s.start_mode != "mediator" && s.start_mode != "plan")
+    return "~start: '" + s.start_mode + "' is not one of mediator, plan";
+  s.settle_s = p.seconds("settle", s.settle_s);
+  s.start_timeout_s = p.seconds("start_timeout", s.start_timeout_s);
+  s.step_duration_s = p.seconds("step_duration", s.step_duration_s);
+  s.step_timeout_s = p.seconds("step_timeout", s.step_timeout_s);
+  s.arrival_timeout_s = p.seconds("arrival_timeout", s.arrival_timeout_s);
+  s.server_timeout_s = p.seconds("server_timeout", s.server_timeout_s);
+  s.server_lost_s = p.seconds("server_lost_timeout", s.server_lost_s);
+  s.reconnect_timeout_s = p.seconds("reconnect_timeout", s.reconnect_timeout_s);
+  s.cancel_timeout_s = p.seconds("cancel_timeout", s.cancel_timeout_s);
+  s.goal_timeout_s = p.seconds("goal_timeout", s.goal_timeout_s);
+  s.pose_timeout_s = p.seconds("pose_timeout", s.pose_timeout_s);
+  s.replan_wait_s = p.seconds("replan_wait", s.replan_wait_s);
+  s.replan_timeout_s = p.seconds("replan_timeout", s.replan_timeout_s);
+  s.deviation_tolerance_cells = p.seconds("deviation_tolerance_cells", s.deviation_tolerance_cells);
+  pnh.param("check_deviation", s.check_deviation, s.check_deviation);
+  pnh.param("max_replans", s.max_replans, s.max_replans);
+  if (pnh.hasParam("deviation_tolerance"))
+    return "~deviation_tolerance [m] was replaced by ~deviation_tolerance_cells [cells], e.g. 0.5 (half a cell)";
+  struct Positive
+  {
+    const char* name;
+    double value;
+  };
+  for (const Positive& v : { Positive{ "start_timeout", s.start_timeout_s }, Positive{ "step_timeout", s.step_timeout_s },
+                             Positive{ "arrival_timeout", s.arrival_timeout_s },
+                             Positive{ "server_timeout", s.server_timeout_s },
+                             Positive{ "server_lost_timeout", s.server_lost_s },
+                             Positive{ "reconnect_timeout", s.reconnect_timeout_s },
+                             Positive{ "cancel_timeout", s.cancel_timeout_s }, Positive{ "pose_timeout", s.pose_timeout_s },
+                             Positive{ "replan_timeout", s.replan_timeout_s },
+                             Positive{ "deviation_tolerance_cells", s.deviation_tolerance_cells } })
+    if (!(v.value > 0) || !std::isfinite(v.value))
+      return std::string("~") + v.name + " must be > 0 (found " + std::to_string(v.value) + ")";
+  for (const Positive& v : { Positive{ "settle", s.settle_s }, Positive{ "step_duration", s.step_duration_s },
+                             Positive{ "goal_timeout", s.goal_timeout_s }, Positive{ "replan_wait", s.replan_wait_s } })
+    if (!(v.value >= 0) || !std::isfinite(v.value))
+      return std::string("~") + v.name + " must be >= 0 (found " + std::to_string(v.value) + ")";
+  if (s.max_replans < 0)
+    return "~max_replans must be >= 0 (found " + std::to_string(s.max_replans) + ")";
+  pnh.param<std::string>("pose_source", pose_source, "tf");
+  if (pose_source != "tf" && pose_source != "robot_poses")
+    return "~pose_source: '" + pose_source + "' is not one of tf, robot_poses";
+  map_frame = pnh.param<std::string>("map_frame", "map");
+  if (pnh.getParam("batteries", capacities))
+    for (const auto& kv : capacities)
+      if (kv.second <= 0)
+        return "~batteries/" + kv.first + " must be a capacity > 0 (found " + std::to_string(kv.second) + ")";
+
+  // The workspace: deviation checks, and cells of robots that have not moved (replans).
+  XmlRpc::XmlRpcValue v;
+  have_geometry = false;
+  if (pnh.getParam("workspaces/" + s.team, v))
+  {
+    const std::string where = "~workspaces/" + s.team;
+    try
+    {
+      geometry.cell_size = number(v["cell_size"]);
+      XmlRpc::XmlRpcValue& o = v["origin"];
+      if (o.getType() != XmlRpc::XmlRpcValue::TypeArray || o.size() != 3)
+        return where + "/origin must be [x, y, yaw] (m, m, rad)";
+      geometry.origin_x = number(o[0]);
+      geometry.origin_y = number(o[1]);
+      geometry.origin_yaw = number(o[2]);
+      if (v.hasMember("size"))
+      {
+        XmlRpc::XmlRpcValue& z = v["size"];
+        if (z.getType() != XmlRpc::XmlRpcValue::TypeArray || z.size() != 2)
+          return where + "/size must be [W, H] (cells)";
+        geometry.width = static_cast<int>(z[0]);
+        geometry.height = static_cast<int>(z[1]);
+      }
+    }
+    catch (const XmlRpc::XmlRpcException& e)
+    {
+      return where + " must be {cell_size: m, origin: [x, y, yaw], size: [W, H]}: " + e.getMessage();
+    }
+    if (!(geometry.cell_size > 0))
+      return where + "/cell_size must be > 0 m";
+    have_geometry = true;
+  }
+  defaults = p.defaults();
+  return "";
+}
 
 }  // namespace factory_execution
 
 int main(int argc, char** argv)
 {
+  using namespace factory_execution;
   ros::init(argc, argv, "executor");
-  factory_execution::ExecutorNode node;
-  const std::string error = node.setUp();
+  ros::NodeHandle nh, pnh("~");
+  ExecutorSettings settings;
+  WorkspaceGeometry geometry;
+  bool have_geometry = false;
+  std::map<std::string, int> capacities;
+  std::string pose_source, map_frame, defaults;
+  const std::string error =
+      readSettings(pnh, settings, geometry, have_geometry, capacities, pose_source, map_frame, defaults);
   if (!error.empty())
   {
     ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), error.c_str());
     return 2;
   }
+  if (!defaults.empty())
+    ROS_INFO("%s: executor defaults used: %s", settings.team.c_str(), defaults.c_str());
+  if (!have_geometry)
+    ROS_WARN("%s: no ~workspaces/%s (cell_size, origin): deviation and lost-robot checks are off, and replans need "
+             "every robot to have moved",
+             settings.team.c_str(), settings.team.c_str());
+  ROS_INFO("%s: robot poses from %s", settings.team.c_str(),
+           pose_source == "tf" ? ("tf " + map_frame + " -> <robot>/base_link").c_str() : "robot_poses");
+
+  RosExecutorIo io(nh, settings.team, map_frame, pose_source == "robot_poses");
+  Executor executor(settings, io);
+  if (have_geometry)
+    executor.setGeometry(geometry);
+  for (const auto& kv : capacities)
+    executor.setBatteryCapacity(kv.first, kv.second);
+  io.advertise();
+
   ros::AsyncSpinner spinner(2);
   spinner.start();
-  node.start();
+  // The run ends by itself (done or failed); the node stays up so its latched status can be read.
+  std::thread worker([&executor] { executor.run(); });
   ros::waitForShutdown();
-  node.stop();
+  io.stop();
+  worker.join();
   return 0;
 }

@@ -116,67 +116,6 @@ TEST(StepBarrier, CompletesWhenAllFinishAndKeepsFirstFailure)
   EXPECT_FALSE(b.failed());
 }
 
-TEST(Deviation, CellCentresAndTolerance)
-{
-  WorkspaceFrame f;
-  f.cell_size = 0.5;
-  f.origin_x = 2.0;
-  double x, y;
-  Cell c;
-  c.x = 3;
-  c.y = 2;
-  f.centre(c, x, y);
-  EXPECT_NEAR(x, 3.25, 1e-9);
-  EXPECT_NEAR(y, 0.75, 1e-9);
-
-  DeviationDetector d(f, 0.1);
-  Deviation out;
-  EXPECT_FALSE(d.check("w1", 0.0, 0.0, out));  // nothing expected yet
-  d.apply({ act(0, "w1", "move", 3, 2), act(0, "w2", "change_tool") });
-  EXPECT_FALSE(d.check("w1", 3.3, 0.75, out));
-  ASSERT_TRUE(d.check("w1", 3.25, 1.0, out));
-  EXPECT_EQ(out.robot, "w1");
-  EXPECT_EQ(formatCell(out.expected), "(3,2)");
-  EXPECT_NEAR(out.distance_m, 0.25, 1e-9);
-  d.apply({ act(1, "w1", "lend") });
-  EXPECT_FALSE(d.check("w1", 9.0, 9.0, out));
-}
-
-TEST(Deviation, RotatedWorkspace)
-{
-  WorkspaceFrame f;
-  f.cell_size = 1.0;
-  f.origin_yaw = 1.5707963267948966;
-  Cell c;
-  c.x = 1;
-  c.y = 1;
-  double x, y;
-  f.centre(c, x, y);
-  EXPECT_NEAR(x, -0.5, 1e-9);
-  EXPECT_NEAR(y, 0.5, 1e-9);
-}
-
-TEST(Deviation, CellAtInvertsCentre)
-{
-  WorkspaceFrame f;
-  f.cell_size = 0.5;
-  f.origin_x = 3.0;
-  f.origin_y = 1.0;
-  f.origin_yaw = 1.5707963267948966;
-  for (int x = 1; x <= 4; ++x)
-    for (int y = 1; y <= 3; ++y)
-    {
-      Cell c;
-      c.x = x;
-      c.y = y;
-      double mx, my;
-      f.centre(c, mx, my);
-      const Cell back = f.cellAt(mx + 0.1, my - 0.1);
-      EXPECT_EQ(back.x, x);
-      EXPECT_EQ(back.y, y);
-    }
-}
-
 namespace
 {
 PlanAction with(PlanAction a, const std::string& tool, const std::string& toy = "", const std::string& stage = "",
@@ -203,10 +142,7 @@ TEST(StateTracker, CellsToolsAndStagesFromExecutedActions)
   StateTracker st;
   st.addRobot("w1");
   st.addRobot("w2");
-  Cell start;
-  start.x = 1;
-  start.y = 1;
-  st.setCell("w2", start);
+  st.setCell("w2", makeCell(1, 1));
   std::vector<RobotSnapshot> r = st.robots();
   ASSERT_EQ(r.size(), 2u);
   EXPECT_FALSE(find(r, "w1")->cell_known);
@@ -269,7 +205,7 @@ TEST(StepFailure, FailedMovesBecomeBlockedCells)
 {
   const std::vector<PlanAction> step = { act(3, "w1", "move", 4, 2), act(3, "w2", "move", 1, 1),
                                          with(act(3, "w3", "change_tool"), "cut"), act(3, "w4", "lend") };
-  const StepFailure f = classifyFailedStep(3, step, { "w2" });
+  const StepFailure f = classifyFailedStep(3, step, { "w2" }, { "w1", "w3" });
   EXPECT_EQ(f.step, 3);
   ASSERT_EQ(f.succeeded.size(), 2u);
   EXPECT_EQ(f.succeeded[0].robot, "w2");
@@ -279,6 +215,26 @@ TEST(StepFailure, FailedMovesBecomeBlockedCells)
   EXPECT_EQ(f.blocked[0].y, 2);
 }
 
+TEST(StateTracker, RemovedRobotsAreNoLongerReported)
+{
+  StateTracker st;
+  st.addRobot("w1");
+  st.setCell("w1", makeCell(2, 2));
+  st.addRobot("w2");
+  st.remove("w1");
+  EXPECT_FALSE(st.present("w1"));
+  ASSERT_EQ(st.robots().size(), 1u);
+  EXPECT_EQ(st.robots()[0].robot, "w2");
+  EXPECT_TRUE(st.cells().empty());  // w2's cell is unknown, w1 is gone
+}
+
+TEST(StepFailure, CancelledMovesBlockNothing)
+{
+  const StepFailure f = classifyFailedStep(1, { act(1, "w1", "move", 4, 2), act(1, "w2", "move", 1, 2) }, {}, { "w1" });
+  ASSERT_EQ(f.blocked.size(), 1u);
+  EXPECT_EQ(f.blocked[0], makeCell(4, 2));
+}
+
 TEST(Replan, NewPlanMustStartAtTheReplanStep)
 {
   EXPECT_EQ(validateReplan(StepSchedule({ act(2, "w1", "move", 2, 1), act(3, "w1", "move", 3, 1) }, 4), 2), "");
@@ -286,6 +242,105 @@ TEST(Replan, NewPlanMustStartAtTheReplanStep)
   EXPECT_NE(early.find("before the replan step 2"), std::string::npos) << early;
   EXPECT_NE(validateReplan(StepSchedule({ act(5, "w1", "move", 2, 1) }, 4), 2), "");
   EXPECT_NE(validateReplan(StepSchedule({}, 1), 2), "");
+}
+
+namespace
+{
+Commitment commit(const std::string& kind, const std::string& type, int count, int step)
+{
+  Commitment c;
+  c.kind = kind;
+  c.robot_type = type;
+  c.count = count;
+  c.step = step;
+  return c;
+}
+}  // namespace
+
+TEST(Commitments, LendsMustHappenExactlyAtTheirStep)
+{
+  const std::vector<Commitment> lend = { commit("lend", "wet_worker", 1, 3) };
+  const std::map<std::string, std::string> types = { { "w1", "wet_worker" }, { "c1", "charger" } };
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(3, "w1", "lend") }, 5), lend, types, {}, 0), "");
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(4, "w1", "lend") }, 5), lend, types, {}, 0),
+            "step 4 w1: lend without a commitment at that step");
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(1, "w1", "move", 2, 2) }, 5), lend, types, {}, 0),
+            "lend 1 wet_worker at step 3: the plan lends 0 wet_worker robot(s) at step 3, committed 1");
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(3, "c1", "lend") }, 5), lend, types, {}, 0),
+            "step 3 c1: lends a robot of type charger, not a committed type");
+  // without types only the count is checked
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(3, "c1", "lend") }, 5), lend, {}, {}, 0), "");
+  // a lend before the replan step is history
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(4, "w1", "move", 1, 1) }, 5), lend, types, {}, 4), "");
+}
+
+TEST(Commitments, BorrowedRobotsActOnlyAfterTheirArrival)
+{
+  const std::vector<Commitment> borrow = { commit("borrow", "wet_worker", 1, 2), commit("borrow", "wet_worker", 1, 5) };
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(2, "borrowed:wet_worker:1", "move", 1, 2),
+                                            act(5, "borrowed:wet_worker:2", "move", 1, 2) },
+                                          6),
+                             borrow, {}, {}, 0),
+            "");
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(4, "borrowed:wet_worker:2", "move", 1, 2) }, 6), borrow, {}, {}, 0),
+            "step 4 borrowed:wet_worker:2: acts before its arrival at step 5 (borrow wet_worker at step 5)");
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(5, "borrowed:wet_worker:3", "move", 1, 2) }, 6), borrow, {}, {}, 0),
+            "step 5 borrowed:wet_worker:3: no borrow commitment brings this robot (2 wet_worker committed)");
+  // an arrived robot is not checked again
+  EXPECT_EQ(checkCommitments(StepSchedule({ act(1, "borrowed:wet_worker:1", "move", 1, 2) }, 6), borrow, {},
+                             { "borrowed:wet_worker:1" }, 1),
+            "");
+}
+
+TEST(Commitments, CompareNamesWhatIsMissingAndNew)
+{
+  EXPECT_EQ(compareCommitments({ commit("lend", "x", 1, 3), commit("borrow", "y", 1, 5) },
+                               { commit("borrow", "y", 1, 5), commit("lend", "x", 1, 3) }),
+            "");
+  EXPECT_EQ(compareCommitments({ commit("lend", "x", 1, 3) }, { commit("lend", "x", 1, 4) }),
+            "lend 1 x at step 3 is missing; lend 1 x at step 4 is new");
+}
+
+TEST(PlanCells, EnteredAndPassedCellsOfTheRemainingPlan)
+{
+  const StepSchedule s({ act(0, "w1", "move", 2, 1), act(1, "w1", "move", 3, 2), act(2, "w1", "move", 4, 2),
+                         act(1, "w2", "move", 1, 3) },
+                       3);
+  const std::map<std::string, Cell> at = { { "w1", makeCell(1, 1) }, { "w2", makeCell(1, 2) } };
+  PlanHit h = findOnPlan(s, 0, at, { makeCell(4, 2) });
+  ASSERT_TRUE(h.found);
+  EXPECT_EQ(h.describe(), "w1 enters (4,2) at step 2");
+  h = findOnPlan(s, 0, at, { makeCell(3, 1) });  // corner of (2,1)->(3,2)
+  ASSERT_TRUE(h.found);
+  EXPECT_EQ(h.describe(), "w1's diagonal move (2,1)->(3,2) at step 1 passes (3,1)");
+  EXPECT_FALSE(findOnPlan(s, 0, at, { makeCell(3, 1) }, false).found);  // entered cells only
+  EXPECT_FALSE(findOnPlan(s, 2, { { "w1", makeCell(3, 2) } }, { makeCell(2, 1) }).found);  // already past
+  EXPECT_FALSE(findOnPlan(s, 0, at, { makeCell(5, 3) }).found);                            // away
+  // w1 stands on (2,1) at step 1: not an obstacle for w1
+  EXPECT_FALSE(findOnPlan(s, 1, { { "w1", makeCell(2, 1) } }, { makeCell(2, 1) }).found);
+}
+
+TEST(PlanCells, FirstMovesMustStartFromTheTrackedCells)
+{
+  const StepSchedule s({ act(2, "w1", "move", 3, 2), act(3, "w1", "move", 5, 3) }, 4);
+  EXPECT_EQ(checkAgainstState(s, 2, { { "w1", makeCell(2, 1) } }), "");
+  EXPECT_EQ(checkAgainstState(s, 2, { { "w1", makeCell(5, 1) } }),
+            "step 2 w1: first move goes to (3,2), not a neighbour of (5,1) where the robot is");
+}
+
+TEST(Plans, SameContentIsTheSamePlan)
+{
+  PlanData a;
+  a.makespan = 3;
+  a.actions = { act(0, "w1", "move", 2, 1) };
+  a.commitments = { commit("lend", "x", 1, 2) };
+  PlanData b = a;
+  EXPECT_TRUE(samePlan(a, b));
+  b.actions[0].to = makeCell(2, 2);
+  EXPECT_FALSE(samePlan(a, b));
+  b = a;
+  b.commitments.clear();
+  EXPECT_FALSE(samePlan(a, b));
 }
 
 int main(int argc, char** argv)

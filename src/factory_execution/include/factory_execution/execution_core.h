@@ -1,6 +1,8 @@
-// ROS-free core of the per-team executor: the plan as a step schedule, the
-// step barrier, the binding of borrowed robots to real ones and deviation
-// detection. The executor node only converts messages and talks actionlib.
+// ROS-free building blocks of the per-team executor: the plan as a step
+// schedule, its checks (commitments, obstacles, consistency with the tracked
+// state), the step barrier, the binding of borrowed robots to real ones and the
+// tracked team state sent to `replan`. The control loop that uses them is
+// `Executor` (executor.h); the executor node only converts messages.
 #ifndef FACTORY_EXECUTION_EXECUTION_CORE_H
 #define FACTORY_EXECUTION_EXECUTION_CORE_H
 
@@ -9,27 +11,18 @@
 #include <string>
 #include <vector>
 
+#include "factory_geometry/workspace_geometry.h"
+
 namespace factory_execution
 {
-// Everything the executor node reads from its params (docs/execution.md).
-struct ExecutorSettings
-{
-  std::string team;                    // team whose plan is executed
-  double step_duration_s = 2.0;        // [s] minimum wall time of one plan step (scenario step_duration)
-  double step_timeout_s = 120.0;       // [s] step barrier: every task of the step done by then
-  double arrival_timeout_s = 120.0;    // [s] wait for a borrowed robot's robot_arrived
-  double server_timeout_s = 30.0;      // [s] wait for a robot's `execute` action server
-  double goal_timeout_s = 0.0;         // [s] RobotTask timeout per goal; 0 = driver default
-  double deviation_tolerance_m = 0.2;  // [m] pose further from the expected cell centre = deviation
-  bool check_deviation = true;         // compare localisation with the expected cells after each step
-  int max_replans = 2;                 // replans per run after a failure or deviation; 0 = never replan
-};
+// Cells and their conversions live in factory_geometry (the one home of that geometry).
+using factory_geometry::Cell;
+using factory_geometry::formatCell;
+using factory_geometry::WorkspaceGeometry;
 
-struct Cell
-{
-  int x = 0;
-  int y = 0;
-};
+Cell makeCell(int x, int y);
+// Neighbouring or equal cells (one of the 8 moves of DESIGN section 4, or none).
+bool adjacentOrSame(const Cell& a, const Cell& b);
 
 // One action of a team plan (DESIGN section 5).
 struct PlanAction
@@ -40,6 +33,30 @@ struct PlanAction
   Cell to;
   std::string tool, toy, stage, target, team;
 };
+
+// A lend/borrow commitment of the team (factory_msgs/Commitment).
+struct Commitment
+{
+  std::string kind;  // lend | borrow
+  std::string robot_type;
+  int count = 0;
+  int step = 0;  // lend: the step the robots are lent at; borrow: their arrival step
+};
+bool operator==(const Commitment& a, const Commitment& b);
+bool operator<(const Commitment& a, const Commitment& b);
+// "lend 1 wet_worker at step 4"
+std::string describe(const Commitment& c);
+
+// A team plan as the executor receives it (factory_msgs/Plan).
+struct PlanData
+{
+  int makespan = 0;
+  std::vector<PlanAction> actions;
+  std::vector<Commitment> commitments;             // the commitments the plan keeps
+  std::map<std::string, std::string> robot_types;  // the team's own robots -> type; may be empty
+};
+// Same makespan, actions and commitments (the planner's latched echo of a replan answer).
+bool samePlan(const PlanData& a, const PlanData& b);
 
 // `borrowed:<type>:<k>` names of DESIGN section 4.
 bool isBorrowedName(const std::string& name);
@@ -67,12 +84,55 @@ public:
   std::vector<std::string> borrowedRobots() const;
   // Step of `robot`'s first action, -1 if none.
   int firstStep(const std::string& robot) const;
+  // Robots that get at least one RobotTask (any action but lend), sorted.
+  std::vector<std::string> taskRobots() const;
 
 private:
   int makespan_ = 0;
   std::vector<std::vector<PlanAction>> steps_;
-  std::vector<PlanAction> empty_;
+  std::vector<PlanAction> negative_;  // actions at t < 0, kept for validate()
 };
+
+// Checks a replanned schedule: valid (StepSchedule::validate) and no action before `from_step`.
+// Empty if fine, else one line.
+std::string validateReplan(const StepSchedule& s, int from_step);
+
+// Checks that the plan's actions from `from_step` on keep the commitments: every lend
+// commitment at step l >= from_step is met by exactly that many `lend` actions at l (of own
+// robots of its type, when `robot_types` knows them), no lend happens without a commitment,
+// and no borrowed robot that has not arrived yet (`arrived` holds the plan names of those
+// that have) acts before its commitment's arrival step or beyond the committed count.
+// Empty if kept, else one line naming the commitment, the step and the robot.
+std::string checkCommitments(const StepSchedule& s, const std::vector<Commitment>& commitments,
+                             const std::map<std::string, std::string>& robot_types,
+                             const std::set<std::string>& arrived, int from_step);
+
+// Which commitments differ: "lend 1 wet_worker at step 4 is missing; borrow … is new". Empty if
+// both hold the same commitments (in any order).
+std::string compareCommitments(const std::vector<Commitment>& expected, const std::vector<Commitment>& got);
+
+// Where the remaining plan (steps >= from_step) meets a cell: a robot enters it, or a diagonal
+// move passes it (one of the two cells at the corner it cuts).
+struct PlanHit
+{
+  bool found = false;
+  std::string robot;
+  int step = -1;
+  Cell cell;
+  Cell from, to;
+  bool passes = false;  // true: a diagonal move passes the cell; false: the robot enters it
+  std::string describe() const;  // "w1 enters (3,2) at step 5" / "w1's diagonal move (2,1)->(3,2) at step 5 passes (3,1)"
+};
+// `start` gives each robot's cell at from_step (borrowed robots that have not arrived are
+// absent: their first move's origin is unknown). A cell under a robot at from_step is not an
+// obstacle for that robot. `corners` false: only cells robots enter count (the planner's motion
+// checker decides whether a diagonal past an obstacle is feasible).
+PlanHit findOnPlan(const StepSchedule& s, int from_step, const std::map<std::string, Cell>& start,
+                   const std::set<Cell>& cells, bool corners = true);
+
+// Checks a plan against the tracked state at `from_step`: each robot's first move starts from a
+// neighbour of its cell (or the cell itself). Empty if consistent, else one line.
+std::string checkAgainstState(const StepSchedule& s, int from_step, const std::map<std::string, Cell>& start);
 
 // Borrowed names -> real robots, filled from robot_arrived events.
 class BindingTable
@@ -87,6 +147,8 @@ public:
   bool isBound(const std::string& borrowed) const { return real_.count(borrowed) > 0; }
   // The real name of `name`: its binding if borrowed and bound, `name` itself otherwise.
   std::string resolve(const std::string& name) const;
+  // The plan name of a real robot (its borrowed name when bound), `robot` itself otherwise.
+  std::string planName(const std::string& robot) const;
   const std::map<std::string, std::string>& bindings() const { return real_; }
 
 private:
@@ -105,54 +167,17 @@ public:
   bool failed() const { return !failure_.empty(); }
   // `<robot>: <reason>` of the first failed task.
   const std::string& failure() const { return failure_; }
+  // The robot of the first failed task.
+  const std::string& failedRobot() const { return failed_robot_; }
   std::vector<std::string> busy() const { return std::vector<std::string>(busy_.begin(), busy_.end()); }
+  bool isBusy(const std::string& robot) const { return busy_.count(robot) > 0; }
   int step() const { return step_; }
 
 private:
   int step_ = -1;
   std::set<std::string> busy_;
-  std::string failure_;
+  std::string failure_, failed_robot_;
 };
-
-// Team workspace geometry (as in the drivers' workspaces.yaml).
-struct WorkspaceFrame
-{
-  double cell_size = 0.5;                                   // [m]
-  double origin_x = 0.0, origin_y = 0.0, origin_yaw = 0.0;  // [m, m, rad] in map
-  // Map coordinates of the centre of `c`.
-  void centre(const Cell& c, double& x, double& y) const;
-  // The cell that contains map point (x, y) (cells are 1-based, as in plans).
-  Cell cellAt(double x, double y) const;
-};
-
-struct Deviation
-{
-  std::string robot;
-  Cell expected;
-  double distance_m = 0.0;
-};
-
-// Expected cell of each robot (after its moves) against measured poses.
-class DeviationDetector
-{
-public:
-  DeviationDetector(const WorkspaceFrame& frame, double tolerance_m) : frame_(frame), tolerance_m_(tolerance_m) {}
-  void setExpected(const std::string& robot, const Cell& c) { expected_[robot] = c; }
-  void forget(const std::string& robot) { expected_.erase(robot); }
-  bool expected(const std::string& robot, Cell& c) const;
-  // The moves of one step took effect.
-  void apply(const std::vector<PlanAction>& actions);
-  // Deviation of one robot at map pose (x, y); false if within tolerance or no expectation.
-  bool check(const std::string& robot, double x, double y, Deviation& out) const;
-
-private:
-  WorkspaceFrame frame_;
-  double tolerance_m_;
-  std::map<std::string, Cell> expected_;
-};
-
-// "(3,2)"
-std::string formatCell(const Cell& c);
 
 // One robot's state as sent to the team planner's `replan` (factory_msgs/RobotState).
 struct RobotSnapshot
@@ -180,9 +205,15 @@ public:
   // One action that succeeded.
   void apply(const PlanAction& a);
   void apply(const std::vector<PlanAction>& actions);
+  // The robot left the team for good (its driver is gone, or it is lost): no longer reported.
+  void remove(const std::string& robot);
+  // In the team: added, not lent, not removed.
   bool present(const std::string& robot) const;
-  // The robots still in the team (not lent), sorted by name.
+  bool cell(const std::string& robot, Cell& out) const;
+  // The robots still in the team, sorted by name.
   std::vector<RobotSnapshot> robots() const;
+  // Plan name -> cell of the present robots whose cell is known.
+  std::map<std::string, Cell> cells() const;
   // `<toy>:<stage>` in the order they were done.
   const std::vector<std::string>& done() const { return done_; }
 
@@ -194,7 +225,9 @@ private:
     std::string tool = "none";
     int used = 0;
     int capacity = -1;
+    bool added = false;
     bool lent = false;
+    bool removed = false;
   };
   Entry& entry(const std::string& robot) { return robots_[robot]; }
   std::map<std::string, Entry> robots_;
@@ -206,16 +239,14 @@ struct StepFailure
 {
   int step = 0;
   std::vector<PlanAction> succeeded;  // actions of the step whose task succeeded (or lends)
-  std::vector<Cell> blocked;          // targets of moves that failed: treated as obstacles
+  std::vector<Cell> blocked;          // targets of moves that could not get there: obstacles
 };
 
-// Splits the actions of a failed step by their robots' outcome; `ok` holds the robots whose
-// task succeeded. Failed moves' targets become blocked cells (a robot could not get there).
-StepFailure classifyFailedStep(int step, const std::vector<PlanAction>& actions, const std::set<std::string>& ok);
-
-// Checks a replanned schedule: valid (StepSchedule::validate) and no action before `from_step`.
-// Empty if fine, else one line.
-std::string validateReplan(const StepSchedule& s, int from_step);
+// Splits the actions of a failed step by their robots' outcome; `ok` holds the robots whose task
+// succeeded. The targets of moves of `blocked_robots` (the driver aborted the move, or it did not
+// finish in time) become blocked cells; cancelled moves of other robots block nothing.
+StepFailure classifyFailedStep(int step, const std::vector<PlanAction>& actions, const std::set<std::string>& ok,
+                               const std::set<std::string>& blocked_robots);
 
 }  // namespace factory_execution
 

@@ -1,0 +1,292 @@
+// Executor: the per-team control loop, ROS-free. It waits for the start, runs
+// the plan step by step (step barrier), binds borrowed robots, publishes lends,
+// watches the robots' action servers, poses and the team's obstacles, and is
+// the one place that decides every run-time correction of the plan: re-issue a
+// task after a driver restart, replan from the tracked state (task failure,
+// step timeout, deviation, lost robot, dead driver, missing borrowed robot,
+// obstacle on the remaining plan), take a new plan at a step boundary, or stop
+// with a one-line report. Everything outside (actionlib, tf, topics, services,
+// the clock) comes through ExecutorIo, so tests drive it with a scripted fake
+// and a fake clock. See docs/execution.md.
+#ifndef FACTORY_EXECUTION_EXECUTOR_H
+#define FACTORY_EXECUTION_EXECUTOR_H
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "factory_execution/execution_core.h"
+
+namespace factory_execution
+{
+// Everything the executor node reads from its params (docs/execution.md has the table).
+struct ExecutorSettings
+{
+  std::string team;                        // team whose plan is executed
+  std::string start_mode = "mediator";     // mediator: start on the mediator's "done…"; plan: on the first plan
+  double settle_s = 1.0;                   // [s] wait after the start signal (the assigned plan is the one taken)
+  double start_timeout_s = 1800.0;         // [s] plan and start signal by then, else failed
+  double step_duration_s = 2.0;            // [s] minimum wall time of one plan step (scenario step_duration)
+  double step_timeout_s = 120.0;           // [s] a task not done this long after it was sent fails the step
+  double arrival_timeout_s = 120.0;        // [s] wait for a borrowed robot's robot_arrived
+  double server_timeout_s = 30.0;          // [s] at the start: wait for each robot's `execute` action server
+  double server_lost_s = 2.0;              // [s] a server disconnected or silent (no status) this long is lost
+  double reconnect_timeout_s = 30.0;       // [s] wait for a lost server to come back before replanning without it
+  double cancel_timeout_s = 3.0;           // [s] wait for cancelled tasks to end before reading where robots are
+  double goal_timeout_s = 0.0;             // [s] RobotTask timeout per goal; 0 = driver default
+  bool check_deviation = true;             // compare poses with the tracked cells at every step boundary
+  double deviation_tolerance_cells = 0.5;  // [cells] further from the cell centre = deviation
+  double pose_timeout_s = 3.0;             // [s] a robot not seen this long is lost
+  int max_replans = 2;                     // replans per run; 0 = never replan
+  double replan_wait_s = 5.0;              // [s] wait for the `replan` service to exist
+  double replan_timeout_s = 180.0;         // [s] wait for the `replan` answer
+  double poll_period_s = 0.02;             // [s] how often task states are polled
+};
+
+// One RobotTask goal.
+struct RobotTask
+{
+  std::string action;  // move | change_tool | process | charge
+  Cell to;             // move: target cell of `team`'s workspace
+  std::string team, tool, toy, stage, target;
+  int step = 0;
+  double timeout_s = 0.0;  // 0 = driver default
+};
+std::string describeTask(const RobotTask& task);  // "move to (3,2)", "process t1/cut", …
+
+enum class TaskState
+{
+  NONE,       // no task was sent
+  PENDING,    // sent, not started
+  ACTIVE,     // running
+  SUCCEEDED,  // done
+  FAILED,     // aborted, rejected or preempted; `reason` says why
+  LOST,       // the server no longer knows the goal (it restarted)
+};
+struct TaskPoll
+{
+  TaskState state = TaskState::NONE;
+  std::string reason;
+};
+
+// Whether a robot's `execute` action server can be talked to.
+struct ServerLink
+{
+  bool connected = false;      // actionlib's isServerConnected
+  double status_age_s = 1e9;   // [s] since the server's last status message
+};
+
+// A robot's pose in map from the pose source (tf or robot_poses), with its age.
+struct PoseSample
+{
+  double x = 0.0, y = 0.0, yaw = 0.0;  // [m, m, rad] in map
+  double age_s = 0.0;                  // [s] now - stamp
+};
+
+// A robot_arrived event addressed to this team.
+struct Arrival
+{
+  std::string robot, robot_type, from_team, borrowed_as;
+};
+
+// The team's occupied cells (factory_msgs/ObstacleGrid).
+struct ObstacleSnapshot
+{
+  std::set<Cell> static_cells;     // from the scenario
+  std::set<Cell> perceived_cells;  // added by perception at run time
+};
+
+struct ReplanRequest
+{
+  int from_step = 0;
+  std::vector<RobotSnapshot> robots;  // plan names, cells known
+  std::vector<std::string> done;      // "<toy>:<stage>"
+  std::vector<Cell> extra_obstacles;  // blocked at run time and perceived, minus cells under robots
+};
+struct ReplanReply
+{
+  bool ok = false;
+  std::string error;  // why not: no service, no answer in time, the planner's reason
+  PlanData plan;
+};
+
+// The executor's state strings (factory_msgs/ExecutionStatus).
+namespace state
+{
+extern const char* const IDLE;
+extern const char* const RUNNING;
+extern const char* const WAITING;
+extern const char* const REPLANNING;
+extern const char* const DONE;
+extern const char* const FAILED;
+}  // namespace state
+
+struct StatusReport
+{
+  std::string state;
+  int step = 0;
+  int makespan = 0;
+  std::vector<std::string> busy;  // robots (real names) whose task of this step runs
+  std::string detail;
+};
+
+enum class LogLevel
+{
+  DEBUG,
+  INFO,
+  WARN,
+  ERROR,
+};
+
+// What the executor needs from its host: the ROS node, or a test's scripted fake.
+class ExecutorIo
+{
+public:
+  virtual ~ExecutorIo() = default;
+
+  // --- clock ---
+  virtual double now() = 0;                // [s], monotonic
+  virtual void sleep(double seconds) = 0;  // a test's fake clock advances here
+  virtual bool shuttingDown() = 0;         // true: stop at once
+
+  // --- inputs (buffered by the host between calls) ---
+  // The newest plan received since the last call; false if none.
+  virtual bool takePlan(PlanData& plan) = 0;
+  // The mediator's latest status line ("done: …", "error: …"), empty if none yet.
+  virtual std::string mediatorStatus() = 0;
+  // robot_arrived events for this team since the last call.
+  virtual std::vector<Arrival> takeArrivals() = 0;
+  // The newest obstacle grid received since the last call; false if none.
+  virtual bool takeObstacles(ObstacleSnapshot& obstacles) = 0;
+  // The latest pose of a robot (real name); false if it was never seen.
+  virtual bool robotPose(const std::string& robot, PoseSample& pose) = 0;
+
+  // --- robots' action servers (real names) ---
+  virtual ServerLink server(const std::string& robot) = 0;
+  virtual void sendTask(const std::string& robot, const RobotTask& task) = 0;
+  virtual TaskPoll pollTask(const std::string& robot) = 0;
+  virtual void cancelTask(const std::string& robot) = 0;
+  // The server's name for messages ("/w1/execute").
+  virtual std::string serverName(const std::string& robot) = 0;
+
+  // --- outputs ---
+  virtual void publishStatus(const StatusReport& status) = 0;
+  // A lend: transfer_out of `robot` (real name) at `step`; `to_team` may be empty.
+  virtual void publishTransferOut(const std::string& robot, const std::string& to_team, int step) = 0;
+  // Calls the team planner's `replan`: waits up to wait_s for the service, then up to timeout_s
+  // for the answer. Never longer.
+  virtual ReplanReply replan(const ReplanRequest& request, double wait_s, double timeout_s) = 0;
+  virtual void log(LogLevel level, const std::string& text) = 0;
+};
+
+// How a run ended.
+struct RunOutcome
+{
+  std::string state;  // done | failed | stopped (shutdown)
+  int step = 0;
+  std::string detail;
+  int replans = 0;
+};
+
+class Executor
+{
+public:
+  Executor(const ExecutorSettings& settings, ExecutorIo& io);
+
+  // The team's workspace: enables the deviation and lost-robot checks and lets robots that
+  // have not moved be placed from their poses. Without it those checks are off.
+  void setGeometry(const WorkspaceGeometry& geometry);
+  // Battery capacity [units] of a robot, for the battery sent to `replan`.
+  void setBatteryCapacity(const std::string& robot, int capacity);
+
+  // Runs one plan to its end: done, failed (status says what, where, when) or stopped. Bounded.
+  RunOutcome run();
+
+  const ExecutorSettings& settings() const { return settings_; }
+
+private:
+  enum class Next
+  {
+    GO,      // carry on
+    REPLAN,  // replan from the current step (why in why_)
+    FAILED,  // status already says failed
+    STOPPED  // shutting down
+  };
+
+  bool waitForStart(PlanData& plan);
+  bool adoptFirstPlan(const PlanData& plan);
+  bool waitForServersAtStart();
+  void seedCellsFromPoses();
+  Next boundary(int t);
+  Next takeOfferedPlan(int t);
+  Next checkObstacles(int t);
+  Next checkPoses(int t);
+  Next waitForArrivals(int t);
+  Next ensureServers(int t, const std::vector<std::string>& robots);
+  Next runStep(int t);
+  bool replan(int t);  // false: failed (status says why) or shutting down
+  // Problems of a plan taken at step t (replan answer or a new plan), empty if none.
+  std::string checkPlan(const PlanData& plan, const StepSchedule& s, int t,
+                        const std::vector<Commitment>& commitments) const;
+  void adopt(const PlanData& plan, const StepSchedule& s);
+
+  bool processArrivals(int t);
+  void dropRobot(const std::string& plan_name, const std::string& why);
+  // Cancels the running tasks of the step, waits (bounded) for them to end; returns those that
+  // succeeded anyway.
+  std::set<std::string> cancelRunning(const std::vector<std::string>& busy);
+  // A step that cannot complete: applies what succeeded, blocks the targets of the moves of
+  // `blocked_robots`, places robots whose move did not succeed from their poses, sets why_.
+  void stepFailed(int t, const std::vector<PlanAction>& planned, const std::set<std::string>& ok,
+                  const std::set<std::string>& blocked_robots, const std::string& why);
+
+  bool freshPose(const std::string& plan_name, PoseSample& pose);
+  void noteSeen(const std::string& plan_name);  // updates last_seen_ from the pose source
+  bool poseCell(const std::string& plan_name, Cell& cell);
+  bool healthy(const ServerLink& link) const;
+  std::set<Cell> occupied() const;
+
+  void publish(const std::string& state, int step, const std::vector<std::string>& busy, const std::string& detail);
+  // Status failed: "step <t>: <detail> (<s> s into the run)"; `with_step` false drops "step t: ".
+  void fail(int step, const std::string& detail, bool with_step = true);
+  bool pause(double seconds);  // false when shutting down
+  double elapsed() const { return io_.now() - run_start_; }
+  std::string realName(const std::string& plan_name) const { return bindings_.resolve(plan_name); }
+
+  ExecutorSettings settings_;
+  ExecutorIo& io_;
+  WorkspaceGeometry geometry_;
+  bool have_geometry_ = false;
+  std::map<std::string, int> capacities_;
+
+  PlanData plan_;  // the plan being executed
+  StepSchedule schedule_;
+  std::vector<Commitment> commitments_;  // the team's commitments (kept by every replan)
+  std::map<std::string, std::string> robot_types_;
+  StateTracker tracker_;
+  BindingTable bindings_;
+  std::set<std::string> given_up_;  // borrowed robots that did not arrive in time
+  std::map<std::string, std::string> dropped_;  // robots out of the team (driver gone, lost) -> why
+  std::vector<Cell> blocked_;       // cells found blocked at run time
+  ObstacleSnapshot obstacles_;      // the latest grid
+  std::set<Cell> known_occupied_;   // occupied cells already looked at
+  std::map<std::string, double> last_seen_;  // plan name -> [s] when last seen
+  std::set<std::string> unseen_warned_;          // robots without any pose so far (warned once)
+  // Where a robot should be when not on its cell centre: its measured pose after a deviation,
+  // until its next move succeeds (so one deviation is not reported again at every boundary).
+  std::map<std::string, factory_geometry::Point2D> reference_;
+  int steps_done_ = 0;
+  int replans_ = 0;
+  std::string history_;  // "; replanned at step 1 (fw1: …)"
+  std::string why_;      // the reason of a pending replan
+  std::string failed_detail_;
+  int failed_step_ = 0;
+  bool failed_ = false;
+  double run_start_ = 0.0;
+  std::string last_state_, last_detail_;
+};
+
+}  // namespace factory_execution
+
+#endif  // FACTORY_EXECUTION_EXECUTOR_H

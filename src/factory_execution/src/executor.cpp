@@ -1,0 +1,983 @@
+#include "factory_execution/executor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace factory_execution
+{
+namespace state
+{
+const char* const IDLE = "idle";
+const char* const RUNNING = "running";
+const char* const WAITING = "waiting";
+const char* const REPLANNING = "replanning";
+const char* const DONE = "done";
+const char* const FAILED = "failed";
+}  // namespace state
+
+namespace
+{
+// "2.5 s"
+std::string secs(double s)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f s", s);
+  return buf;
+}
+
+// "30 s" for parameters, which are mostly whole seconds
+std::string param(double s)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g s", s);
+  return buf;
+}
+
+std::string joined(const std::vector<std::string>& names)
+{
+  std::string out;
+  for (const auto& n : names)
+    out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+bool startsWith(const std::string& s, const char* prefix)
+{
+  return s.compare(0, std::string(prefix).size(), prefix) == 0;
+}
+}  // namespace
+
+std::string describeTask(const RobotTask& task)
+{
+  if (task.action == "move")
+    return "move to " + formatCell(task.to);
+  if (task.action == "change_tool")
+    return "change_tool to " + (task.tool.empty() ? std::string("none") : task.tool);
+  if (task.action == "process")
+    return "process " + task.toy + "/" + task.stage;
+  if (task.action == "charge")
+    return "charge " + task.target;
+  return task.action;
+}
+
+Executor::Executor(const ExecutorSettings& settings, ExecutorIo& io) : settings_(settings), io_(io)
+{
+}
+
+void Executor::setGeometry(const WorkspaceGeometry& geometry)
+{
+  geometry_ = geometry;
+  have_geometry_ = geometry.cell_size > 0;
+}
+
+void Executor::setBatteryCapacity(const std::string& robot, int capacity)
+{
+  capacities_[robot] = capacity;
+  tracker_.setCapacity(robot, capacity);
+}
+
+// ---------------------------------------------------------------- status and time
+
+void Executor::publish(const std::string& st, int step, const std::vector<std::string>& busy, const std::string& detail)
+{
+  StatusReport s;
+  s.state = st;
+  s.step = step;
+  s.makespan = schedule_.makespan();
+  s.busy = busy;
+  s.detail = detail;
+  io_.publishStatus(s);
+  if (st != last_state_ || detail != last_detail_)
+  {
+    const std::string line = settings_.team + ": " + st + ": " + detail;
+    if (st == state::FAILED)
+      io_.log(LogLevel::ERROR, settings_.team + ": execution failed: " + detail);
+    else if (st != state::RUNNING || step == 0)
+      io_.log(LogLevel::INFO, line);
+    else
+      io_.log(LogLevel::DEBUG, line);
+  }
+  last_state_ = st;
+  last_detail_ = detail;
+}
+
+void Executor::fail(int step, const std::string& detail, bool with_step)
+{
+  failed_ = true;
+  failed_step_ = step;
+  failed_detail_ = (with_step ? "step " + std::to_string(step) + ": " : std::string()) + detail + " (" +
+                   secs(elapsed()) + " into the run)";
+  publish(state::FAILED, step, {}, failed_detail_);
+}
+
+bool Executor::pause(double seconds)
+{
+  const double until = io_.now() + std::max(0.0, seconds);
+  while (!io_.shuttingDown())
+  {
+    const double left = until - io_.now();
+    if (left <= 0)
+      return true;
+    io_.sleep(std::min(settings_.poll_period_s, left));
+  }
+  return false;
+}
+
+bool Executor::healthy(const ServerLink& link) const
+{
+  return link.connected && link.status_age_s <= settings_.server_lost_s;
+}
+
+bool Executor::freshPose(const std::string& plan_name, PoseSample& pose)
+{
+  return io_.robotPose(realName(plan_name), pose) && pose.age_s <= settings_.pose_timeout_s;
+}
+
+bool Executor::poseCell(const std::string& plan_name, Cell& cell)
+{
+  PoseSample pose;
+  if (!have_geometry_ || !freshPose(plan_name, pose))
+    return false;
+  cell = geometry_.cellAt(pose.x, pose.y);
+  return geometry_.contains(cell);
+}
+
+std::set<Cell> Executor::occupied() const
+{
+  std::set<Cell> out = obstacles_.static_cells;
+  out.insert(obstacles_.perceived_cells.begin(), obstacles_.perceived_cells.end());
+  return out;
+}
+
+// ---------------------------------------------------------------- the run
+
+RunOutcome Executor::run()
+{
+  run_start_ = io_.now();
+  publish(state::IDLE, 0, {},
+          settings_.start_mode == "mediator" ? "waiting for the plan and the mediator" : "waiting for the plan");
+  auto ended = [this]() {
+    RunOutcome out;
+    out.state = failed_ ? state::FAILED : "stopped";
+    out.step = failed_step_;
+    out.detail = failed_ ? failed_detail_ : "shutting down";
+    out.replans = replans_;
+    return out;
+  };
+  PlanData first;
+  if (!waitForStart(first) || !adoptFirstPlan(first) || !waitForServersAtStart())
+    return ended();
+  seedCellsFromPoses();
+  char line[200];
+  std::snprintf(line, sizeof(line), "%s: executing plan: makespan %d, %zu robot(s), step %.2f s, up to %d replan(s)",
+                settings_.team.c_str(), schedule_.makespan(), tracker_.robots().size(), settings_.step_duration_s,
+                settings_.max_replans);
+  io_.log(LogLevel::INFO, line);
+  const double started = io_.now();
+  int t = 0;
+  while (t < schedule_.makespan())
+  {
+    if (io_.shuttingDown())
+      return ended();
+    Next next = boundary(t);
+    if (next == Next::GO)
+    {
+      const double step_start = io_.now();
+      next = runStep(t);
+      if (next == Next::GO)
+      {
+        ++steps_done_;
+        ++t;
+        if (!pause(settings_.step_duration_s - (io_.now() - step_start)))
+          return ended();
+        continue;
+      }
+    }
+    if (next == Next::REPLAN && replan(t))
+      continue;
+    return ended();
+  }
+  RunOutcome out;
+  out.state = state::DONE;
+  out.step = schedule_.makespan();
+  out.replans = replans_;
+  out.detail = "all " + std::to_string(schedule_.makespan()) + " step(s) executed in " + secs(io_.now() - started);
+  if (replans_)
+    out.detail += ", after " + std::to_string(replans_) + " replan(s)";
+  out.detail += history_;
+  publish(state::DONE, schedule_.makespan(), {}, out.detail);
+  return out;
+}
+
+bool Executor::waitForStart(PlanData& plan)
+{
+  const double deadline = io_.now() + settings_.start_timeout_s;
+  const bool mediator = settings_.start_mode == "mediator";
+  bool got = false, ready = false;
+  double ready_at = 0.0;
+  while (!io_.shuttingDown())
+  {
+    PlanData p;
+    if (io_.takePlan(p))
+    {
+      plan = p;  // the newest one: the team's plan is published before the mediator's status
+      got = true;
+    }
+    const std::string ms = io_.mediatorStatus();
+    if (mediator && startsWith(ms, "error"))
+    {
+      fail(0, "not started: mediator reports " + ms, false);
+      return false;
+    }
+    if (got && (!mediator || startsWith(ms, "done")) && !ready)
+    {
+      ready = true;
+      ready_at = io_.now();
+    }
+    if (ready && io_.now() - ready_at >= settings_.settle_s)
+      return true;
+    if (io_.now() > deadline)
+    {
+      std::string what = !got ? "no plan on `plan`"
+                              : "the mediator did not report done (" +
+                                    (ms.empty() ? std::string("no /mediator/status") : "last: '" + ms + "'") + ")";
+      fail(0, "not started: " + what + " within " + param(settings_.start_timeout_s) + " (~start_timeout)", false);
+      return false;
+    }
+    io_.sleep(0.05);
+  }
+  return false;
+}
+
+bool Executor::adoptFirstPlan(const PlanData& plan)
+{
+  StepSchedule s(plan.actions, plan.makespan);
+  std::string invalid = s.validate();
+  if (invalid.empty())
+    invalid = checkCommitments(s, plan.commitments, plan.robot_types, {}, 0);
+  if (!invalid.empty())
+  {
+    schedule_ = s;
+    fail(0, "plan rejected: " + invalid);
+    return false;
+  }
+  commitments_ = plan.commitments;
+  robot_types_ = plan.robot_types;
+  adopt(plan, s);
+  std::set<std::string> own;
+  for (const auto& kv : robot_types_)
+    own.insert(kv.first);
+  for (const auto& r : s.robots())
+    if (!isBorrowedName(r))
+      own.insert(r);
+  for (const auto& r : own)
+    tracker_.addRobot(r);
+  return true;
+}
+
+bool Executor::waitForServersAtStart()
+{
+  for (const auto& r : schedule_.taskRobots())
+  {
+    if (isBorrowedName(r))
+      continue;  // checked when it arrives
+    const double deadline = io_.now() + settings_.server_timeout_s;
+    while (!healthy(io_.server(r)))
+    {
+      if (io_.shuttingDown())
+        return false;
+      if (io_.now() > deadline)
+      {
+        fail(0, r + ": action server " + io_.serverName(r) + " not available after " +
+                    param(settings_.server_timeout_s) + " (~server_timeout); is its driver running?");
+        return false;
+      }
+      io_.sleep(0.1);
+    }
+  }
+  return true;
+}
+
+void Executor::seedCellsFromPoses()
+{
+  for (const auto& snap : tracker_.robots())
+  {
+    noteSeen(snap.robot);
+    Cell c;
+    if (!snap.cell_known && poseCell(snap.robot, c))
+      tracker_.setCell(snap.robot, c);
+  }
+}
+
+void Executor::noteSeen(const std::string& plan_name)
+{
+  PoseSample pose;
+  if (io_.robotPose(realName(plan_name), pose))
+    last_seen_[plan_name] = std::max(last_seen_.count(plan_name) ? last_seen_[plan_name] : -1e18, io_.now() - pose.age_s);
+}
+
+void Executor::adopt(const PlanData& plan, const StepSchedule& s)
+{
+  plan_ = plan;
+  schedule_ = s;
+}
+
+// ---------------------------------------------------------------- step boundary
+
+Executor::Next Executor::boundary(int t)
+{
+  if (!processArrivals(t))
+    return Next::FAILED;
+  Next next = takeOfferedPlan(t);
+  if (next != Next::GO)
+    return next;
+  why_.clear();
+  const Next poses = steps_done_ > 0 ? checkPoses(t) : Next::GO;
+  const std::string pose_why = why_;
+  const Next obstacles = checkObstacles(t);
+  if (poses == Next::REPLAN && obstacles == Next::REPLAN)
+    why_ = pose_why + "; " + why_;
+  else if (poses == Next::REPLAN)
+    why_ = pose_why;
+  return poses == Next::REPLAN || obstacles == Next::REPLAN ? Next::REPLAN : Next::GO;
+}
+
+Executor::Next Executor::takeOfferedPlan(int t)
+{
+  PlanData p;
+  if (!io_.takePlan(p))
+    return Next::GO;
+  if (samePlan(p, plan_))
+  {
+    io_.log(LogLevel::DEBUG, settings_.team + ": the plan received again (the planner latches its answers)");
+    return Next::GO;
+  }
+  StepSchedule s(p.actions, p.makespan);
+  const std::string problem = checkPlan(p, s, t, p.commitments);
+  if (!problem.empty())
+  {
+    io_.log(LogLevel::WARN, settings_.team + ": a new plan (makespan " + std::to_string(p.makespan) +
+                                ") arrived while executing step " + std::to_string(t) + "; it is ignored: " + problem);
+    return Next::GO;
+  }
+  const std::string changed = compareCommitments(commitments_, p.commitments);
+  if (!changed.empty())
+    io_.log(LogLevel::WARN, settings_.team + ": the new plan changes the team's commitments: " + changed);
+  commitments_ = p.commitments;
+  if (!p.robot_types.empty())
+    robot_types_ = p.robot_types;
+  adopt(p, s);
+  history_ += "; new plan taken at step " + std::to_string(t);
+  io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": took a new plan, makespan " +
+                              std::to_string(p.makespan));
+  return Next::GO;
+}
+
+Executor::Next Executor::checkObstacles(int t)
+{
+  ObstacleSnapshot snap;
+  if (io_.takeObstacles(snap))
+    obstacles_ = snap;
+  const std::set<Cell> now_occupied = occupied();
+  std::set<Cell> fresh;
+  for (const auto& c : now_occupied)
+    if (!known_occupied_.count(c))
+      fresh.insert(c);
+  known_occupied_ = now_occupied;
+  if (fresh.empty())
+    return Next::GO;
+  const PlanHit hit = findOnPlan(schedule_, t, tracker_.cells(), fresh);
+  if (!hit.found)
+  {
+    std::string cells;
+    for (const auto& c : fresh)
+      if (obstacles_.perceived_cells.count(c))
+        cells += (cells.empty() ? "" : " ") + formatCell(c);
+    if (!cells.empty())
+      io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": obstacle(s) " + cells +
+                                  " away from the remaining plan: no replan");
+    return Next::GO;
+  }
+  why_ = "obstacle at " + formatCell(hit.cell) + " on the plan: " + hit.describe();
+  return Next::REPLAN;
+}
+
+Executor::Next Executor::checkPoses(int t)
+{
+  (void)t;
+  if (!settings_.check_deviation || !have_geometry_)
+    return Next::GO;
+  const double now = io_.now();
+  const double tolerance_m = settings_.deviation_tolerance_cells * geometry_.cell_size;
+  for (const auto& snap : tracker_.robots())
+  {
+    const std::string& p = snap.robot;
+    PoseSample pose;
+    const bool seen = io_.robotPose(realName(p), pose);
+    noteSeen(p);
+    if (!seen || pose.age_s > settings_.pose_timeout_s)
+    {
+      const auto since_it = last_seen_.find(p);
+      if (since_it == last_seen_.end())
+      {
+        // The pose source does not cover this robot at all: it cannot be lost, only unchecked.
+        if (unseen_warned_.insert(p).second)
+          io_.log(LogLevel::WARN, settings_.team + ": no pose of " + realName(p) +
+                                      " yet: its deviation and lost-robot checks wait for its first pose");
+        continue;
+      }
+      const double since = since_it->second;
+      if (now - since <= settings_.pose_timeout_s)
+        continue;  // not long enough to call it lost
+      why_ = "robot lost: " + realName(p) + " not seen for " + secs(now - since) + " (~pose_timeout " +
+             param(settings_.pose_timeout_s) + ")" + (snap.cell_known ? "; last on " + formatCell(snap.cell) : "");
+      dropRobot(p, why_);
+      return Next::REPLAN;
+    }
+    if (!snap.cell_known)
+    {
+      const Cell c = geometry_.cellAt(pose.x, pose.y);
+      if (geometry_.contains(c))
+        tracker_.setCell(p, c);  // first sighting of a robot that has not moved
+      continue;
+    }
+    factory_geometry::Point2D ref;
+    const auto r = reference_.find(p);
+    if (r != reference_.end())
+      ref = r->second;
+    else
+    {
+      const factory_geometry::Pose2D centre = geometry_.cellCentre(snap.cell);
+      ref.x = centre.x;
+      ref.y = centre.y;
+    }
+    const double d = std::hypot(pose.x - ref.x, pose.y - ref.y);
+    if (d <= tolerance_m)
+      continue;
+    const Cell at = geometry_.cellAt(pose.x, pose.y);
+    char buf[240];
+    std::snprintf(buf, sizeof(buf), "deviation: %s is %.2f m from %s %s (tolerance %.2f m = %g cell), in %s",
+                  realName(p).c_str(), d, r != reference_.end() ? "where it stood on" : "the centre of",
+                  formatCell(snap.cell).c_str(), tolerance_m, settings_.deviation_tolerance_cells,
+                  formatCell(at).c_str());
+    why_ = buf;
+    if (!geometry_.contains(at))
+    {
+      why_ += ", outside the workspace";
+      dropRobot(p, why_);
+      return Next::REPLAN;
+    }
+    tracker_.setCell(p, at);
+    factory_geometry::Point2D measured;
+    measured.x = pose.x;
+    measured.y = pose.y;
+    reference_[p] = measured;
+    return Next::REPLAN;
+  }
+  return Next::GO;
+}
+
+bool Executor::processArrivals(int t)
+{
+  // The plan's borrowed robots, and those the borrow commitments bring even if the plan does
+  // not use them (after a replan): an arrival of one of them is no error.
+  std::set<std::string> names;
+  for (const auto& b : schedule_.borrowedRobots())
+    names.insert(b);
+  std::map<std::string, int> committed;
+  for (const auto& c : commitments_)
+    if (c.kind == "borrow")
+      committed[c.robot_type] += c.count;
+  for (const auto& kv : committed)
+    for (int k = 1; k <= kv.second; ++k)
+      names.insert("borrowed:" + kv.first + ":" + std::to_string(k));
+  std::vector<std::string> expected;
+  for (const auto& b : names)
+    if (!given_up_.count(b))
+      expected.push_back(b);
+  for (const auto& e : io_.takeArrivals())
+  {
+    if (given_up_.count(e.borrowed_as))
+    {
+      io_.log(LogLevel::WARN, settings_.team + ": " + e.robot + " arrived as " + e.borrowed_as +
+                                  " after it was given up; the plan no longer uses it");
+      continue;
+    }
+    std::string error;
+    const std::string name = bindings_.bind(expected, e.borrowed_as, e.robot_type, e.robot, error);
+    if (name.empty())
+    {
+      bool late = false;
+      for (const auto& g : given_up_)
+        late = late || (e.borrowed_as.empty() && borrowedType(g) == e.robot_type);
+      if (late)
+      {
+        io_.log(LogLevel::WARN, settings_.team + ": " + e.robot + " (" + e.robot_type +
+                                    ") arrived after a borrowed robot of that type was given up; it is not used");
+        continue;
+      }
+      fail(t, error);
+      return false;
+    }
+    if (tracker_.present(name))
+      continue;  // the same arrival seen twice
+    io_.log(LogLevel::INFO, settings_.team + ": " + e.robot + " arrived from " + e.from_team + ", bound as " + name);
+    io_.server(e.robot);  // start talking to its driver now, not at its first task
+    tracker_.addRobot(name);
+    noteSeen(name);
+    Cell c;
+    if (poseCell(name, c))
+      tracker_.setCell(name, c);
+  }
+  return true;
+}
+
+void Executor::dropRobot(const std::string& plan_name, const std::string& why)
+{
+  Cell c;
+  if (tracker_.cell(plan_name, c) && std::find(blocked_.begin(), blocked_.end(), c) == blocked_.end())
+    blocked_.push_back(c);  // it is still there
+  tracker_.remove(plan_name);
+  dropped_[plan_name] = why;
+  io_.log(LogLevel::WARN, settings_.team + ": " + realName(plan_name) + " leaves the team's plan: " + why);
+}
+
+// ---------------------------------------------------------------- one step
+
+Executor::Next Executor::waitForArrivals(int t)
+{
+  for (const auto& a : schedule_.actionsAt(t))
+  {
+    if (!isBorrowedName(a.robot) || bindings_.isBound(a.robot))
+      continue;
+    const double deadline = io_.now() + settings_.arrival_timeout_s;
+    bool announced = false;
+    while (!bindings_.isBound(a.robot))
+    {
+      if (io_.shuttingDown())
+        return Next::STOPPED;
+      if (!processArrivals(t))
+        return Next::FAILED;
+      if (bindings_.isBound(a.robot))
+        break;
+      if (!announced)
+      {
+        publish(state::WAITING, t, {}, "waiting for " + a.robot + " to arrive");
+        announced = true;
+      }
+      if (io_.now() > deadline)
+      {
+        given_up_.insert(a.robot);
+        why_ = a.robot + " did not arrive within " + param(settings_.arrival_timeout_s) +
+               " (~arrival_timeout; no robot_arrived for team " + settings_.team + ")";
+        return Next::REPLAN;
+      }
+      io_.sleep(0.05);
+    }
+  }
+  return Next::GO;
+}
+
+Executor::Next Executor::ensureServers(int t, const std::vector<std::string>& robots)
+{
+  for (const auto& p : robots)
+  {
+    const std::string r = realName(p);
+    if (healthy(io_.server(r)))
+      continue;
+    const double lost_at = io_.now();
+    publish(state::WAITING, t, {},
+            "step " + std::to_string(t) + ": " + r + ": action server " + io_.serverName(r) +
+                " not connected; waiting up to " + param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)");
+    while (!healthy(io_.server(r)))
+    {
+      if (io_.shuttingDown())
+        return Next::STOPPED;
+      if (io_.now() - lost_at > settings_.reconnect_timeout_s)
+      {
+        why_ = r + ": action server " + io_.serverName(r) + " not connected for " +
+               param(settings_.reconnect_timeout_s) + " (~reconnect_timeout); is its driver running?";
+        dropRobot(p, why_);
+        return Next::REPLAN;
+      }
+      io_.sleep(0.1);
+    }
+    io_.log(LogLevel::INFO, settings_.team + ": " + r + ": action server back after " + secs(io_.now() - lost_at));
+  }
+  return Next::GO;
+}
+
+std::set<std::string> Executor::cancelRunning(const std::vector<std::string>& busy)
+{
+  std::set<std::string> succeeded;
+  std::set<std::string> waiting(busy.begin(), busy.end());
+  for (const auto& r : busy)
+    io_.cancelTask(r);
+  const double deadline = io_.now() + settings_.cancel_timeout_s;
+  while (!waiting.empty() && io_.now() < deadline && !io_.shuttingDown())
+  {
+    for (auto it = waiting.begin(); it != waiting.end();)
+    {
+      const TaskPoll poll = io_.pollTask(*it);
+      if (poll.state == TaskState::SUCCEEDED)
+        succeeded.insert(*it);
+      if (poll.state != TaskState::PENDING && poll.state != TaskState::ACTIVE)
+        it = waiting.erase(it);
+      else
+        ++it;
+    }
+    if (!waiting.empty())
+      io_.sleep(settings_.poll_period_s);
+  }
+  return succeeded;
+}
+
+void Executor::stepFailed(int t, const std::vector<PlanAction>& planned, const std::set<std::string>& ok,
+                          const std::set<std::string>& blocked_robots, const std::string& why)
+{
+  std::set<std::string> ok_plan, blocked_plan;
+  for (const auto& r : ok)
+    ok_plan.insert(bindings_.planName(r));
+  for (const auto& r : blocked_robots)
+    blocked_plan.insert(bindings_.planName(r));
+  const StepFailure f = classifyFailedStep(t, planned, ok_plan, blocked_plan);
+  tracker_.apply(f.succeeded);
+  for (const auto& a : f.succeeded)
+    if (a.action == "move")
+      reference_.erase(a.robot);
+  for (const auto& c : f.blocked)
+    if (std::find(blocked_.begin(), blocked_.end(), c) == blocked_.end())
+      blocked_.push_back(c);
+  // A move that did not succeed may have left its cell: place the robot where it is now.
+  for (const auto& a : planned)
+  {
+    Cell c;
+    if (a.action == "move" && !ok_plan.count(a.robot) && tracker_.present(a.robot) && poseCell(a.robot, c))
+    {
+      tracker_.setCell(a.robot, c);
+      reference_.erase(a.robot);
+    }
+  }
+  why_ = why;
+}
+
+Executor::Next Executor::runStep(int t)
+{
+  Next next = waitForArrivals(t);
+  if (next != Next::GO)
+    return next;
+  if (!processArrivals(t))
+    return Next::FAILED;
+  const std::vector<PlanAction> planned = schedule_.actionsAt(t);
+  std::vector<std::string> task_robots;
+  for (const auto& a : planned)
+    if (a.action != "lend")
+      task_robots.push_back(a.robot);
+  next = ensureServers(t, task_robots);
+  if (next != Next::GO)
+    return next;
+
+  struct Running
+  {
+    std::string plan_name;
+    RobotTask task;
+    Cell from;
+    bool from_known = false;
+    double sent_at = 0.0;
+    double disconnected_since = -1.0;  // -1: connected
+    bool lost = false;                 // waiting for the server to come back
+    double lost_at = 0.0;
+    bool reissued = false;
+  };
+  std::map<std::string, Running> running;  // by real name
+  std::vector<std::string> busy;
+  for (const auto& a : planned)
+  {
+    const std::string r = realName(a.robot);
+    if (a.action == "lend")
+    {
+      io_.publishTransferOut(r, a.team, t);
+      io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": " + r + " lent (transfer_out)");
+      continue;
+    }
+    Running run;
+    run.plan_name = a.robot;
+    run.task.action = a.action;
+    run.task.to = a.to;
+    run.task.team = settings_.team;
+    run.task.tool = a.tool;
+    run.task.toy = a.toy;
+    run.task.stage = a.stage;
+    run.task.target = realName(a.target);
+    run.task.step = t;
+    run.task.timeout_s = settings_.goal_timeout_s;
+    run.from_known = tracker_.cell(a.robot, run.from);
+    run.sent_at = io_.now();
+    io_.sendTask(r, run.task);
+    running[r] = run;
+    busy.push_back(r);
+  }
+  StepBarrier barrier;
+  barrier.start(t, busy);
+  std::set<std::string> ok;
+  publish(state::RUNNING, t, busy, "step " + std::to_string(t) + ": " + std::to_string(busy.size()) + " task(s)");
+  auto others = [&](const std::string& except) {
+    std::vector<std::string> v;
+    for (const auto& r : barrier.busy())
+      if (r != except)
+        v.push_back(r);
+    return v;
+  };
+  while (!barrier.complete())
+  {
+    if (io_.shuttingDown())
+      return Next::STOPPED;
+    const double now = io_.now();
+    std::vector<std::string> late;
+    for (const auto& r : barrier.busy())
+    {
+      Running& run = running[r];
+      if (run.lost)
+      {
+        if (healthy(io_.server(r)))
+        {
+          run.lost = false;
+          run.disconnected_since = -1.0;
+          io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": " + r + ": action server " +
+                                      io_.serverName(r) + " back after " + secs(now - run.lost_at));
+          if (run.reissued)
+          {
+            const std::set<std::string> done_anyway = cancelRunning(others(r));
+            ok.insert(done_anyway.begin(), done_anyway.end());
+            stepFailed(t, planned, ok, {},
+                       r + ": action server " + io_.serverName(r) + " lost again during its " + describeTask(run.task) +
+                           " (re-issued once already)");
+            return Next::REPLAN;
+          }
+          Cell at;
+          if (run.task.action == "move" && run.from_known && poseCell(run.plan_name, at) && at != run.from &&
+              at != run.task.to)
+          {
+            const std::set<std::string> done_anyway = cancelRunning(others(r));
+            ok.insert(done_anyway.begin(), done_anyway.end());
+            stepFailed(t, planned, ok, {},
+                       r + ": its driver restarted during its " + describeTask(run.task) + " and the robot is on " +
+                           formatCell(at) + ", off its path " + formatCell(run.from) + "->" + formatCell(run.task.to));
+            return Next::REPLAN;
+          }
+          // Nothing of the task took effect that re-issuing it would not finish: send it again.
+          io_.sendTask(r, run.task);
+          run.reissued = true;
+          run.sent_at = io_.now();
+          publish(state::RUNNING, t, barrier.busy(),
+                  "step " + std::to_string(t) + ": " + r + ": " + describeTask(run.task) +
+                      " re-issued after its action server came back");
+        }
+        else if (now - run.lost_at > settings_.reconnect_timeout_s)
+        {
+          const std::string why = r + ": action server " + io_.serverName(r) + " lost during its " +
+                                  describeTask(run.task) + " and not back within " +
+                                  param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)";
+          const std::set<std::string> done_anyway = cancelRunning(others(r));
+          ok.insert(done_anyway.begin(), done_anyway.end());
+          stepFailed(t, planned, ok, {}, why);
+          dropRobot(run.plan_name, why);
+          return Next::REPLAN;
+        }
+        continue;
+      }
+      const TaskPoll poll = io_.pollTask(r);
+      const ServerLink link = io_.server(r);
+      if (poll.state == TaskState::SUCCEEDED || poll.state == TaskState::FAILED)
+      {
+        const bool success = poll.state == TaskState::SUCCEEDED;
+        barrier.finish(r, success, poll.reason.empty() ? (success ? "done" : "failed") : poll.reason);
+        if (success)
+          ok.insert(r);
+        continue;
+      }
+      // A goal the server forgot (it restarted) or a server that went away or silent.
+      std::string lost_why;
+      if (poll.state == TaskState::LOST)
+        lost_why = "it no longer knows the goal";
+      else if (!link.connected)
+      {
+        if (run.disconnected_since < 0)
+          run.disconnected_since = now;
+        if (now - run.disconnected_since >= settings_.server_lost_s)
+          lost_why = "disconnected for " + secs(now - run.disconnected_since);
+      }
+      else
+      {
+        run.disconnected_since = -1.0;
+        if (link.status_age_s > settings_.server_lost_s)
+          lost_why = "no status for " + secs(link.status_age_s);
+      }
+      if (!lost_why.empty())
+      {
+        run.lost = true;
+        run.lost_at = now;
+        const std::string detail = "step " + std::to_string(t) + ": " + r + ": action server " + io_.serverName(r) +
+                                   " lost (" + lost_why + ") during its " + describeTask(run.task) +
+                                   "; waiting up to " + param(settings_.reconnect_timeout_s) +
+                                   " for its driver to come back (~reconnect_timeout)";
+        io_.log(LogLevel::WARN, settings_.team + ": " + detail);
+        publish(state::WAITING, t, barrier.busy(), detail);
+        continue;
+      }
+      if (now - run.sent_at > settings_.step_timeout_s)
+        late.push_back(r);
+    }
+    if (barrier.failed())
+    {
+      const std::string failed_robot = barrier.failedRobot();
+      const std::set<std::string> done_anyway = cancelRunning(barrier.busy());
+      ok.insert(done_anyway.begin(), done_anyway.end());
+      stepFailed(t, planned, ok, { failed_robot }, barrier.failure());
+      return Next::REPLAN;
+    }
+    if (!late.empty())
+    {
+      const std::set<std::string> done_anyway = cancelRunning(barrier.busy());
+      ok.insert(done_anyway.begin(), done_anyway.end());
+      std::vector<std::string> still;
+      for (const auto& r : late)
+        if (!ok.count(r))
+          still.push_back(r);
+      if (still.empty())
+        continue;  // they finished while being cancelled
+      stepFailed(t, planned, ok, std::set<std::string>(still.begin(), still.end()),
+                 "step barrier: " + joined(still) + " not done within " + param(settings_.step_timeout_s) +
+                     " (~step_timeout)");
+      return Next::REPLAN;
+    }
+    if (!barrier.complete())
+      io_.sleep(settings_.poll_period_s);
+  }
+  tracker_.apply(planned);
+  for (const auto& a : planned)
+    if (a.action == "move")
+      reference_.erase(a.robot);
+  return Next::GO;
+}
+
+// ---------------------------------------------------------------- replanning
+
+std::string Executor::checkPlan(const PlanData& plan, const StepSchedule& s, int t,
+                                const std::vector<Commitment>& commitments) const
+{
+  std::string problem = validateReplan(s, t);
+  if (!problem.empty())
+    return problem;
+  std::set<std::string> arrived;
+  for (const auto& kv : bindings_.bindings())
+    arrived.insert(kv.first);
+  problem = checkCommitments(s, commitments, plan.robot_types.empty() ? robot_types_ : plan.robot_types, arrived, t);
+  if (!problem.empty())
+    return "it breaks a commitment: " + problem;
+  for (const auto& r : s.robots())
+  {
+    if (isBorrowedName(r))
+    {
+      if (given_up_.count(r))
+        return "it uses " + r + ", which did not arrive";
+      continue;
+    }
+    if (tracker_.present(r))
+      continue;
+    const auto d = dropped_.find(r);
+    if (d != dropped_.end())
+      return "it uses " + r + ", which left the team's plan (" + d->second + ")";
+    return "it uses " + r + ", which is not in the team (lent, or unknown)";
+  }
+  const std::map<std::string, Cell> cells = tracker_.cells();
+  problem = checkAgainstState(s, t, cells);
+  if (!problem.empty())
+    return "it does not start from the team's state: " + problem;
+  std::set<Cell> blocked = occupied();
+  blocked.insert(blocked_.begin(), blocked_.end());
+  for (const auto& kv : cells)
+    blocked.erase(kv.second);  // cells under robots are not obstacles for them
+  const PlanHit hit = findOnPlan(s, t, cells, blocked, false);
+  if (hit.found)
+    return "in it " + hit.describe() + ", which is blocked or an obstacle";
+  return "";
+}
+
+bool Executor::replan(int t)
+{
+  const std::string why = why_;
+  if (replans_ >= settings_.max_replans)
+  {
+    fail(t, why + "; " +
+                (settings_.max_replans == 0 ? std::string("replanning is off (~max_replans 0)")
+                                            : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")"));
+    return false;
+  }
+  ReplanRequest req;
+  req.from_step = t;
+  std::set<Cell> robot_cells;
+  for (auto snap : tracker_.robots())
+  {
+    Cell c = snap.cell;
+    if (!snap.cell_known && !poseCell(snap.robot, c))
+    {
+      if (schedule_.firstStep(snap.robot) < 0)
+      {
+        io_.log(LogLevel::WARN, settings_.team + ": " + snap.robot +
+                                    " has no action in the plan and no pose: left out of the replan");
+        continue;
+      }
+      fail(t, why + "; cannot replan: the cell of " + realName(snap.robot) +
+                  " is unknown (no executed move, no localisation)");
+      return false;
+    }
+    tracker_.setCell(snap.robot, c);
+    snap.cell = c;
+    snap.cell_known = true;
+    req.robots.push_back(snap);
+    robot_cells.insert(c);
+  }
+  req.done = tracker_.done();
+  std::set<Cell> extra(blocked_.begin(), blocked_.end());
+  extra.insert(obstacles_.perceived_cells.begin(), obstacles_.perceived_cells.end());
+  for (const auto& c : extra)
+    if (!robot_cells.count(c))
+      req.extra_obstacles.push_back(c);
+  publish(state::REPLANNING, t, {},
+          "step " + std::to_string(t) + ": replanning (" + std::to_string(replans_ + 1) + "/" +
+              std::to_string(settings_.max_replans) + ") after " + why);
+  io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": asking for a new plan (" +
+                              std::to_string(req.robots.size()) + " robot(s), " + std::to_string(req.done.size()) +
+                              " stage(s) done, " + std::to_string(req.extra_obstacles.size()) +
+                              " extra obstacle(s))");
+  const ReplanReply reply = io_.replan(req, settings_.replan_wait_s, settings_.replan_timeout_s);
+  if (io_.shuttingDown())
+    return false;
+  if (!reply.ok)
+  {
+    fail(t, why + "; replan failed: " + reply.error);
+    return false;
+  }
+  const StepSchedule s(reply.plan.actions, reply.plan.makespan);
+  std::string problem = compareCommitments(commitments_, reply.plan.commitments);
+  if (!problem.empty())
+    problem = "it changes the team's commitments: " + problem;
+  else
+    problem = checkPlan(reply.plan, s, t, commitments_);
+  if (!problem.empty())
+  {
+    fail(t, why + "; replanned plan rejected: " + problem);
+    return false;
+  }
+  ++replans_;
+  adopt(reply.plan, s);
+  history_ += "; replanned at step " + std::to_string(t) + " (" + why + ")";
+  io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": replanned (" + std::to_string(replans_) +
+                              "/" + std::to_string(settings_.max_replans) + "): new makespan " +
+                              std::to_string(s.makespan()));
+  return true;
+}
+
+}  // namespace factory_execution

@@ -1,0 +1,992 @@
+// Unit tests of the Executor control loop: no roscore, no sleeps. A scripted ExecutorIo
+// (fake_executor_io.h) plays the drivers, localisation, obstacle grids, the mediator and the
+// team planner's `replan`; its clock moves only when the executor sleeps, so every run is
+// deterministic and ends (the fake shuts the executor down after `limit_s` of fake time).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "factory_execution/executor.h"
+#include "fake_executor_io.h"
+
+using namespace factory_execution;
+using factory_execution::testing_io::Behaviour;
+using factory_execution::testing_io::FakeExecutorIo;
+using factory_execution::testing_io::FakeRobot;
+
+namespace
+{
+PlanAction mv(int t, const std::string& robot, int x, int y)
+{
+  PlanAction a;
+  a.t = t;
+  a.robot = robot;
+  a.action = "move";
+  a.to = makeCell(x, y);
+  return a;
+}
+
+PlanAction tool(int t, const std::string& robot, const std::string& name)
+{
+  PlanAction a;
+  a.t = t;
+  a.robot = robot;
+  a.action = "change_tool";
+  a.tool = name;
+  return a;
+}
+
+PlanAction proc(int t, const std::string& robot, const std::string& toy, const std::string& stage)
+{
+  PlanAction a;
+  a.t = t;
+  a.robot = robot;
+  a.action = "process";
+  a.toy = toy;
+  a.stage = stage;
+  return a;
+}
+
+PlanAction lendAct(int t, const std::string& robot)
+{
+  PlanAction a;
+  a.t = t;
+  a.robot = robot;
+  a.action = "lend";
+  return a;
+}
+
+PlanAction chargeAct(int t, const std::string& robot, const std::string& target)
+{
+  PlanAction a;
+  a.t = t;
+  a.robot = robot;
+  a.action = "charge";
+  a.target = target;
+  return a;
+}
+
+Commitment commit(const std::string& kind, const std::string& type, int count, int step)
+{
+  Commitment c;
+  c.kind = kind;
+  c.robot_type = type;
+  c.count = count;
+  c.step = step;
+  return c;
+}
+
+PlanData plan(int makespan, const std::vector<PlanAction>& actions, const std::vector<Commitment>& commitments = {},
+              const std::map<std::string, std::string>& types = {})
+{
+  PlanData p;
+  p.makespan = makespan;
+  p.actions = actions;
+  p.commitments = commitments;
+  p.robot_types = types;
+  return p;
+}
+
+ReplanReply answer(const PlanData& p)
+{
+  ReplanReply r;
+  r.ok = true;
+  r.plan = p;
+  return r;
+}
+
+Behaviour fails(const std::string& reason, double after_s = 0.5)
+{
+  Behaviour b;
+  b.kind = Behaviour::FAIL;
+  b.reason = reason;
+  b.duration_s = after_s;
+  return b;
+}
+
+Behaviour succeeds(double after_s = 1.0)
+{
+  Behaviour b;
+  b.duration_s = after_s;
+  return b;
+}
+
+Behaviour hangs()
+{
+  Behaviour b;
+  b.kind = Behaviour::HANG;
+  return b;
+}
+
+bool contains(const std::string& s, const std::string& part)
+{
+  return s.find(part) != std::string::npos;
+}
+
+bool hasCell(const std::vector<Cell>& cells, int x, int y)
+{
+  return std::find(cells.begin(), cells.end(), makeCell(x, y)) != cells.end();
+}
+
+const RobotSnapshot* inRequest(const ReplanRequest& r, const std::string& robot)
+{
+  for (const auto& s : r.robots)
+    if (s.robot == robot)
+      return &s;
+  return nullptr;
+}
+
+std::vector<std::string> actions(const FakeRobot& r)
+{
+  std::vector<std::string> out;
+  for (const auto& t : r.sent)
+    out.push_back(std::to_string(t.step) + ":" + describeTask(t));
+  return out;
+}
+
+class ExecutorTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    ws.cell_size = 0.5;
+    ws.width = 5;
+    ws.height = 3;
+    io.reset(new FakeExecutorIo(ws));
+    s.team = "team1";
+    s.start_mode = "plan";
+    s.settle_s = 0.1;
+    s.step_duration_s = 0.5;
+  }
+
+  RunOutcome run()
+  {
+    Executor e(s, *io);
+    e.setGeometry(ws);
+    RunOutcome out = e.run();
+    EXPECT_LT(io->clock(), io->limit_s) << "the run did not end by itself";
+    return out;
+  }
+
+  // A failed status is one line: the step, what failed and when.
+  void expectOneLineFailure(const RunOutcome& out, int step)
+  {
+    EXPECT_EQ(out.state, "failed");
+    EXPECT_EQ(io->last().state, state::FAILED);
+    EXPECT_EQ(io->last().step, step);
+    EXPECT_EQ(io->last().detail.find('\n'), std::string::npos);
+    EXPECT_TRUE(contains(io->last().detail, "s into the run)")) << io->last().detail;
+  }
+
+  WorkspaceGeometry ws;
+  std::unique_ptr<FakeExecutorIo> io;
+  ExecutorSettings s;
+};
+}  // namespace
+
+// ---------------------------------------------------------------- the plan runs
+
+TEST_F(ExecutorTest, RunsThePlanStepByStepBehindTheBarrier)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  io->robot("w2").script = { succeeds(3.0) };  // w2's step 0 takes longer than w1's
+  bool w2_done_when_w1_step1_sent = false;
+  Behaviour second = succeeds();
+  second.on_send = [&] { w2_done_when_w1_step1_sent = io->robot("w2").finished; };
+  io->robot("w1").script = { succeeds(0.5), second };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(0, "w2", 4, 1), tool(1, "w1", "cut"), proc(2, "w2", "t1", "cut") }));
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done");
+  EXPECT_EQ(io->last().state, state::DONE);
+  EXPECT_EQ(io->last().step, 3);
+  EXPECT_TRUE(contains(io->last().detail, "all 3 step(s) executed in")) << io->last().detail;
+  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:change_tool to cut" }));
+  EXPECT_EQ(actions(io->robot("w2")), (std::vector<std::string>{ "0:move to (4,1)", "2:process t1/cut" }));
+  EXPECT_TRUE(w2_done_when_w1_step1_sent) << "step 1 started before every task of step 0 ended";
+  EXPECT_EQ(io->robot("w1").sent[0].team, "team1");
+  EXPECT_TRUE(io->replans.empty());
+}
+
+TEST_F(ExecutorTest, StepsTakeAtLeastTheStepDuration)
+{
+  s.step_duration_s = 2.0;
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").usual = succeeds(0.1);
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  run();
+  EXPECT_GE(io->clock(), 6.0);
+}
+
+TEST_F(ExecutorTest, RejectsAnInvalidPlan)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), tool(0, "w1", "cut") }));
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 0);
+  EXPECT_TRUE(contains(io->last().detail, "step 0: plan rejected: step 0 w1: two actions in one step"))
+      << io->last().detail;
+  EXPECT_TRUE(io->robot("w1").sent.empty());
+}
+
+TEST_F(ExecutorTest, RejectsAPlanThatBreaksItsOwnCommitments)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1) }, { commit("lend", "wet_worker", 1, 2) }, { { "w1", "wet_worker" } }));
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 0);
+  EXPECT_TRUE(contains(io->last().detail, "plan rejected: lend 1 wet_worker at step 2: the plan lends 0 wet_worker"))
+      << io->last().detail;
+}
+
+// ---------------------------------------------------------------- start
+
+TEST_F(ExecutorTest, MediatorModeStartsOnlyOnDone)
+{
+  s.start_mode = "mediator";
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(1, { mv(0, "w1", 2, 1) }));
+  io->at(5.0, [&] { io->mediator = "done: makespan 1"; });
+  double first_sent = -1;
+  Behaviour b = succeeds();
+  b.on_send = [&] { first_sent = io->clock(); };
+  io->robot("w1").script = { b };
+  EXPECT_EQ(run().state, "done");
+  EXPECT_GE(first_sent, 5.0 + s.settle_s);
+}
+
+TEST_F(ExecutorTest, MediatorErrorMeansNotStarted)
+{
+  s.start_mode = "mediator";
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(1, { mv(0, "w1", 2, 1) }));
+  io->mediator = "error: team2 cannot plan";
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 0);
+  EXPECT_TRUE(contains(io->last().detail, "not started: mediator reports error: team2 cannot plan"));
+  EXPECT_TRUE(io->robot("w1").sent.empty());
+}
+
+TEST_F(ExecutorTest, TheStartWaitIsBounded)
+{
+  s.start_timeout_s = 60.0;
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 0);
+  EXPECT_TRUE(contains(io->last().detail, "not started: no plan on `plan` within 60 s (~start_timeout)"))
+      << io->last().detail;
+  EXPECT_NEAR(io->clock(), 60.0, 0.2);
+}
+
+TEST_F(ExecutorTest, AMissingDriverAtTheStartIsReportedAfterServerTimeout)
+{
+  s.server_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1).connected = false;
+  io->offerPlan(plan(1, { mv(0, "w1", 2, 1) }));
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 0);
+  EXPECT_TRUE(contains(io->last().detail, "w1: action server /w1/execute not available after 5 s (~server_timeout); "
+                                          "is its driver running?"))
+      << io->last().detail;
+}
+
+// ---------------------------------------------------------------- task failures and replans
+
+TEST_F(ExecutorTest, TaskAbortReplansFromTheTrackedState)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  io->robot("w1").script = { succeeds(0.5), fails("w1: cell (9,9) is outside the workspace", 0.2) };
+  io->robot("w2").script = { succeeds(0.5), hangs() };  // cancelled when w1 fails
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), tool(0, "w2", "cut"), mv(1, "w1", 9, 9), mv(1, "w2", 4, 1),
+                          proc(2, "w2", "t1", "cut") }));
+  io->on_replan = [](const ReplanRequest&) {
+    return answer(plan(3, { mv(1, "w1", 1, 1), mv(1, "w2", 4, 1), proc(2, "w2", "t1", "cut") }));
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  const ReplanRequest& r = io->replans[0];
+  EXPECT_EQ(r.from_step, 1);
+  ASSERT_NE(inRequest(r, "w1"), nullptr);
+  EXPECT_EQ(inRequest(r, "w1")->cell, makeCell(2, 1));  // its last good move
+  ASSERT_NE(inRequest(r, "w2"), nullptr);
+  EXPECT_EQ(inRequest(r, "w2")->cell, makeCell(5, 1));  // its cancelled move did not happen
+  EXPECT_EQ(inRequest(r, "w2")->tool, "cut");
+  EXPECT_TRUE(hasCell(r.extra_obstacles, 9, 9));   // the failed move's target is blocked
+  EXPECT_FALSE(hasCell(r.extra_obstacles, 4, 1));  // a cancelled move blocks nothing
+  EXPECT_GE(io->robot("w2").cancels, 1);
+  EXPECT_TRUE(io->sawState(state::REPLANNING));
+  EXPECT_GE(io->firstDetail("step 1: replanning (1/2) after w1: cell (9,9) is outside the workspace"), 0.0);
+  EXPECT_TRUE(contains(io->last().detail,
+                       "after 1 replan(s); replanned at step 1 (w1: cell (9,9) is outside the workspace)"))
+      << io->last().detail;
+  EXPECT_EQ(io->last().makespan, 3);
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "1:move to (9,9)", "1:move to (1,1)" }));
+}
+
+TEST_F(ExecutorTest, ReplanFailureEndsTheRunWithOneLine)
+{
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { succeeds(0.5), fails("STALLED: no progress for 2.0 s") };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  io->on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "team1: no plan within 12 steps under the commitments";
+    return r;
+  };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(io->last().detail, "step 1: w1: STALLED: no progress for 2.0 s; replan failed: team1: no plan "
+                                          "within 12 steps under the commitments ("))
+      << io->last().detail;
+}
+
+TEST_F(ExecutorTest, NoReplanServiceEndsTheRun)
+{
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { fails("w1: blocked") };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 0);
+  EXPECT_TRUE(contains(io->last().detail, "step 0: w1: blocked; replan failed: no replan: service"));
+}
+
+TEST_F(ExecutorTest, ReplanningOffFailsAtOnce)
+{
+  s.max_replans = 0;
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { fails("w1: blocked") };
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(1, {})); };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 0);
+  EXPECT_TRUE(contains(io->last().detail, "w1: blocked; replanning is off (~max_replans 0)"));
+  EXPECT_TRUE(io->replans.empty());
+}
+
+TEST_F(ExecutorTest, StepTimeoutCancelsAndReplans)
+{
+  s.step_timeout_s = 10.0;
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { succeeds(0.5), hangs() };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(3, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2) })); };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_TRUE(hasCell(io->replans[0].extra_obstacles, 3, 1));
+  EXPECT_GE(io->robot("w1").cancels, 1);
+  EXPECT_TRUE(contains(io->last().detail, "step barrier: w1 not done within 10 s (~step_timeout)"))
+      << io->last().detail;
+  EXPECT_LT(io->clock(), 20.0);
+}
+
+TEST_F(ExecutorTest, ASecondFailureAfterAReplanIsReplannedWhileReplansAreLeft)
+{
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { succeeds(0.5), fails("w1: first"), fails("w1: second") };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  int calls = 0;
+  io->on_replan = [&](const ReplanRequest& r) {
+    ++calls;
+    if (calls == 1)  // around (3,1), which is blocked now
+      return answer(plan(r.from_step + 2, { mv(r.from_step, "w1", 2, 2), mv(r.from_step + 1, "w1", 3, 2) }));
+    // (2,2) is blocked too now
+    EXPECT_TRUE(hasCell(r.extra_obstacles, 3, 1));
+    EXPECT_TRUE(hasCell(r.extra_obstacles, 2, 2));
+    return answer(plan(r.from_step + 2, { mv(r.from_step, "w1", 1, 2), mv(r.from_step + 1, "w1", 1, 3) }));
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(out.replans, 2);
+  EXPECT_TRUE(contains(io->last().detail, "after 2 replan(s); replanned at step 1 (w1: first); replanned at step 1 "
+                                          "(w1: second)"))
+      << io->last().detail;
+}
+
+TEST_F(ExecutorTest, ASecondFailureWithNoReplanLeftFails)
+{
+  s.max_replans = 1;
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { succeeds(0.5), fails("w1: first"), succeeds(0.5), fails("w1: second") };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(4, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2) })); };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 2);
+  EXPECT_TRUE(contains(io->last().detail, "step 2: w1: second; no replan left (~max_replans 1)"))
+      << io->last().detail;
+  EXPECT_EQ(io->replans.size(), 1u);
+}
+
+// ---------------------------------------------------------------- replans that break commitments
+
+class CommitmentTest : public ExecutorTest
+{
+protected:
+  void SetUp() override
+  {
+    ExecutorTest::SetUp();
+    io->addRobot("w1", 1, 1);
+    io->addRobot("w2", 1, 1);
+    io->robot("w1").script = { succeeds(0.5), fails("w1: blocked") };
+    types = { { "w1", "wet_worker" }, { "w2", "wet_worker" } };
+    commitments = { commit("lend", "wet_worker", 1, 3), commit("borrow", "dry_worker", 1, 4) };
+    io->offerPlan(plan(6, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), lendAct(3, "w2"), mv(4, "borrowed:dry_worker:1", 2, 1) },
+                       commitments, types));
+  }
+  std::map<std::string, std::string> types;
+  std::vector<Commitment> commitments;
+};
+
+TEST_F(CommitmentTest, AReplanThatDropsALendIsRejected)
+{
+  io->on_replan = [&](const ReplanRequest&) {
+    return answer(plan(6, { mv(1, "w1", 2, 2), mv(4, "borrowed:dry_worker:1", 2, 1) },
+                       { commit("borrow", "dry_worker", 1, 4) }, types));
+  };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(io->last().detail, "replanned plan rejected: it changes the team's commitments: lend 1 "
+                                          "wet_worker at step 3 is missing"))
+      << io->last().detail;
+  EXPECT_TRUE(io->transfers.empty());
+}
+
+TEST_F(CommitmentTest, AReplanThatMovesALendIsRejected)
+{
+  io->on_replan = [&](const ReplanRequest&) {
+    return answer(plan(6, { mv(1, "w1", 2, 2), lendAct(4, "w2"), mv(4, "borrowed:dry_worker:1", 2, 1) },
+                       commitments, types));
+  };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(io->last().detail, "replanned plan rejected: it breaks a commitment: step 4 w2: lend without a "
+                                          "commitment at that step"))
+      << io->last().detail;
+}
+
+TEST_F(CommitmentTest, AReplanThatUsesABorrowedRobotBeforeItArrivesIsRejected)
+{
+  io->on_replan = [&](const ReplanRequest&) {
+    return answer(plan(6, { mv(1, "w1", 2, 2), lendAct(3, "w2"), mv(2, "borrowed:dry_worker:1", 2, 1) },
+                       commitments, types));
+  };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(io->last().detail, "step 2 borrowed:dry_worker:1: acts before its arrival at step 4"))
+      << io->last().detail;
+}
+
+TEST_F(CommitmentTest, AReplanThatKeepsTheCommitmentsIsTaken)
+{
+  io->at(3.0, [&] {
+    Arrival a;
+    a.robot = "dw7";
+    a.robot_type = "dry_worker";
+    a.from_team = "team2";
+    a.borrowed_as = "borrowed:dry_worker:1";
+    io->addRobot("dw7", 1, 1);
+    io->arrive(a);
+  });
+  io->on_replan = [&](const ReplanRequest&) {
+    return answer(plan(6, { mv(1, "w1", 2, 2), lendAct(3, "w2"), mv(5, "borrowed:dry_worker:1", 2, 1) },
+                       commitments, types));
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->transfers.size(), 1u);
+  EXPECT_EQ(io->transfers[0], std::make_pair(std::string("w2"), 3));
+  EXPECT_EQ(actions(io->robot("dw7")), (std::vector<std::string>{ "5:move to (2,1)" }));
+}
+
+// ---------------------------------------------------------------- new plans while running
+
+TEST_F(ExecutorTest, ANewPlanFromTheCurrentStepIsTakenAtTheNextBoundary)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1) }));
+  io->at(2.0, [&] { io->offerPlan(plan(5, { mv(3, "w1", 3, 2), mv(4, "w1", 3, 3) })); });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(io->last().makespan, 5);
+  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)",
+                                                                 "3:move to (3,2)", "4:move to (3,3)" }));
+  EXPECT_TRUE(contains(io->last().detail, "; new plan taken at step 2")) << io->last().detail;
+}
+
+TEST_F(ExecutorTest, ANewPlanWithStepsAlreadyPastIsIgnoredWithAWarning)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  io->at(1.5, [&] { io->offerPlan(plan(3, { mv(0, "w1", 1, 2), mv(1, "w1", 1, 3), mv(2, "w1", 2, 3) })); });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done");
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "arrived while executing step 2; it is ignored: step 0 w1: action before "
+                                         "the replan step 2"));
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "2:move to (4,1)" }));
+}
+
+// The review's defect: after the first replan every later plan was dropped silently.
+TEST_F(ExecutorTest, ANewPlanAfterAReplanIsStillTaken)
+{
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { succeeds(0.5), fails("w1: blocked") };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  io->on_replan = [](const ReplanRequest&) {
+    return answer(plan(6, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w1", 4, 2), mv(4, "w1", 5, 2),
+                            mv(5, "w1", 5, 3) }));
+  };
+  // once the replanned plan runs (its echo on `plan` came first), another plan is published
+  io->at(4.0, [&] { io->offerPlan(plan(7, { mv(5, "w1", 4, 3), mv(6, "w1", 3, 3) })); });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(io->last().makespan, 7);
+  const std::vector<std::string> sent = actions(io->robot("w1"));
+  ASSERT_GE(sent.size(), 2u);
+  EXPECT_EQ(sent[sent.size() - 2], "5:move to (4,3)");
+  EXPECT_EQ(sent.back(), "6:move to (3,3)");
+  EXPECT_FALSE(io->logged(LogLevel::WARN, "it is ignored"));  // the echo of the answer is not a new plan
+}
+
+// ---------------------------------------------------------------- deviations and lost robots
+
+TEST_F(ExecutorTest, ADeviationReplansFromWhereTheRobotIs)
+{
+  io->addRobot("w1", 1, 1);
+  Behaviour off = succeeds(0.5);
+  off.end_dx = 0.3;  // [m]: more than half a 0.5 m cell
+  io->robot("w1").script = { off };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(3, { mv(1, "w1", 3, 2), tool(2, "w1", "cut") })); };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);  // not again at the next boundary: it stands where it deviated to
+  EXPECT_EQ(inRequest(io->replans[0], "w1")->cell, makeCell(3, 1));
+  EXPECT_TRUE(contains(io->last().detail, "deviation: w1 is 0.30 m from the centre of (2,1) (tolerance 0.25 m = 0.5 "
+                                          "cell), in (3,1)"))
+      << io->last().detail;
+}
+
+TEST_F(ExecutorTest, WithinHalfACellIsNoDeviation)
+{
+  io->addRobot("w1", 1, 1);
+  Behaviour near = succeeds(0.5);
+  near.end_dx = 0.2;
+  near.end_dy = -0.1;
+  io->robot("w1").script = { near };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), tool(1, "w1", "cut") }));
+  EXPECT_EQ(run().state, "done");
+  EXPECT_TRUE(io->replans.empty());
+}
+
+TEST_F(ExecutorTest, AnIdleRobotPushedOffItsCellIsADeviation)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 3, 2), mv(3, "w2", 5, 2) }));
+  io->at(1.8, [&] { io->placeOn("w2", makeCell(4, 1)); });
+  io->on_replan = [](const ReplanRequest& r) {
+    return answer(plan(4, { mv(r.from_step, "w1", 3, 2), mv(3, "w2", 4, 2) }));
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(inRequest(io->replans[0], "w2")->cell, makeCell(4, 1));
+  EXPECT_TRUE(contains(io->last().detail, "deviation: w2 is 0.50 m from the centre of (5,1)")) << io->last().detail;
+}
+
+TEST_F(ExecutorTest, ARobotNotSeenForPoseTimeoutIsLostAndLeftOut)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  io->offerPlan(plan(9, { mv(0, "w1", 2, 1), mv(1, "w1", 1, 1), mv(2, "w1", 2, 1), mv(3, "w1", 1, 1),
+                          mv(4, "w1", 2, 1), mv(5, "w1", 1, 1), mv(8, "w2", 5, 2) }));
+  io->at(1.0, [&] { io->robot("w2").visible = false; });
+  io->on_replan = [](const ReplanRequest& r) { return answer(plan(r.from_step + 1, { mv(r.from_step, "w1", 2, 2) })); };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  const ReplanRequest& r = io->replans[0];
+  EXPECT_EQ(inRequest(r, "w2"), nullptr);
+  EXPECT_TRUE(hasCell(r.extra_obstacles, 5, 1));  // it is still somewhere there
+  EXPECT_TRUE(contains(io->last().detail, "robot lost: w2 not seen for 3.")) << io->last().detail;
+  EXPECT_TRUE(contains(io->last().detail, "(~pose_timeout 3 s); last on (5,1)")) << io->last().detail;
+}
+
+TEST_F(ExecutorTest, ARobotThePoseSourceNeverSawIsOnlyUnchecked)
+{
+  io->addRobot("w1", 1, 1);
+  io->robot("w2").has_pose = false;  // e.g. no tag on it
+  io->offerPlan(plan(6, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1),
+                          mv(4, "w1", 5, 2), mv(5, "w2", 1, 2) }));
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty());
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "no pose of w2 yet"));
+}
+
+TEST_F(ExecutorTest, PosesAreNotCheckedWhenDeviationChecksAreOff)
+{
+  s.check_deviation = false;
+  io->addRobot("w1", 1, 1);
+  Behaviour off = succeeds(0.5);
+  off.end_dx = 0.3;
+  io->robot("w1").script = { off };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  EXPECT_EQ(run().state, "done");
+  EXPECT_TRUE(io->replans.empty());
+}
+
+// ---------------------------------------------------------------- borrowed robots
+
+TEST_F(ExecutorTest, ABorrowedRobotIsBoundOnArrivalAndCommandedByItsRealName)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("c1", 2, 2);
+  io->at(2.0, [&] {
+    io->addRobot("iw1", 1, 1);
+    Arrival a;
+    a.robot = "iw1";
+    a.robot_type = "wet_worker";
+    a.from_team = "team2";
+    a.borrowed_as = "borrowed:wet_worker:1";
+    io->arrive(a);
+  });
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2),
+                          chargeAct(3, "c1", "borrowed:wet_worker:1") },
+                     { commit("borrow", "wet_worker", 1, 2) }));
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(actions(io->robot("iw1")), (std::vector<std::string>{ "2:move to (1,2)" }));
+  ASSERT_EQ(io->robot("c1").sent.size(), 1u);
+  EXPECT_EQ(io->robot("c1").sent[0].target, "iw1");
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "iw1 arrived from team2, bound as borrowed:wet_worker:1"));
+}
+
+TEST_F(ExecutorTest, ABorrowedRobotThatNeverArrivesIsReplannedWithout)
+{
+  s.arrival_timeout_s = 20.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
+                     { commit("borrow", "wet_worker", 1, 2) }));
+  io->on_replan = [](const ReplanRequest&) {
+    return answer(plan(5, { mv(2, "w1", 3, 1), mv(3, "w1", 3, 2), mv(4, "w1", 2, 2) },
+                       { commit("borrow", "wet_worker", 1, 2) }));
+  };
+  io->at(23.0, [&] {  // too late: the team goes on without it
+    Arrival a;
+    a.robot = "iw1";
+    a.robot_type = "wet_worker";
+    a.borrowed_as = "borrowed:wet_worker:1";
+    io->arrive(a);
+  });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_GE(io->firstDetail("waiting for borrowed:wet_worker:1 to arrive"), 0.0);
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(io->replans[0].from_step, 2);
+  EXPECT_EQ(inRequest(io->replans[0], "borrowed:wet_worker:1"), nullptr);
+  EXPECT_TRUE(contains(io->last().detail, "borrowed:wet_worker:1 did not arrive within 20 s (~arrival_timeout; no "
+                                          "robot_arrived for team team1)"))
+      << io->last().detail;
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "after it was given up"));
+}
+
+TEST_F(ExecutorTest, AnUnexpectedArrivalFailsClearly)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  io->at(1.0, [&] {
+    Arrival a;
+    a.robot = "x9";
+    a.robot_type = "wet_worker";
+    a.borrowed_as = "borrowed:wet_worker:3";
+    io->arrive(a);
+  });
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(io->last().detail, "x9 arrived as borrowed:wet_worker:3, which the plan does not use"));
+}
+
+TEST_F(ExecutorTest, ALendIsPublishedAndTheRobotLeavesTheTeam)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 1, 1);
+  io->robot("w1").script = { succeeds(0.5), succeeds(0.5), succeeds(0.5), fails("w1: blocked") };
+  const std::vector<Commitment> lend = { commit("lend", "wet_worker", 1, 1) };
+  io->offerPlan(plan(5, { mv(0, "w1", 2, 1), lendAct(1, "w2"), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1),
+                          mv(3, "w1", 5, 1) },
+                     lend));
+  io->on_replan = [&](const ReplanRequest&) { return answer(plan(5, { mv(3, "w1", 4, 2) }, lend)); };
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  ASSERT_EQ(io->transfers.size(), 1u);
+  EXPECT_EQ(io->transfers[0], std::make_pair(std::string("w2"), 1));
+  EXPECT_TRUE(io->robot("w2").sent.empty());
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(inRequest(io->replans[0], "w2"), nullptr);
+}
+
+// ---------------------------------------------------------------- drivers that die and come back
+
+TEST_F(ExecutorTest, AVanishedServerIsSeenInSecondsAndTheTaskReissuedWhenItIsBack)
+{
+  io->addRobot("w1", 1, 1);
+  double killed_at = -1;
+  Behaviour doomed = succeeds(3.0);
+  doomed.on_send = [&] {
+    killed_at = io->clock() + 0.5;
+    io->at(killed_at, [&] { io->killDriver("w1"); });
+    io->at(killed_at + 8.0, [&] { io->restartDriver("w1"); });
+  };
+  io->robot("w1").script = { succeeds(0.5), doomed };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  const double seen = io->firstDetail("w1: action server /w1/execute lost (disconnected for");
+  ASSERT_GE(seen, 0.0);
+  EXPECT_LE(seen - killed_at, s.server_lost_s + 0.1) << "a dead driver must cost seconds, not the step timeout";
+  EXPECT_GE(io->firstDetail("move to (3,1) re-issued after its action server came back"), killed_at + 8.0);
+  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)",
+                                                                 "1:move to (3,1)", "2:move to (4,1)" }));
+  EXPECT_TRUE(io->replans.empty());
+}
+
+TEST_F(ExecutorTest, ADriverRestartedFasterThanTheLostTimeoutStillGetsItsTaskAgain)
+{
+  io->addRobot("w1", 1, 1);
+  Behaviour doomed = succeeds(3.0);
+  doomed.on_send = [&] {
+    const double t0 = io->clock();
+    io->at(t0 + 0.5, [&] { io->killDriver("w1"); });
+    io->at(t0 + 1.0, [&] { io->restartDriver("w1"); });  // the new server does not know the goal
+  };
+  io->robot("w1").script = { doomed };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_GE(io->firstDetail("lost (it no longer knows the goal)"), 0.0);
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "0:move to (2,1)", "1:move to (3,1)" }));
+  EXPECT_TRUE(io->replans.empty());
+}
+
+TEST_F(ExecutorTest, AServerThatStaysAwayIsReplannedWithoutItsRobot)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  Behaviour doomed = succeeds(3.0);
+  doomed.on_send = [&] { io->at(io->clock() + 0.5, [&] { io->killDriver("w1"); }); };
+  io->robot("w1").script = { succeeds(0.5), doomed };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(1, "w2", 5, 2), mv(2, "w1", 4, 1) }));
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(3, { mv(1, "w2", 5, 2), mv(2, "w2", 4, 2) })); };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(inRequest(io->replans[0], "w1"), nullptr);
+  EXPECT_TRUE(hasCell(io->replans[0].extra_obstacles, 2, 1));  // the dead robot stays where it was
+  EXPECT_TRUE(contains(io->last().detail, "w1: action server /w1/execute lost during its move to (3,1) and not back "
+                                          "within 30 s (~reconnect_timeout)"))
+      << io->last().detail;
+}
+
+TEST_F(ExecutorTest, AReplanThatStillUsesADeadRobotIsRejected)
+{
+  s.reconnect_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  Behaviour doomed = succeeds(3.0);
+  doomed.on_send = [&] { io->killDriver("w1"); };
+  io->robot("w1").script = { doomed };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) })); };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 0);
+  EXPECT_TRUE(contains(io->last().detail, "replanned plan rejected: it uses w1, which left the team's plan"))
+      << io->last().detail;
+}
+
+TEST_F(ExecutorTest, ARestartedDriverWithTheRobotOffItsPathIsReplanned)
+{
+  io->addRobot("w1", 1, 1);
+  Behaviour doomed = succeeds(3.0);
+  doomed.on_send = [&] {
+    const double t0 = io->clock();
+    io->at(t0 + 0.5, [&] { io->killDriver("w1"); });
+    io->at(t0 + 1.0, [&] { io->placeOn("w1", makeCell(1, 2)); });  // it slid away
+    io->at(t0 + 6.0, [&] { io->restartDriver("w1"); });
+  };
+  io->robot("w1").script = { doomed };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(2, { mv(0, "w1", 2, 2), mv(1, "w1", 3, 1) })); };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(inRequest(io->replans[0], "w1")->cell, makeCell(1, 2));
+  EXPECT_TRUE(contains(io->last().detail, "w1: its driver restarted during its move to (2,1) and the robot is on "
+                                          "(1,2), off its path (1,1)->(2,1)"))
+      << io->last().detail;
+}
+
+TEST_F(ExecutorTest, ASilentServerIsLostToo)
+{
+  io->addRobot("w1", 1, 1);
+  Behaviour doomed = succeeds(3.0);
+  doomed.on_send = [&] {
+    const double t0 = io->clock();
+    io->at(t0 + 0.5, [&] { io->silence("w1"); });
+    io->at(t0 + 5.0, [&] { io->restartDriver("w1"); });
+  };
+  io->robot("w1").script = { doomed };
+  io->offerPlan(plan(1, { mv(0, "w1", 2, 1) }));
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_GE(io->firstDetail("lost (no status for"), 0.0);
+  EXPECT_EQ(io->robot("w1").sent.size(), 2u);
+}
+
+TEST_F(ExecutorTest, AServerDownBetweenStepsIsWaitedForBoundedly)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w2", 5, 2) }));
+  io->at(1.0, [&] { io->killDriver("w2"); });
+  io->at(6.0, [&] { io->restartDriver("w2"); });
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_GE(io->firstDetail("step 2: w2: action server /w2/execute not connected; waiting up to 30 s"), 0.0);
+  EXPECT_EQ(actions(io->robot("w2")), (std::vector<std::string>{ "2:move to (5,2)" }));
+  EXPECT_TRUE(io->replans.empty());
+}
+
+// ---------------------------------------------------------------- obstacles at run time
+
+namespace
+{
+ObstacleSnapshot perceived(const std::vector<Cell>& cells)
+{
+  ObstacleSnapshot g;
+  g.static_cells = { makeCell(3, 3) };
+  g.perceived_cells = std::set<Cell>(cells.begin(), cells.end());
+  return g;
+}
+}  // namespace
+
+class ObstacleTest : public ExecutorTest
+{
+protected:
+  void SetUp() override
+  {
+    ExecutorTest::SetUp();
+    io->addRobot("w1", 1, 1);
+    io->robot("w1").usual = succeeds(1.0);
+    io->grid(perceived({}));
+    io->offerPlan(plan(5, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1),
+                            mv(4, "w1", 5, 2) }));
+  }
+};
+
+TEST_F(ObstacleTest, AnObstacleOnTheRemainingPlanStopsTheTeamAtTheNextBoundaryAndReplans)
+{
+  io->at(0.6, [&] { io->grid(perceived({ makeCell(4, 1) })); });  // during step 0
+  io->on_replan = [](const ReplanRequest&) {
+    return answer(plan(6, { mv(1, "w1", 3, 2), mv(2, "w1", 4, 2), mv(3, "w1", 5, 2), mv(4, "w1", 5, 1) }));
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  const ReplanRequest& r = io->replans[0];
+  EXPECT_EQ(r.from_step, 1);  // the step in flight finished first
+  EXPECT_EQ(inRequest(r, "w1")->cell, makeCell(2, 1));
+  EXPECT_TRUE(hasCell(r.extra_obstacles, 4, 1));
+  EXPECT_EQ(io->robot("w1").cancels, 0);
+  EXPECT_TRUE(contains(io->last().detail, "replanned at step 1 (obstacle at (4,1) on the plan: w1 enters (4,1) at step 2)"))
+      << io->last().detail;
+  for (const auto& t : io->robot("w1").sent)
+    EXPECT_FALSE(t.action == "move" && t.to == makeCell(4, 1)) << "w1 was sent into the obstacle";
+}
+
+TEST_F(ObstacleTest, AnObstacleADiagonalMovePassesIsOnThePlan)
+{
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 2), mv(2, "w1", 4, 2) }));
+  io->at(0.6, [&] { io->grid(perceived({ makeCell(3, 1) })); });
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(4, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w1", 4, 2) })); };
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_TRUE(contains(io->last().detail, "w1's diagonal move (2,1)->(3,2) at step 1 passes (3,1)"))
+      << io->last().detail;
+}
+
+TEST_F(ObstacleTest, AnObstacleAwayFromThePlanOrRemovedCausesNoReplan)
+{
+  io->at(0.6, [&] { io->grid(perceived({ makeCell(1, 3), makeCell(2, 1) })); });  // away, and behind w1 at step 1
+  io->at(2.5, [&] { io->grid(perceived({})); });                                 // removed
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(5, {})); };
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty());
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "away from the remaining plan: no replan"));
+}
+
+TEST_F(ObstacleTest, ACellUnderARobotIsNoObstacleForIt)
+{
+  io->addRobot("w2", 1, 3);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w2", 2, 3), mv(2, "w2", 1, 3), mv(3, "w1", 3, 1) }));
+  io->at(0.6, [&] { io->grid(perceived({ makeCell(1, 3) })); });  // w2 stands there
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty());
+}
+
+TEST_F(ObstacleTest, WhenNoPlanKeepsTheCommitmentsTheStatusSaysWhy)
+{
+  io->at(0.6, [&] { io->grid(perceived({ makeCell(4, 1) })); });
+  io->on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "team1: no plan within 12 steps under the commitments";
+    return r;
+  };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(io->last().detail, "step 1: obstacle at (4,1) on the plan: w1 enters (4,1) at step 2; replan "
+                                          "failed: team1: no plan within 12 steps under the commitments"))
+      << io->last().detail;
+}
+
+TEST_F(ObstacleTest, AReplannedPlanThatEntersTheObstacleIsRejected)
+{
+  io->at(0.6, [&] { io->grid(perceived({ makeCell(4, 1) })); });
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(4, { mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) })); };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(io->last().detail, "replanned plan rejected: in it w1 enters (4,1) at step 2, which is blocked "
+                                          "or an obstacle"))
+      << io->last().detail;
+}
+
+TEST_F(ObstacleTest, AReplannedPlanNotFromTheTrackedStateIsRejected)
+{
+  io->at(0.6, [&] { io->grid(perceived({ makeCell(4, 1) })); });
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(3, { mv(1, "w1", 5, 3) })); };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(io->last().detail, "it does not start from the team's state: step 1 w1: first move goes to "
+                                          "(5,3), not a neighbour of (2,1) where the robot is"))
+      << io->last().detail;
+}
+
+// ---------------------------------------------------------------- shutdown
+
+TEST_F(ExecutorTest, ShutdownStopsWithoutAFailure)
+{
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").usual = hangs();
+  io->limit_s = 5.0;
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  Executor e(s, *io);
+  const RunOutcome out = e.run();
+  EXPECT_EQ(out.state, "stopped");
+  EXPECT_FALSE(io->sawState(state::FAILED));
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
