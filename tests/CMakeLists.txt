@@ -11,8 +11,11 @@ if(CATKIN_ENABLE_TESTING)
   # Test nodes get devel-space relays running the workspace's Python (the venv).
   catkin_install_python(PROGRAMS
     test/execution_check
+    test/execution_driver_restart_check
     test/execution_failure_check
+    test/execution_obstacles_check
     test/execution_replan_check
+    test/execution_robot_poses_check
     test/factory_launch_check
     test/mediator_check
     test/mediator_unreachable_check
@@ -20,8 +23,11 @@ if(CATKIN_ENABLE_TESTING)
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   add_rostest(test/execution.test)
+  add_rostest(test/execution_driver_restart.test)
   add_rostest(test/execution_failure.test)
+  add_rostest(test/execution_obstacles.test)
   add_rostest(test/execution_replan.test)
+  add_rostest(test/execution_robot_poses.test)
   add_rostest(test/factory_launch.test)
   add_rostest(test/mediator.test)
   add_rostest(test/mediator_unreachable.test)
