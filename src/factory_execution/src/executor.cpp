@@ -46,7 +46,24 @@ bool startsWith(const std::string& s, const char* prefix)
 {
   return s.compare(0, std::string(prefix).size(), prefix) == 0;
 }
+
+// "<robot>: <reason>"; drivers often name the robot themselves, so not twice.
+std::string robotSays(const std::string& robot, const std::string& reason)
+{
+  return startsWith(reason, (robot + ": ").c_str()) ? reason : robot + ": " + reason;
+}
 }  // namespace
+
+bool blocksTarget(TaskFailure f)
+{
+  return f == TaskFailure::STALLED || f == TaskFailure::TIMEOUT || f == TaskFailure::INVALID_GOAL ||
+         f == TaskFailure::OTHER;
+}
+
+bool isTransient(TaskFailure f)
+{
+  return f == TaskFailure::LINK_LOST || f == TaskFailure::HARDWARE_ERROR;
+}
 
 std::string describeTask(const RobotTask& task)
 {
@@ -536,8 +553,8 @@ bool Executor::processArrivals(int t)
 void Executor::dropRobot(const std::string& plan_name, const std::string& why)
 {
   Cell c;
-  if (tracker_.cell(plan_name, c) && std::find(blocked_.begin(), blocked_.end(), c) == blocked_.end())
-    blocked_.push_back(c);  // it is still there
+  if (tracker_.cell(plan_name, c) && std::find(dropped_cells_.begin(), dropped_cells_.end(), c) == dropped_cells_.end())
+    dropped_cells_.push_back(c);  // it is still there
   tracker_.remove(plan_name);
   dropped_[plan_name] = why;
   io_.log(LogLevel::WARN, settings_.team + ": " + realName(plan_name) + " leaves the team's plan: " + why);
@@ -688,7 +705,9 @@ Executor::Next Executor::runStep(int t)
     double disconnected_since = -1.0;  // -1: connected
     bool lost = false;                 // waiting for the server to come back
     double lost_at = 0.0;
-    bool reissued = false;
+    bool reissued = false;             // sent again after its server came back
+    double unreachable_since = -1.0;   // the driver could not reach its robot (transient failure)
+    double retry_at = -1.0;            // when to try the task again; -1: not waiting
   };
   std::map<std::string, Running> running;  // by real name
   std::vector<std::string> busy;
@@ -720,7 +739,7 @@ Executor::Next Executor::runStep(int t)
   }
   StepBarrier barrier;
   barrier.start(t, busy);
-  std::set<std::string> ok;
+  std::set<std::string> ok, blocked_robots;
   publish(state::RUNNING, t, busy, "step " + std::to_string(t) + ": " + std::to_string(busy.size()) + " task(s)");
   auto others = [&](const std::string& except) {
     std::vector<std::string> v;
@@ -728,6 +747,26 @@ Executor::Next Executor::runStep(int t)
       if (r != except)
         v.push_back(r);
     return v;
+  };
+  // The step cannot complete: cancel the others, keep what succeeded anyway, replan.
+  auto giveUp = [&](const std::string& r, const std::string& why) {
+    const std::set<std::string> done_anyway = cancelRunning(others(r));
+    ok.insert(done_anyway.begin(), done_anyway.end());
+    stepFailed(t, planned, ok, blocked_robots, why);
+    return Next::REPLAN;
+  };
+  // Sends a task again unless its robot has meanwhile left the move's path (then replans from
+  // where it stands). Returns GO when sent.
+  auto sendAgain = [&](const std::string& r, Running& run, const std::string& after) {
+    Cell at;
+    if (run.task.action == "move" && run.from_known && poseCell(run.plan_name, at) && at != run.from &&
+        at != run.task.to)
+      return giveUp(r, r + ": " + after + " during its " + describeTask(run.task) + " and the robot is on " +
+                           formatCell(at) + ", off its path " + formatCell(run.from) + "->" + formatCell(run.task.to));
+    io_.sendTask(r, run.task);
+    run.sent_at = io_.now();
+    run.retry_at = -1.0;
+    return Next::GO;
   };
   while (!barrier.complete())
   {
@@ -747,29 +786,12 @@ Executor::Next Executor::runStep(int t)
           io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": " + r + ": action server " +
                                       io_.serverName(r) + " back after " + secs(now - run.lost_at));
           if (run.reissued)
-          {
-            const std::set<std::string> done_anyway = cancelRunning(others(r));
-            ok.insert(done_anyway.begin(), done_anyway.end());
-            stepFailed(t, planned, ok, {},
-                       r + ": action server " + io_.serverName(r) + " lost again during its " + describeTask(run.task) +
-                           " (re-issued once already)");
-            return Next::REPLAN;
-          }
-          Cell at;
-          if (run.task.action == "move" && run.from_known && poseCell(run.plan_name, at) && at != run.from &&
-              at != run.task.to)
-          {
-            const std::set<std::string> done_anyway = cancelRunning(others(r));
-            ok.insert(done_anyway.begin(), done_anyway.end());
-            stepFailed(t, planned, ok, {},
-                       r + ": its driver restarted during its " + describeTask(run.task) + " and the robot is on " +
-                           formatCell(at) + ", off its path " + formatCell(run.from) + "->" + formatCell(run.task.to));
-            return Next::REPLAN;
-          }
+            return giveUp(r, r + ": action server " + io_.serverName(r) + " lost again during its " +
+                                 describeTask(run.task) + " (re-issued once already)");
           // Nothing of the task took effect that re-issuing it would not finish: send it again.
-          io_.sendTask(r, run.task);
+          if (sendAgain(r, run, "its driver restarted") != Next::GO)
+            return Next::REPLAN;
           run.reissued = true;
-          run.sent_at = io_.now();
           publish(state::RUNNING, t, barrier.busy(),
                   "step " + std::to_string(t) + ": " + r + ": " + describeTask(run.task) +
                       " re-issued after its action server came back");
@@ -779,22 +801,56 @@ Executor::Next Executor::runStep(int t)
           const std::string why = r + ": action server " + io_.serverName(r) + " lost during its " +
                                   describeTask(run.task) + " and not back within " +
                                   param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)";
-          const std::set<std::string> done_anyway = cancelRunning(others(r));
-          ok.insert(done_anyway.begin(), done_anyway.end());
-          stepFailed(t, planned, ok, {}, why);
+          giveUp(r, why);
           dropRobot(run.plan_name, why);
           return Next::REPLAN;
         }
         continue;
       }
+      if (run.retry_at >= 0)
+      {
+        if (now >= run.retry_at && sendAgain(r, run, "its driver could not reach it") != Next::GO)
+          return Next::REPLAN;
+        continue;
+      }
       const TaskPoll poll = io_.pollTask(r);
       const ServerLink link = io_.server(r);
-      if (poll.state == TaskState::SUCCEEDED || poll.state == TaskState::FAILED)
+      if (poll.state == TaskState::SUCCEEDED)
       {
-        const bool success = poll.state == TaskState::SUCCEEDED;
-        barrier.finish(r, success, poll.reason.empty() ? (success ? "done" : "failed") : poll.reason);
-        if (success)
-          ok.insert(r);
+        barrier.finish(r, true, poll.reason);
+        ok.insert(r);
+        continue;
+      }
+      if (poll.state == TaskState::FAILED)
+      {
+        const std::string reason = poll.reason.empty() ? "failed" : poll.reason;
+        if (isTransient(poll.failure))
+        {
+          // The driver cannot reach its robot (link down, restarted and not ready): try again.
+          if (run.unreachable_since < 0)
+          {
+            run.unreachable_since = now;
+            const std::string detail = "step " + std::to_string(t) + ": " + robotSays(r, reason) + "; trying its " +
+                                       describeTask(run.task) + " again every " +
+                                       param(settings_.retry_period_s) + " for up to " +
+                                       param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)";
+            io_.log(LogLevel::WARN, settings_.team + ": " + detail);
+            publish(state::WAITING, t, barrier.busy(), detail);
+          }
+          if (now - run.unreachable_since > settings_.reconnect_timeout_s)
+          {
+            const std::string why = robotSays(r, reason) + " (still after " + param(settings_.reconnect_timeout_s) +
+                                    ", ~reconnect_timeout)";
+            giveUp(r, why);
+            dropRobot(run.plan_name, why);
+            return Next::REPLAN;
+          }
+          run.retry_at = now + settings_.retry_period_s;
+          continue;
+        }
+        barrier.finish(r, false, reason);
+        if (blocksTarget(poll.failure))
+          blocked_robots.insert(r);
         continue;
       }
       // A goal the server forgot (it restarted) or a server that went away or silent.
@@ -830,13 +886,7 @@ Executor::Next Executor::runStep(int t)
         late.push_back(r);
     }
     if (barrier.failed())
-    {
-      const std::string failed_robot = barrier.failedRobot();
-      const std::set<std::string> done_anyway = cancelRunning(barrier.busy());
-      ok.insert(done_anyway.begin(), done_anyway.end());
-      stepFailed(t, planned, ok, { failed_robot }, barrier.failure());
-      return Next::REPLAN;
-    }
+      return giveUp(barrier.failedRobot(), barrier.failure());
     if (!late.empty())
     {
       const std::set<std::string> done_anyway = cancelRunning(barrier.busy());
@@ -847,7 +897,8 @@ Executor::Next Executor::runStep(int t)
           still.push_back(r);
       if (still.empty())
         continue;  // they finished while being cancelled
-      stepFailed(t, planned, ok, std::set<std::string>(still.begin(), still.end()),
+      blocked_robots.insert(still.begin(), still.end());
+      stepFailed(t, planned, ok, blocked_robots,
                  "step barrier: " + joined(still) + " not done within " + param(settings_.step_timeout_s) +
                      " (~step_timeout)");
       return Next::REPLAN;
@@ -895,8 +946,10 @@ std::string Executor::checkPlan(const PlanData& plan, const StepSchedule& s, int
   problem = checkAgainstState(s, t, cells);
   if (!problem.empty())
     return "it does not start from the team's state: " + problem;
+  // Perceived and static obstacles and robots that left the plan; a failed move's target is only
+  // advice to the planner, which may keep it free (a line cell, the pit stop).
   std::set<Cell> blocked = occupied();
-  blocked.insert(blocked_.begin(), blocked_.end());
+  blocked.insert(dropped_cells_.begin(), dropped_cells_.end());
   for (const auto& kv : cells)
     blocked.erase(kv.second);  // cells under robots are not obstacles for them
   const PlanHit hit = findOnPlan(s, t, cells, blocked, false);
@@ -941,6 +994,7 @@ bool Executor::replan(int t)
   }
   req.done = tracker_.done();
   std::set<Cell> extra(blocked_.begin(), blocked_.end());
+  extra.insert(dropped_cells_.begin(), dropped_cells_.end());
   extra.insert(obstacles_.perceived_cells.begin(), obstacles_.perceived_cells.end());
   for (const auto& c : extra)
     if (!robot_cells.count(c))

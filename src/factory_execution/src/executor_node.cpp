@@ -63,6 +63,30 @@ factory_msgs::Cell toMsg(const Cell& c)
   return m;
 }
 
+TaskFailure failureOf(uint8_t code)
+{
+  using R = factory_msgs::RobotTaskResult;
+  switch (code)
+  {
+    case R::TIMEOUT:
+      return TaskFailure::TIMEOUT;
+    case R::STALLED:
+      return TaskFailure::STALLED;
+    case R::LINK_LOST:
+      return TaskFailure::LINK_LOST;
+    case R::LOW_BATTERY:
+      return TaskFailure::LOW_BATTERY;
+    case R::PREEMPTED:
+      return TaskFailure::PREEMPTED;
+    case R::INVALID_GOAL:
+      return TaskFailure::INVALID_GOAL;
+    case R::HARDWARE_ERROR:
+      return TaskFailure::HARDWARE_ERROR;
+    default:
+      return TaskFailure::OTHER;
+  }
+}
+
 PlanData toPlanData(const factory_msgs::Plan& msg, std::string& warning)
 {
   PlanData p;
@@ -243,6 +267,9 @@ public:
       p.reason = result && !result->reason.empty() ? result->reason : st.getText();
       if (p.reason.empty())
         p.reason = st.toString();
+      p.failure = result ? failureOf(result->code) : TaskFailure::OTHER;
+      if (st == S::PREEMPTED || st == S::RECALLED)
+        p.failure = TaskFailure::PREEMPTED;
     }
     return p;
   }
@@ -537,6 +564,7 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
   s.server_lost_s = p.seconds("server_lost_timeout", s.server_lost_s);
   s.reconnect_timeout_s = p.seconds("reconnect_timeout", s.reconnect_timeout_s);
   s.cancel_timeout_s = p.seconds("cancel_timeout", s.cancel_timeout_s);
+  s.retry_period_s = p.seconds("retry_period", s.retry_period_s);
   s.goal_timeout_s = p.seconds("goal_timeout", s.goal_timeout_s);
   s.pose_timeout_s = p.seconds("pose_timeout", s.pose_timeout_s);
   s.replan_wait_s = p.seconds("replan_wait", s.replan_wait_s);
@@ -556,7 +584,8 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
                              Positive{ "server_timeout", s.server_timeout_s },
                              Positive{ "server_lost_timeout", s.server_lost_s },
                              Positive{ "reconnect_timeout", s.reconnect_timeout_s },
-                             Positive{ "cancel_timeout", s.cancel_timeout_s }, Positive{ "pose_timeout", s.pose_timeout_s },
+                             Positive{ "cancel_timeout", s.cancel_timeout_s },
+                             Positive{ "retry_period", s.retry_period_s }, Positive{ "pose_timeout", s.pose_timeout_s },
                              Positive{ "replan_timeout", s.replan_timeout_s },
                              Positive{ "deviation_tolerance_cells", s.deviation_tolerance_cells } })
     if (!(v.value > 0) || !std::isfinite(v.value))

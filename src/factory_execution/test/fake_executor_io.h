@@ -30,6 +30,7 @@ struct Behaviour
   Kind kind = SUCCEED;
   double duration_s = 1.0;  // until it ends
   std::string reason;       // FAIL: the driver's reason
+  TaskFailure failure = TaskFailure::OTHER;  // FAIL: its code
   double end_dx = 0.0, end_dy = 0.0;  // a move ends this far [m] from the target centre
   std::function<void()> on_send;      // runs when the task is sent (e.g. to kill the driver)
 };
@@ -247,11 +248,13 @@ public:
     {
       p.state = TaskState::FAILED;
       p.reason = "preempted";
+      p.failure = TaskFailure::PREEMPTED;
     }
     else if (r.current.kind == Behaviour::FAIL)
     {
       p.state = TaskState::FAILED;
       p.reason = r.current.reason;
+      p.failure = r.current.failure;
     }
     else
       p.state = TaskState::SUCCEEDED;

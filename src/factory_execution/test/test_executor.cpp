@@ -104,6 +104,13 @@ Behaviour fails(const std::string& reason, double after_s = 0.5)
   return b;
 }
 
+Behaviour fails(const std::string& reason, TaskFailure code, double after_s = 0.5)
+{
+  Behaviour b = fails(reason, after_s);
+  b.failure = code;
+  return b;
+}
+
 Behaviour succeeds(double after_s = 1.0)
 {
   Behaviour b;
@@ -323,6 +330,62 @@ TEST_F(ExecutorTest, TaskAbortReplansFromTheTrackedState)
   EXPECT_EQ(io->last().makespan, 3);
   EXPECT_EQ(actions(io->robot("w1")),
             (std::vector<std::string>{ "0:move to (2,1)", "1:move to (9,9)", "1:move to (1,1)" }));
+}
+
+TEST_F(ExecutorTest, OnlyMovesThatCouldNotGetThereBlockTheirTarget)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  io->robot("w1").script = { fails("w1: battery 19.8 V below 20.0 V", TaskFailure::LOW_BATTERY) };
+  io->robot("w2").script = { fails("w2: STALLED: no progress", TaskFailure::STALLED, 0.2) };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(0, "w2", 4, 1), mv(1, "w1", 3, 1) }));
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(1, {})); };
+  run();
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_TRUE(hasCell(io->replans[0].extra_obstacles, 4, 1));   // w2 could not get there
+  EXPECT_FALSE(hasCell(io->replans[0].extra_obstacles, 2, 1));  // w1's battery says nothing about (2,1)
+}
+
+TEST_F(ExecutorTest, AReplanMayUseACellOnlyAFailedMoveBlocked)
+{
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { succeeds(0.5), fails("w1: STALLED: no progress", TaskFailure::STALLED) };
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 2, 2), proc(2, "w1", "t1", "cut") }));
+  // (2,2) is a line cell: the planner keeps it free and tries again
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(3, { mv(1, "w1", 2, 2), proc(2, "w1", "t1", "cut") })); };
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_TRUE(hasCell(io->replans[0].extra_obstacles, 2, 2));
+}
+
+TEST_F(ExecutorTest, ATaskWhoseDriverCannotReachItsRobotIsTriedAgain)
+{
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { fails("w1: no odom from the youBot yet", TaskFailure::LINK_LOST, 0.1),
+                             fails("w1: no odom from the youBot yet", TaskFailure::LINK_LOST, 0.1), succeeds(1.0) };
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty());
+  EXPECT_GE(io->firstDetail("step 0: w1: no odom from the youBot yet; trying its move to (2,1) again every 1 s"), 0.0);
+  EXPECT_LT(io->firstDetail("w1: w1:"), 0.0);
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "0:move to (2,1)", "0:move to (2,1)", "1:move to (3,1)" }));
+}
+
+TEST_F(ExecutorTest, ARobotItsDriverNeverReachesLeavesThePlan)
+{
+  s.reconnect_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  io->robot("w1").usual = fails("w1: NXT link lost: no reply", TaskFailure::LINK_LOST, 0.1);
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(0, "w2", 5, 2), mv(1, "w1", 3, 1) }));
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(2, { mv(1, "w2", 4, 2) })); };
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(inRequest(io->replans[0], "w1"), nullptr);
+  EXPECT_TRUE(hasCell(io->replans[0].extra_obstacles, 1, 1));   // where w1 stands
+  EXPECT_FALSE(hasCell(io->replans[0].extra_obstacles, 2, 1));  // its target is not blocked
+  EXPECT_TRUE(contains(io->last().detail, "w1: NXT link lost: no reply (still after 5 s, ~reconnect_timeout)"))
+      << io->last().detail;
 }
 
 TEST_F(ExecutorTest, ReplanFailureEndsTheRunWithOneLine)

@@ -34,6 +34,7 @@ struct ExecutorSettings
   double server_lost_s = 2.0;              // [s] a server disconnected or silent (no status) this long is lost
   double reconnect_timeout_s = 30.0;       // [s] wait for a lost server to come back before replanning without it
   double cancel_timeout_s = 3.0;           // [s] wait for cancelled tasks to end before reading where robots are
+  double retry_period_s = 1.0;             // [s] between tries of a task whose driver cannot reach its robot
   double goal_timeout_s = 0.0;             // [s] RobotTask timeout per goal; 0 = driver default
   bool check_deviation = true;             // compare poses with the tracked cells at every step boundary
   double deviation_tolerance_cells = 0.5;  // [cells] further from the cell centre = deviation
@@ -64,10 +65,28 @@ enum class TaskState
   FAILED,     // aborted, rejected or preempted; `reason` says why
   LOST,       // the server no longer knows the goal (it restarted)
 };
+// Why a task failed (factory_msgs/RobotTaskResult codes).
+enum class TaskFailure
+{
+  OTHER,           // no code (e.g. the server aborted without a result)
+  TIMEOUT,         // the driver's own timeout
+  STALLED,         // no progress: the robot could not get there
+  LINK_LOST,       // the driver cannot reach its hardware (link down, no odometry yet)
+  LOW_BATTERY,
+  PREEMPTED,
+  INVALID_GOAL,    // e.g. a cell outside the workspace
+  HARDWARE_ERROR,  // malformed replies, no pose
+};
+// A failed move of this kind blocks its target for the next plan (the robot could not get there).
+bool blocksTarget(TaskFailure f);
+// A task failed this way is tried again while the driver recovers (up to ~reconnect_timeout).
+bool isTransient(TaskFailure f);
+
 struct TaskPoll
 {
   TaskState state = TaskState::NONE;
   std::string reason;
+  TaskFailure failure = TaskFailure::OTHER;  // FAILED: why
 };
 
 // Whether a robot's `execute` action server can be talked to.
@@ -268,7 +287,8 @@ private:
   BindingTable bindings_;
   std::set<std::string> given_up_;  // borrowed robots that did not arrive in time
   std::map<std::string, std::string> dropped_;  // robots out of the team (driver gone, lost) -> why
-  std::vector<Cell> blocked_;       // cells found blocked at run time
+  std::vector<Cell> blocked_;       // targets of moves that could not get there (advice for the planner)
+  std::vector<Cell> dropped_cells_;  // cells of robots that left the plan: they are still there
   ObstacleSnapshot obstacles_;      // the latest grid
   std::set<Cell> known_occupied_;   // occupied cells already looked at
   std::map<std::string, double> last_seen_;  // plan name -> [s] when last seen
