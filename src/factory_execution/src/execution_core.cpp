@@ -56,7 +56,8 @@ bool sameAction(const PlanAction& a, const PlanAction& b)
 
 bool samePlan(const PlanData& a, const PlanData& b)
 {
-  if (a.makespan != b.makespan || a.actions.size() != b.actions.size() || !compareCommitments(a.commitments, b.commitments).empty())
+  if (a.makespan != b.makespan || a.actions.size() != b.actions.size() ||
+      !compareCommitments(a.commitments, b.commitments).empty())
     return false;
   for (size_t i = 0; i < a.actions.size(); ++i)
     if (!sameAction(a.actions[i], b.actions[i]))
@@ -291,8 +292,8 @@ std::string PlanHit::describe() const
   if (!found)
     return "";
   if (passes)
-    return robot + "'s diagonal move " + formatCell(from) + "->" + formatCell(to) + " at step " +
-           std::to_string(step) + " passes " + formatCell(cell);
+    return robot + "'s diagonal move " + formatCell(from) + "->" + formatCell(to) + " at step " + std::to_string(step) +
+           " passes " + formatCell(cell);
   return robot + " enters " + formatCell(cell) + " at step " + std::to_string(step);
 }
 
@@ -322,7 +323,8 @@ PlanHit findOnPlan(const StepSchedule& s, int from_step, const std::map<std::str
           hit.from = prev->second;
         return hit;
       }
-      if (corners && prev != at.end() && std::abs(prev->second.x - a.to.x) == 1 && std::abs(prev->second.y - a.to.y) == 1)
+      if (corners && prev != at.end() && std::abs(prev->second.x - a.to.x) == 1 &&
+          std::abs(prev->second.y - a.to.y) == 1)
       {
         for (const Cell& corner : { makeCell(prev->second.x, a.to.y), makeCell(a.to.x, prev->second.y) })
           if (cells.count(corner) && !under(corner))

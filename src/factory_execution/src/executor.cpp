@@ -78,9 +78,7 @@ std::string describeTask(const RobotTask& task)
   return task.action;
 }
 
-Executor::Executor(const ExecutorSettings& settings, ExecutorIo& io) : settings_(settings), io_(io)
-{
-}
+Executor::Executor(const ExecutorSettings& settings, ExecutorIo& io) : settings_(settings), io_(io) {}
 
 void Executor::setGeometry(const WorkspaceGeometry& geometry)
 {
@@ -331,7 +329,8 @@ void Executor::noteSeen(const std::string& plan_name)
 {
   PoseSample pose;
   if (io_.robotPose(realName(plan_name), pose))
-    last_seen_[plan_name] = std::max(last_seen_.count(plan_name) ? last_seen_[plan_name] : -1e18, io_.now() - pose.age_s);
+    last_seen_[plan_name] = std::max(last_seen_.count(plan_name) ? last_seen_[plan_name] : -1e18,
+                                     io_.now() - pose.age_s);
 }
 
 void Executor::adopt(const PlanData& plan, const StepSchedule& s)
@@ -386,8 +385,8 @@ Executor::Next Executor::takeOfferedPlan(int t)
     robot_types_ = p.robot_types;
   adopt(p, s);
   history_ += "; new plan taken at step " + std::to_string(t);
-  io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": took a new plan, makespan " +
-                              std::to_string(p.makespan));
+  io_.log(LogLevel::INFO,
+          settings_.team + ": step " + std::to_string(t) + ": took a new plan, makespan " + std::to_string(p.makespan));
   return Next::GO;
 }
 
@@ -705,9 +704,9 @@ Executor::Next Executor::runStep(int t)
     double disconnected_since = -1.0;  // -1: connected
     bool lost = false;                 // waiting for the server to come back
     double lost_at = 0.0;
-    bool reissued = false;             // sent again after its server came back
-    double unreachable_since = -1.0;   // the driver could not reach its robot (transient failure)
-    double retry_at = -1.0;            // when to try the task again; -1: not waiting
+    bool reissued = false;            // sent again after its server came back
+    double unreachable_since = -1.0;  // the driver could not reach its robot (transient failure)
+    double retry_at = -1.0;           // when to try the task again; -1: not waiting
   };
   std::map<std::string, Running> running;  // by real name
   std::vector<std::string> busy;
@@ -831,9 +830,8 @@ Executor::Next Executor::runStep(int t)
           {
             run.unreachable_since = now;
             const std::string detail = "step " + std::to_string(t) + ": " + robotSays(r, reason) + "; trying its " +
-                                       describeTask(run.task) + " again every " +
-                                       param(settings_.retry_period_s) + " for up to " +
-                                       param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)";
+                                       describeTask(run.task) + " again every " + param(settings_.retry_period_s) +
+                                       " for up to " + param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)";
             io_.log(LogLevel::WARN, settings_.team + ": " + detail);
             publish(state::WAITING, t, barrier.busy(), detail);
           }
@@ -964,8 +962,9 @@ bool Executor::replan(int t)
   if (replans_ >= settings_.max_replans)
   {
     fail(t, why + "; " +
-                (settings_.max_replans == 0 ? std::string("replanning is off (~max_replans 0)")
-                                            : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")"));
+                (settings_.max_replans == 0
+                     ? std::string("replanning is off (~max_replans 0)")
+                     : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")"));
     return false;
   }
   ReplanRequest req;
@@ -978,8 +977,8 @@ bool Executor::replan(int t)
     {
       if (schedule_.firstStep(snap.robot) < 0)
       {
-        io_.log(LogLevel::WARN, settings_.team + ": " + snap.robot +
-                                    " has no action in the plan and no pose: left out of the replan");
+        io_.log(LogLevel::WARN,
+                settings_.team + ": " + snap.robot + " has no action in the plan and no pose: left out of the replan");
         continue;
       }
       fail(t, why + "; cannot replan: the cell of " + realName(snap.robot) +
@@ -1004,8 +1003,7 @@ bool Executor::replan(int t)
               std::to_string(settings_.max_replans) + ") after " + why);
   io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": asking for a new plan (" +
                               std::to_string(req.robots.size()) + " robot(s), " + std::to_string(req.done.size()) +
-                              " stage(s) done, " + std::to_string(req.extra_obstacles.size()) +
-                              " extra obstacle(s))");
+                              " stage(s) done, " + std::to_string(req.extra_obstacles.size()) + " extra obstacle(s))");
   const ReplanReply reply = io_.replan(req, settings_.replan_wait_s, settings_.replan_timeout_s);
   if (io_.shuttingDown())
     return false;

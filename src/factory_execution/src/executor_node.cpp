@@ -68,22 +68,14 @@ TaskFailure failureOf(uint8_t code)
   using R = factory_msgs::RobotTaskResult;
   switch (code)
   {
-    case R::TIMEOUT:
-      return TaskFailure::TIMEOUT;
-    case R::STALLED:
-      return TaskFailure::STALLED;
-    case R::LINK_LOST:
-      return TaskFailure::LINK_LOST;
-    case R::LOW_BATTERY:
-      return TaskFailure::LOW_BATTERY;
-    case R::PREEMPTED:
-      return TaskFailure::PREEMPTED;
-    case R::INVALID_GOAL:
-      return TaskFailure::INVALID_GOAL;
-    case R::HARDWARE_ERROR:
-      return TaskFailure::HARDWARE_ERROR;
-    default:
-      return TaskFailure::OTHER;
+    case R::TIMEOUT: return TaskFailure::TIMEOUT;
+    case R::STALLED: return TaskFailure::STALLED;
+    case R::LINK_LOST: return TaskFailure::LINK_LOST;
+    case R::LOW_BATTERY: return TaskFailure::LOW_BATTERY;
+    case R::PREEMPTED: return TaskFailure::PREEMPTED;
+    case R::INVALID_GOAL: return TaskFailure::INVALID_GOAL;
+    case R::HARDWARE_ERROR: return TaskFailure::HARDWARE_ERROR;
+    default: return TaskFailure::OTHER;
   }
 }
 
@@ -202,8 +194,8 @@ public:
     }
     try
     {
-      const geometry_msgs::TransformStamped tf =
-          tf_buffer_.lookupTransform(map_frame_, robot + "/base_link", ros::Time(0), ros::Duration(0.05));
+      const geometry_msgs::TransformStamped tf = tf_buffer_.lookupTransform(map_frame_, robot + "/base_link",
+                                                                            ros::Time(0), ros::Duration(0.05));
       pose.x = tf.transform.translation.x;
       pose.y = tf.transform.translation.y;
       const auto& q = tf.transform.rotation;
@@ -378,18 +370,10 @@ public:
   {
     switch (level)
     {
-      case LogLevel::DEBUG:
-        ROS_DEBUG("%s", text.c_str());
-        break;
-      case LogLevel::INFO:
-        ROS_INFO("%s", text.c_str());
-        break;
-      case LogLevel::WARN:
-        ROS_WARN("%s", text.c_str());
-        break;
-      case LogLevel::ERROR:
-        ROS_ERROR("%s", text.c_str());
-        break;
+      case LogLevel::DEBUG: ROS_DEBUG("%s", text.c_str()); break;
+      case LogLevel::INFO: ROS_INFO("%s", text.c_str()); break;
+      case LogLevel::WARN: ROS_WARN("%s", text.c_str()); break;
+      case LogLevel::ERROR: ROS_ERROR("%s", text.c_str()); break;
     }
   }
 
@@ -579,15 +563,13 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
     const char* name;
     double value;
   };
-  for (const Positive& v : { Positive{ "start_timeout", s.start_timeout_s }, Positive{ "step_timeout", s.step_timeout_s },
-                             Positive{ "arrival_timeout", s.arrival_timeout_s },
-                             Positive{ "server_timeout", s.server_timeout_s },
-                             Positive{ "server_lost_timeout", s.server_lost_s },
-                             Positive{ "reconnect_timeout", s.reconnect_timeout_s },
-                             Positive{ "cancel_timeout", s.cancel_timeout_s },
-                             Positive{ "retry_period", s.retry_period_s }, Positive{ "pose_timeout", s.pose_timeout_s },
-                             Positive{ "replan_timeout", s.replan_timeout_s },
-                             Positive{ "deviation_tolerance_cells", s.deviation_tolerance_cells } })
+  for (const Positive& v :
+       { Positive{ "start_timeout", s.start_timeout_s }, Positive{ "step_timeout", s.step_timeout_s },
+         Positive{ "arrival_timeout", s.arrival_timeout_s }, Positive{ "server_timeout", s.server_timeout_s },
+         Positive{ "server_lost_timeout", s.server_lost_s }, Positive{ "reconnect_timeout", s.reconnect_timeout_s },
+         Positive{ "cancel_timeout", s.cancel_timeout_s }, Positive{ "retry_period", s.retry_period_s },
+         Positive{ "pose_timeout", s.pose_timeout_s }, Positive{ "replan_timeout", s.replan_timeout_s },
+         Positive{ "deviation_tolerance_cells", s.deviation_tolerance_cells } })
     if (!(v.value > 0) || !std::isfinite(v.value))
       return std::string("~") + v.name + " must be > 0 (found " + std::to_string(v.value) + ")";
   for (const Positive& v : { Positive{ "settle", s.settle_s }, Positive{ "step_duration", s.step_duration_s },
@@ -653,8 +635,8 @@ int main(int argc, char** argv)
   bool have_geometry = false;
   std::map<std::string, int> capacities;
   std::string pose_source, map_frame, defaults;
-  const std::string error =
-      readSettings(pnh, settings, geometry, have_geometry, capacities, pose_source, map_frame, defaults);
+  const std::string error = readSettings(pnh, settings, geometry, have_geometry, capacities, pose_source, map_frame,
+                                         defaults);
   if (!error.empty())
   {
     ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), error.c_str());

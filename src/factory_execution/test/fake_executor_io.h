@@ -28,21 +28,21 @@ struct Behaviour
     HANG,  // never ends (until cancelled)
   };
   Kind kind = SUCCEED;
-  double duration_s = 1.0;  // until it ends
-  std::string reason;       // FAIL: the driver's reason
+  double duration_s = 1.0;                   // until it ends
+  std::string reason;                        // FAIL: the driver's reason
   TaskFailure failure = TaskFailure::OTHER;  // FAIL: its code
-  double end_dx = 0.0, end_dy = 0.0;  // a move ends this far [m] from the target centre
-  std::function<void()> on_send;      // runs when the task is sent (e.g. to kill the driver)
+  double end_dx = 0.0, end_dy = 0.0;         // a move ends this far [m] from the target centre
+  std::function<void()> on_send;             // runs when the task is sent (e.g. to kill the driver)
 };
 
 struct FakeRobot
 {
   // driver / action server
   bool connected = true;
-  bool silent = false;      // connected, but no status messages (a hung driver)
+  bool silent = false;  // connected, but no status messages (a hung driver)
   double silent_since = 0.0;
   double down_since = 0.0;
-  bool forgot_goal = false;  // restarted: the goal in flight is unknown to the new server
+  bool forgot_goal = false;      // restarted: the goal in flight is unknown to the new server
   std::deque<Behaviour> script;  // one per task sent, then `usual`
   Behaviour usual;
   // the task in flight

@@ -313,7 +313,7 @@ TEST(PlanCells, EnteredAndPassedCellsOfTheRemainingPlan)
   h = findOnPlan(s, 0, at, { makeCell(3, 1) });  // corner of (2,1)->(3,2)
   ASSERT_TRUE(h.found);
   EXPECT_EQ(h.describe(), "w1's diagonal move (2,1)->(3,2) at step 1 passes (3,1)");
-  EXPECT_FALSE(findOnPlan(s, 0, at, { makeCell(3, 1) }, false).found);  // entered cells only
+  EXPECT_FALSE(findOnPlan(s, 0, at, { makeCell(3, 1) }, false).found);                     // entered cells only
   EXPECT_FALSE(findOnPlan(s, 2, { { "w1", makeCell(3, 2) } }, { makeCell(2, 1) }).found);  // already past
   EXPECT_FALSE(findOnPlan(s, 0, at, { makeCell(5, 3) }).found);                            // away
   // w1 stands on (2,1) at step 1: not an obstacle for w1

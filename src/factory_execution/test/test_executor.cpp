@@ -324,8 +324,8 @@ TEST_F(ExecutorTest, TaskAbortReplansFromTheTrackedState)
   EXPECT_GE(io->robot("w2").cancels, 1);
   EXPECT_TRUE(io->sawState(state::REPLANNING));
   EXPECT_GE(io->firstDetail("step 1: replanning (1/2) after w1: cell (9,9) is outside the workspace"), 0.0);
-  EXPECT_TRUE(contains(io->last().detail,
-                       "after 1 replan(s); replanned at step 1 (w1: cell (9,9) is outside the workspace)"))
+  EXPECT_TRUE(
+      contains(io->last().detail, "after 1 replan(s); replanned at step 1 (w1: cell (9,9) is outside the workspace)"))
       << io->last().detail;
   EXPECT_EQ(io->last().makespan, 3);
   EXPECT_EQ(actions(io->robot("w1")),
@@ -352,7 +352,9 @@ TEST_F(ExecutorTest, AReplanMayUseACellOnlyAFailedMoveBlocked)
   io->robot("w1").script = { succeeds(0.5), fails("w1: STALLED: no progress", TaskFailure::STALLED) };
   io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 2, 2), proc(2, "w1", "t1", "cut") }));
   // (2,2) is a line cell: the planner keeps it free and tries again
-  io->on_replan = [](const ReplanRequest&) { return answer(plan(3, { mv(1, "w1", 2, 2), proc(2, "w1", "t1", "cut") })); };
+  io->on_replan = [](const ReplanRequest&) {
+    return answer(plan(3, { mv(1, "w1", 2, 2), proc(2, "w1", "t1", "cut") }));
+  };
   EXPECT_EQ(run().state, "done") << io->last().detail;
   EXPECT_TRUE(hasCell(io->replans[0].extra_obstacles, 2, 2));
 }
@@ -478,8 +480,7 @@ TEST_F(ExecutorTest, ASecondFailureWithNoReplanLeftFails)
   io->on_replan = [](const ReplanRequest&) { return answer(plan(4, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2) })); };
   const RunOutcome out = run();
   expectOneLineFailure(out, 2);
-  EXPECT_TRUE(contains(io->last().detail, "step 2: w1: second; no replan left (~max_replans 1)"))
-      << io->last().detail;
+  EXPECT_TRUE(contains(io->last().detail, "step 2: w1: second; no replan left (~max_replans 1)")) << io->last().detail;
   EXPECT_EQ(io->replans.size(), 1u);
 }
 
@@ -496,7 +497,8 @@ protected:
     io->robot("w1").script = { succeeds(0.5), fails("w1: blocked") };
     types = { { "w1", "wet_worker" }, { "w2", "wet_worker" } };
     commitments = { commit("lend", "wet_worker", 1, 3), commit("borrow", "dry_worker", 1, 4) };
-    io->offerPlan(plan(6, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), lendAct(3, "w2"), mv(4, "borrowed:dry_worker:1", 2, 1) },
+    io->offerPlan(plan(6,
+                       { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), lendAct(3, "w2"), mv(4, "borrowed:dry_worker:1", 2, 1) },
                        commitments, types));
   }
   std::map<std::string, std::string> types;
@@ -520,8 +522,8 @@ TEST_F(CommitmentTest, AReplanThatDropsALendIsRejected)
 TEST_F(CommitmentTest, AReplanThatMovesALendIsRejected)
 {
   io->on_replan = [&](const ReplanRequest&) {
-    return answer(plan(6, { mv(1, "w1", 2, 2), lendAct(4, "w2"), mv(4, "borrowed:dry_worker:1", 2, 1) },
-                       commitments, types));
+    return answer(
+        plan(6, { mv(1, "w1", 2, 2), lendAct(4, "w2"), mv(4, "borrowed:dry_worker:1", 2, 1) }, commitments, types));
   };
   const RunOutcome out = run();
   expectOneLineFailure(out, 1);
@@ -533,8 +535,8 @@ TEST_F(CommitmentTest, AReplanThatMovesALendIsRejected)
 TEST_F(CommitmentTest, AReplanThatUsesABorrowedRobotBeforeItArrivesIsRejected)
 {
   io->on_replan = [&](const ReplanRequest&) {
-    return answer(plan(6, { mv(1, "w1", 2, 2), lendAct(3, "w2"), mv(2, "borrowed:dry_worker:1", 2, 1) },
-                       commitments, types));
+    return answer(
+        plan(6, { mv(1, "w1", 2, 2), lendAct(3, "w2"), mv(2, "borrowed:dry_worker:1", 2, 1) }, commitments, types));
   };
   const RunOutcome out = run();
   expectOneLineFailure(out, 1);
@@ -554,8 +556,8 @@ TEST_F(CommitmentTest, AReplanThatKeepsTheCommitmentsIsTaken)
     io->arrive(a);
   });
   io->on_replan = [&](const ReplanRequest&) {
-    return answer(plan(6, { mv(1, "w1", 2, 2), lendAct(3, "w2"), mv(5, "borrowed:dry_worker:1", 2, 1) },
-                       commitments, types));
+    return answer(
+        plan(6, { mv(1, "w1", 2, 2), lendAct(3, "w2"), mv(5, "borrowed:dry_worker:1", 2, 1) }, commitments, types));
   };
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
@@ -574,8 +576,8 @@ TEST_F(ExecutorTest, ANewPlanFromTheCurrentStepIsTakenAtTheNextBoundary)
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
   EXPECT_EQ(io->last().makespan, 5);
-  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)",
-                                                                 "3:move to (3,2)", "4:move to (3,3)" }));
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "3:move to (3,2)", "4:move to (3,3)" }));
   EXPECT_TRUE(contains(io->last().detail, "; new plan taken at step 2")) << io->last().detail;
 }
 
@@ -599,8 +601,8 @@ TEST_F(ExecutorTest, ANewPlanAfterAReplanIsStillTaken)
   io->robot("w1").script = { succeeds(0.5), fails("w1: blocked") };
   io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
   io->on_replan = [](const ReplanRequest&) {
-    return answer(plan(6, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w1", 4, 2), mv(4, "w1", 5, 2),
-                            mv(5, "w1", 5, 3) }));
+    return answer(
+        plan(6, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w1", 4, 2), mv(4, "w1", 5, 2), mv(5, "w1", 5, 3) }));
   };
   // once the replanned plan runs (its echo on `plan` came first), another plan is published
   io->at(4.0, [&] { io->offerPlan(plan(7, { mv(5, "w1", 4, 3), mv(6, "w1", 3, 3) })); });
@@ -666,8 +668,8 @@ TEST_F(ExecutorTest, ARobotNotSeenForPoseTimeoutIsLostAndLeftOut)
 {
   io->addRobot("w1", 1, 1);
   io->addRobot("w2", 5, 1);
-  io->offerPlan(plan(9, { mv(0, "w1", 2, 1), mv(1, "w1", 1, 1), mv(2, "w1", 2, 1), mv(3, "w1", 1, 1),
-                          mv(4, "w1", 2, 1), mv(5, "w1", 1, 1), mv(8, "w2", 5, 2) }));
+  io->offerPlan(plan(9, { mv(0, "w1", 2, 1), mv(1, "w1", 1, 1), mv(2, "w1", 2, 1), mv(3, "w1", 1, 1), mv(4, "w1", 2, 1),
+                          mv(5, "w1", 1, 1), mv(8, "w2", 5, 2) }));
   io->at(1.0, [&] { io->robot("w2").visible = false; });
   io->on_replan = [](const ReplanRequest& r) { return answer(plan(r.from_step + 1, { mv(r.from_step, "w1", 2, 2) })); };
   const RunOutcome out = run();
@@ -684,8 +686,8 @@ TEST_F(ExecutorTest, ARobotThePoseSourceNeverSawIsOnlyUnchecked)
 {
   io->addRobot("w1", 1, 1);
   io->robot("w2").has_pose = false;  // e.g. no tag on it
-  io->offerPlan(plan(6, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1),
-                          mv(4, "w1", 5, 2), mv(5, "w2", 1, 2) }));
+  io->offerPlan(plan(6, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1), mv(4, "w1", 5, 2),
+                          mv(5, "w2", 1, 2) }));
   EXPECT_EQ(run().state, "done") << io->last().detail;
   EXPECT_TRUE(io->replans.empty());
   EXPECT_TRUE(io->logged(LogLevel::WARN, "no pose of w2 yet"));
@@ -718,9 +720,9 @@ TEST_F(ExecutorTest, ABorrowedRobotIsBoundOnArrivalAndCommandedByItsRealName)
     a.borrowed_as = "borrowed:wet_worker:1";
     io->arrive(a);
   });
-  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2),
-                          chargeAct(3, "c1", "borrowed:wet_worker:1") },
-                     { commit("borrow", "wet_worker", 1, 2) }));
+  io->offerPlan(
+      plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), chargeAct(3, "c1", "borrowed:wet_worker:1") },
+           { commit("borrow", "wet_worker", 1, 2) }));
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
   EXPECT_EQ(actions(io->robot("iw1")), (std::vector<std::string>{ "2:move to (1,2)" }));
@@ -736,8 +738,8 @@ TEST_F(ExecutorTest, ABorrowedRobotThatNeverArrivesIsReplannedWithout)
   io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
                      { commit("borrow", "wet_worker", 1, 2) }));
   io->on_replan = [](const ReplanRequest&) {
-    return answer(plan(5, { mv(2, "w1", 3, 1), mv(3, "w1", 3, 2), mv(4, "w1", 2, 2) },
-                       { commit("borrow", "wet_worker", 1, 2) }));
+    return answer(
+        plan(5, { mv(2, "w1", 3, 1), mv(3, "w1", 3, 2), mv(4, "w1", 2, 2) }, { commit("borrow", "wet_worker", 1, 2) }));
   };
   io->at(23.0, [&] {  // too late: the team goes on without it
     Arrival a;
@@ -780,9 +782,8 @@ TEST_F(ExecutorTest, ALendIsPublishedAndTheRobotLeavesTheTeam)
   io->addRobot("w2", 1, 1);
   io->robot("w1").script = { succeeds(0.5), succeeds(0.5), succeeds(0.5), fails("w1: blocked") };
   const std::vector<Commitment> lend = { commit("lend", "wet_worker", 1, 1) };
-  io->offerPlan(plan(5, { mv(0, "w1", 2, 1), lendAct(1, "w2"), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1),
-                          mv(3, "w1", 5, 1) },
-                     lend));
+  io->offerPlan(
+      plan(5, { mv(0, "w1", 2, 1), lendAct(1, "w2"), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1) }, lend));
   io->on_replan = [&](const ReplanRequest&) { return answer(plan(5, { mv(3, "w1", 4, 2) }, lend)); };
   EXPECT_EQ(run().state, "done") << io->last().detail;
   ASSERT_EQ(io->transfers.size(), 1u);
@@ -812,8 +813,8 @@ TEST_F(ExecutorTest, AVanishedServerIsSeenInSecondsAndTheTaskReissuedWhenItIsBac
   ASSERT_GE(seen, 0.0);
   EXPECT_LE(seen - killed_at, s.server_lost_s + 0.1) << "a dead driver must cost seconds, not the step timeout";
   EXPECT_GE(io->firstDetail("move to (3,1) re-issued after its action server came back"), killed_at + 8.0);
-  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)",
-                                                                 "1:move to (3,1)", "2:move to (4,1)" }));
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "1:move to (3,1)", "2:move to (4,1)" }));
   EXPECT_TRUE(io->replans.empty());
 }
 
@@ -942,8 +943,8 @@ protected:
     io->addRobot("w1", 1, 1);
     io->robot("w1").usual = succeeds(1.0);
     io->grid(perceived({}));
-    io->offerPlan(plan(5, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1),
-                            mv(4, "w1", 5, 2) }));
+    io->offerPlan(
+        plan(5, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1), mv(4, "w1", 5, 2) }));
   }
 };
 
@@ -961,7 +962,8 @@ TEST_F(ObstacleTest, AnObstacleOnTheRemainingPlanStopsTheTeamAtTheNextBoundaryAn
   EXPECT_EQ(inRequest(r, "w1")->cell, makeCell(2, 1));
   EXPECT_TRUE(hasCell(r.extra_obstacles, 4, 1));
   EXPECT_EQ(io->robot("w1").cancels, 0);
-  EXPECT_TRUE(contains(io->last().detail, "replanned at step 1 (obstacle at (4,1) on the plan: w1 enters (4,1) at step 2)"))
+  EXPECT_TRUE(
+      contains(io->last().detail, "replanned at step 1 (obstacle at (4,1) on the plan: w1 enters (4,1) at step 2)"))
       << io->last().detail;
   for (const auto& t : io->robot("w1").sent)
     EXPECT_FALSE(t.action == "move" && t.to == makeCell(4, 1)) << "w1 was sent into the obstacle";
@@ -971,7 +973,9 @@ TEST_F(ObstacleTest, AnObstacleADiagonalMovePassesIsOnThePlan)
 {
   io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 2), mv(2, "w1", 4, 2) }));
   io->at(0.6, [&] { io->grid(perceived({ makeCell(3, 1) })); });
-  io->on_replan = [](const ReplanRequest&) { return answer(plan(4, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w1", 4, 2) })); };
+  io->on_replan = [](const ReplanRequest&) {
+    return answer(plan(4, { mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w1", 4, 2) }));
+  };
   EXPECT_EQ(run().state, "done") << io->last().detail;
   ASSERT_EQ(io->replans.size(), 1u);
   EXPECT_TRUE(contains(io->last().detail, "w1's diagonal move (2,1)->(3,2) at step 1 passes (3,1)"))
@@ -981,7 +985,7 @@ TEST_F(ObstacleTest, AnObstacleADiagonalMovePassesIsOnThePlan)
 TEST_F(ObstacleTest, AnObstacleAwayFromThePlanOrRemovedCausesNoReplan)
 {
   io->at(0.6, [&] { io->grid(perceived({ makeCell(1, 3), makeCell(2, 1) })); });  // away, and behind w1 at step 1
-  io->at(2.5, [&] { io->grid(perceived({})); });                                 // removed
+  io->at(2.5, [&] { io->grid(perceived({})); });                                  // removed
   io->on_replan = [](const ReplanRequest&) { return answer(plan(5, {})); };
   EXPECT_EQ(run().state, "done") << io->last().detail;
   EXPECT_TRUE(io->replans.empty());

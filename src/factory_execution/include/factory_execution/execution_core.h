@@ -120,8 +120,9 @@ struct PlanHit
   int step = -1;
   Cell cell;
   Cell from, to;
-  bool passes = false;  // true: a diagonal move passes the cell; false: the robot enters it
-  std::string describe() const;  // "w1 enters (3,2) at step 5" / "w1's diagonal move (2,1)->(3,2) at step 5 passes (3,1)"
+  bool passes = false;           // true: a diagonal move passes the cell; false: the robot enters it
+  std::string describe() const;  // "w1 enters (3,2) at step 5" / "w1's diagonal move (2,1)->(3,2) at step 5 passes
+                                 // (3,1)"
 };
 // `start` gives each robot's cell at from_step (borrowed robots that have not arrived are
 // absent: their first move's origin is unknown). A cell under a robot at from_step is not an

@@ -68,10 +68,10 @@ enum class TaskState
 // Why a task failed (factory_msgs/RobotTaskResult codes).
 enum class TaskFailure
 {
-  OTHER,           // no code (e.g. the server aborted without a result)
-  TIMEOUT,         // the driver's own timeout
-  STALLED,         // no progress: the robot could not get there
-  LINK_LOST,       // the driver cannot reach its hardware (link down, no odometry yet)
+  OTHER,      // no code (e.g. the server aborted without a result)
+  TIMEOUT,    // the driver's own timeout
+  STALLED,    // no progress: the robot could not get there
+  LINK_LOST,  // the driver cannot reach its hardware (link down, no odometry yet)
   LOW_BATTERY,
   PREEMPTED,
   INVALID_GOAL,    // e.g. a cell outside the workspace
@@ -92,8 +92,8 @@ struct TaskPoll
 // Whether a robot's `execute` action server can be talked to.
 struct ServerLink
 {
-  bool connected = false;      // actionlib's isServerConnected
-  double status_age_s = 1e9;   // [s] since the server's last status message
+  bool connected = false;     // actionlib's isServerConnected
+  double status_age_s = 1e9;  // [s] since the server's last status message
 };
 
 // A robot's pose in map from the pose source (tf or robot_poses), with its age.
@@ -285,14 +285,14 @@ private:
   std::map<std::string, std::string> robot_types_;
   StateTracker tracker_;
   BindingTable bindings_;
-  std::set<std::string> given_up_;  // borrowed robots that did not arrive in time
+  std::set<std::string> given_up_;              // borrowed robots that did not arrive in time
   std::map<std::string, std::string> dropped_;  // robots out of the team (driver gone, lost) -> why
-  std::vector<Cell> blocked_;       // targets of moves that could not get there (advice for the planner)
-  std::vector<Cell> dropped_cells_;  // cells of robots that left the plan: they are still there
-  ObstacleSnapshot obstacles_;      // the latest grid
-  std::set<Cell> known_occupied_;   // occupied cells already looked at
-  std::map<std::string, double> last_seen_;  // plan name -> [s] when last seen
-  std::set<std::string> unseen_warned_;          // robots without any pose so far (warned once)
+  std::vector<Cell> blocked_;                   // targets of moves that could not get there (advice for the planner)
+  std::vector<Cell> dropped_cells_;             // cells of robots that left the plan: they are still there
+  ObstacleSnapshot obstacles_;                  // the latest grid
+  std::set<Cell> known_occupied_;               // occupied cells already looked at
+  std::map<std::string, double> last_seen_;     // plan name -> [s] when last seen
+  std::set<std::string> unseen_warned_;         // robots without any pose so far (warned once)
   // Where a robot should be when not on its cell centre: its measured pose after a deviation,
   // until its next move succeeds (so one deviation is not reported again at every boundary).
   std::map<std::string, factory_geometry::Point2D> reference_;
