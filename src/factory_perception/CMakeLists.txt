@@ -18,6 +18,69 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 
 # =========================================================== obstacle detection (Kinect, PCL)
 # PCL headers compile slowly: PCL stays in few translation units.
+find_package(PCL 1.10 REQUIRED COMPONENTS common filters io sample_consensus segmentation)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+pkg_check_modules(FREENECT REQUIRED libfreenect)
+
+# ROS-free obstacle library: cloud checks, camera poses, the team's workspace, the detector
+# (the only PCL filters/segmentation unit), PCD reading, depth -> cloud, synthetic scenes and
+# the offline tool's logic.
+add_library(${PROJECT_NAME}_obstacles
+  src/camera_pose.cpp
+  src/cloud_view.cpp
+  src/depth_cloud.cpp
+  src/detect_obstacles_tool.cpp
+  src/obstacle_detector.cpp
+  src/pcd_cloud.cpp
+  src/synthetic_scene.cpp
+  src/team_workspace.cpp
+)
+target_include_directories(${PROJECT_NAME}_obstacles SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
+target_compile_definitions(${PROJECT_NAME}_obstacles PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(${PROJECT_NAME}_obstacles ${factory_geometry_LIBRARIES} ${PCL_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_obstacles PRIVATE -Wall -Wextra)
+
+# <team>/obstacle_detector: the thin node (no PCL headers).
+add_executable(obstacle_detector src/obstacle_detector_node.cpp)
+add_dependencies(obstacle_detector ${catkin_EXPORTED_TARGETS})
+target_link_libraries(obstacle_detector ${PROJECT_NAME}_obstacles ${catkin_LIBRARIES})
+target_compile_options(obstacle_detector PRIVATE -Wall -Wextra)
+
+# kinect_node: libfreenect registered depth -> organised PointCloud2.
+add_executable(kinect_node src/kinect_node.cpp)
+add_dependencies(kinect_node ${catkin_EXPORTED_TARGETS})
+target_include_directories(kinect_node SYSTEM PRIVATE ${FREENECT_INCLUDE_DIRS})
+target_link_libraries(kinect_node ${PROJECT_NAME}_obstacles ${catkin_LIBRARIES} ${FREENECT_LIBRARIES})
+target_compile_options(kinect_node PRIVATE -Wall -Wextra)
+
+# Offline tool and benchmark: no roscore.
+add_executable(detect_obstacles src/detect_obstacles.cpp)
+target_link_libraries(detect_obstacles ${PROJECT_NAME}_obstacles)
+target_compile_options(detect_obstacles PRIVATE -Wall -Wextra)
+add_executable(bench_obstacles src/bench_obstacles.cpp)
+target_link_libraries(bench_obstacles ${PROJECT_NAME}_obstacles)
+target_compile_options(bench_obstacles PRIVATE -Wall -Wextra)
+
+install(TARGETS ${PROJECT_NAME}_obstacles
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS obstacle_detector kinect_node detect_obstacles bench_obstacles
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # Unit tests: no roscore. The PCD fixtures are written with PCL's own writers.
+  catkin_add_gtest(test_obstacle_detector test/test_obstacle_detector.cpp)
+  target_link_libraries(test_obstacle_detector ${PROJECT_NAME}_obstacles)
+  catkin_add_gtest(test_obstacle_inputs test/test_obstacle_inputs.cpp)
+  target_link_libraries(test_obstacle_inputs ${PROJECT_NAME}_obstacles)
+  catkin_add_gtest(test_obstacle_tool test/test_obstacle_tool.cpp)
+  target_include_directories(test_obstacle_tool SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(test_obstacle_tool PRIVATE ${PCL_DEFINITIONS})
+  target_link_libraries(test_obstacle_tool ${PROJECT_NAME}_obstacles ${PCL_LIBRARIES})
+endif()
 
 # =========================================================== AprilTag localisation (OpenCV)
 

@@ -1,0 +1,50 @@
+// A team's workspace as the obstacle detector needs it, read from a scenario file or from the
+// team's share (`cogfactory view SCENARIO --team TEAM`, the `~scenario_yaml` of team nodes).
+// ROS-free. The full scenario rules are checked by `cogfactory check-scenario`; this reader
+// checks the keys it uses and names the file, the YAML path and what was found.
+#ifndef FACTORY_PERCEPTION_TEAM_WORKSPACE_H
+#define FACTORY_PERCEPTION_TEAM_WORKSPACE_H
+
+#include <factory_geometry/workspace_geometry.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace factory_perception
+{
+class WorkspaceError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TeamRobot
+{
+  std::string name;
+  std::string type;
+  double radius = 0.15;  // [m] footprint radius of its type (scenario default 0.15)
+  factory_geometry::Cell start;
+};
+
+struct TeamWorkspace
+{
+  std::string team;
+  factory_geometry::WorkspaceGeometry geometry;  // width, height, cell size, origin in map
+  std::vector<factory_geometry::Cell> obstacles;  // static, from the scenario
+  std::vector<TeamRobot> robots;
+  double max_robot_radius = 0.15;  // [m] over the scenario's robot types, for robots of other teams
+
+  // [m] extent of the grid in the workspace frame.
+  double widthM() const;
+  double heightM() const;
+};
+
+// `source` names the text in errors (a file name or "~scenario_yaml"). An empty `team` takes
+// the only team of a share. Throws WorkspaceError.
+TeamWorkspace parseTeamWorkspace(const std::string& yaml_text, const std::string& source, const std::string& team);
+TeamWorkspace loadTeamWorkspace(const std::string& path, const std::string& team);
+
+}  // namespace factory_perception
+
+#endif  // FACTORY_PERCEPTION_TEAM_WORKSPACE_H

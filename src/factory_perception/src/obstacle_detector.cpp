@@ -1,0 +1,606 @@
+// The one translation unit of the obstacle library that includes PCL's filters and
+// segmentation (they compile slowly).
+#include <factory_perception/obstacle_detector.h>
+
+#include <pcl/filters/crop_box.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/common/transforms.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+namespace factory_perception
+{
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+std::string checkSettings(const ObstacleDetectorSettings& s)
+{
+  std::ostringstream out;
+  auto bad = [&out](const char* name, double value, const char* rule) {
+    out << name << ": " << value << " " << rule;
+    return out.str();
+  };
+  if (!(s.min_height > 0.0))
+    return bad("min_height", s.min_height, "must be > 0 m (the floor is z = 0)");
+  if (!(s.max_height > s.min_height))
+    return bad("max_height", s.max_height, "must be above min_height");
+  if (!(s.floor_band >= 0.0))
+    return bad("floor_band", s.floor_band, "must be >= 0 m");
+  if (!(s.column_size > 0.0))
+    return bad("column_size", s.column_size, "must be > 0 m");
+  if (!(s.min_column_fill > 0.0 && s.min_column_fill <= 1.0))
+    return bad("min_column_fill", s.min_column_fill, "must be in (0, 1]");
+  {
+    const std::string camera = checkIntrinsics(s.camera);
+    if (!camera.empty())
+      return "camera: " + camera;
+  }
+  if (s.min_column_points < 1)
+    return bad("min_column_points", s.min_column_points, "must be >= 1");
+  if (!(s.column_obstacle_ratio > 0.0 && s.column_obstacle_ratio <= 1.0))
+    return bad("column_obstacle_ratio", s.column_obstacle_ratio, "must be in (0, 1]");
+  if (!(s.min_visible_fraction > 0.0 && s.min_visible_fraction <= 1.0))
+    return bad("min_visible_fraction", s.min_visible_fraction, "must be in (0, 1]");
+  if (!(s.edge_margin >= 0.0))
+    return bad("edge_margin", s.edge_margin, "must be >= 0 m");
+  if (!(s.min_evidence > 0.0 && s.min_evidence <= 1.0))
+    return bad("min_evidence", s.min_evidence, "must be in (0, 1]");
+  if (s.min_obstacle_columns < 1)
+    return bad("min_obstacle_columns", s.min_obstacle_columns, "must be >= 1");
+  if (s.frames_to_occupy < 1)
+    return bad("frames_to_occupy", s.frames_to_occupy, "must be >= 1 (2 or more keeps one-frame blips out)");
+  if (s.frames_to_free < 1)
+    return bad("frames_to_free", s.frames_to_free, "must be >= 1");
+  if (!(s.robot_margin >= 0.0))
+    return bad("robot_margin", s.robot_margin, "must be >= 0 m");
+  if (!(s.min_valid_fraction >= 0.0 && s.min_valid_fraction < 1.0))
+    return bad("min_valid_fraction", s.min_valid_fraction, "must be in [0, 1)");
+  if (s.fit_floor)
+  {
+    if (!(s.floor_fit_band > 0.0))
+      return bad("floor_fit_band", s.floor_fit_band, "must be > 0 m");
+    if (!(s.floor_voxel > 0.0))
+      return bad("floor_voxel", s.floor_voxel, "must be > 0 m");
+    if (!(s.floor_distance > 0.0))
+      return bad("floor_distance", s.floor_distance, "must be > 0 m");
+    if (s.floor_iterations < 1)
+      return bad("floor_iterations", s.floor_iterations, "must be >= 1");
+    if (s.min_floor_inliers < 3)
+      return bad("min_floor_inliers", s.min_floor_inliers, "must be >= 3");
+    if (!(s.max_floor_tilt > 0.0 && s.max_floor_tilt < M_PI / 2))
+      return bad("max_floor_tilt", s.max_floor_tilt, "must be in (0, pi/2) rad");
+    if (!(s.max_floor_offset > 0.0))
+      return bad("max_floor_offset", s.max_floor_offset, "must be > 0 m");
+    if (!(s.refit_offset > 0.0))
+      return bad("refit_offset", s.refit_offset, "must be > 0 m");
+    if (s.refit_frames < 1 || s.refit_retry_frames < 1)
+      return bad("refit_frames", std::min(s.refit_frames, s.refit_retry_frames),
+                 "must be >= 1 (refit_frames and refit_retry_frames)");
+  }
+  return "";
+}
+
+namespace
+{
+Eigen::Affine3f toEigen(const RigidTransform& t)
+{
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+      m(i, j) = static_cast<float>(t.r[i * 3 + j]);
+    m(i, 3) = static_cast<float>(t.t[i]);
+  }
+  return Eigen::Affine3f(m);
+}
+
+// The rotation taking the unit normal n onto +z, and the shift putting the plane at z = 0.
+RigidTransform floorCorrection(double a, double b, double c, double d)
+{
+  RigidTransform t;
+  const double s = std::sqrt(a * a + b * b);  // |n x z|
+  if (s > 1e-12)
+  {
+    // Rodrigues about the unit axis k = (b, -a, 0) / s by the angle acos(c)
+    const double kx = b / s, ky = -a / s, cos_t = c, sin_t = s, v = 1 - cos_t;
+    t.r = { cos_t + kx * kx * v, kx * ky * v,          ky * sin_t,  //
+            kx * ky * v,         cos_t + ky * ky * v,  -kx * sin_t,  //
+            -ky * sin_t,         kx * sin_t,           cos_t };
+  }
+  t.t = { 0.0, 0.0, d };
+  return t;
+}
+}  // namespace
+
+struct ObstacleDetector::Impl
+{
+  struct Track
+  {
+    int hits = 0;    // consecutive frames with evidence
+    int misses = 0;  // consecutive frames seen without evidence
+    bool occupied = false;
+  };
+
+  TeamWorkspace ws;
+  ObstacleDetectorSettings s;
+  int width = 0, height = 0, k = 1;  // cells, columns per cell edge
+  double cell = 0.5, column = 0.05;
+  std::vector<bool> is_static;
+  std::vector<bool> in_edge;     // per column: within edge_margin of the grid's outer edge
+  std::vector<int> usable;       // per cell: columns outside the edge band
+  std::vector<Track> tracks;
+  std::vector<bool> visible;
+  std::vector<bool> under_robot;
+  FloorFit floor;
+  // expected floor points per column, for the pose and correction they were computed for
+  std::vector<float> expected;
+  RigidTransform expected_for;
+  std::uint32_t expected_width = 0, expected_height = 0;
+  bool have_expected = false;
+
+  // Casts every pixel's ray onto z = 0 and counts the hits per column.
+  void computeExpected(const RigidTransform& to_workspace, std::uint32_t width, std::uint32_t height)
+  {
+    const int per_cell = k * k;
+    expected.assign(width_cells() * per_cell, 0.f);
+    PinholeIntrinsics cam = s.camera;
+    const double scale_x = double(width) / cam.width, scale_y = double(height) / cam.height;
+    cam.fx *= scale_x;
+    cam.cx = (cam.cx + 0.5) * scale_x - 0.5;
+    cam.fy *= scale_y;
+    cam.cy = (cam.cy + 0.5) * scale_y - 0.5;
+    const auto& r = to_workspace.r;
+    const double ox = to_workspace.t[0], oy = to_workspace.t[1], oz = to_workspace.t[2];
+    for (std::uint32_t v = 0; v < height; ++v)
+      for (std::uint32_t u = 0; u < width; ++u)
+      {
+        const double rx = (u - cam.cx) / cam.fx, ry = (v - cam.cy) / cam.fy;
+        const double dz = r[6] * rx + r[7] * ry + r[8];
+        if (dz > -1e-9)
+          continue;
+        const double t = -oz / dz;  // the depth, since the optical ray has z = 1
+        const double x = ox + t * (r[0] * rx + r[1] * ry + r[2]), y = oy + t * (r[3] * rx + r[4] * ry + r[5]);
+        const int col = columnOf(x, y);
+        if (col >= 0)
+          expected[col] += 1.f;
+      }
+    expected_for = to_workspace;
+    expected_width = width;
+    expected_height = height;
+    have_expected = true;
+  }
+
+  int width_cells() const { return width * height; }
+
+  // The column holding a workspace point, or -1 off the grid.
+  int columnOf(double x, double y) const
+  {
+    const factory_geometry::WorkspaceGeometry& g = ws.geometry;
+    const Cell c = g.cellAtLocal(x, y);
+    if (c.x < 1 || c.x > width || c.y < 1 || c.y > height)
+      return -1;
+    const factory_geometry::Point2D centre = g.cellCentreLocal(c);
+    const int sx = std::min(k - 1, std::max(0, int((x - (centre.x - cell / 2)) / column)));
+    const int sy = std::min(k - 1, std::max(0, int((y - (centre.y - cell / 2)) / column)));
+    return index(c) * k * k + sy * k + sx;
+  }
+  CameraPose fit_pose;
+  bool need_fit = true;
+  int drift_frames = 0;
+  int retry_in = 0;
+  // reused buffers
+  Cloud::Ptr raw{ new Cloud }, in_workspace{ new Cloud }, cropped{ new Cloud }, band{ new Cloud }, voxels{ new Cloud };
+  std::vector<int> total, above, floor_n;
+  std::vector<double> floor_sum;
+
+  int index(const Cell& c) const { return (c.y - 1) * width + (c.x - 1); }
+
+  bool fitFloor(const Cloud::ConstPtr& cloud)
+  {
+    floor.fits++;
+    pcl::CropBox<pcl::PointXYZ> crop;
+    crop.setMin(Eigen::Vector4f(0.f, 0.f, -float(s.floor_fit_band), 1.f));
+    crop.setMax(Eigen::Vector4f(float(ws.widthM()), float(ws.heightM()), float(s.floor_fit_band), 1.f));
+    crop.setInputCloud(cloud);
+    crop.filter(*band);
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setLeafSize(float(s.floor_voxel), float(s.floor_voxel), float(s.floor_voxel));
+    grid.setInputCloud(band);
+    grid.filter(*voxels);
+    std::ostringstream why;
+    if (int(voxels->size()) < s.min_floor_inliers)
+    {
+      why << "only " << voxels->size() << " floor samples within " << s.floor_fit_band
+          << " m of z = 0 in the workspace (need " << s.min_floor_inliers << "): is the camera pose right?";
+      floor.error = why.str();
+      return false;
+    }
+    pcl::SACSegmentation<pcl::PointXYZ> seg;  // fixed seed: deterministic
+    seg.setOptimizeCoefficients(true);
+    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setAxis(Eigen::Vector3f(0.f, 0.f, 1.f));
+    seg.setEpsAngle(s.max_floor_tilt);
+    seg.setDistanceThreshold(s.floor_distance);
+    seg.setMaxIterations(s.floor_iterations);
+    seg.setInputCloud(voxels);
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coefficients;
+    seg.segment(inliers, coefficients);
+    if (coefficients.values.size() != 4 || int(inliers.indices.size()) < s.min_floor_inliers)
+    {
+      why << "no floor plane: " << inliers.indices.size() << " of " << voxels->size() << " samples fit one (need "
+          << s.min_floor_inliers << ")";
+      floor.error = why.str();
+      return false;
+    }
+    // RANSAC's best plane is one of many near the floor, and the least squares refit on its
+    // inliers keeps some of its tilt (the inlier slab is cut off at an angle): select and
+    // refit again until the plane settles
+    pcl::SampleConsensusModelPlane<pcl::PointXYZ> plane(voxels);
+    Eigen::VectorXf model(4), refined(4);
+    for (int i = 0; i < 4; ++i)
+      model[i] = coefficients.values[i];
+    for (int round = 0; round < 5; ++round)
+    {
+      plane.selectWithinDistance(model, s.floor_distance, inliers.indices);
+      plane.optimizeModelCoefficients(inliers.indices, model, refined);
+      const bool settled = (refined - model).norm() < 1e-5;
+      model = refined;
+      if (settled)
+        break;
+    }
+    plane.selectWithinDistance(model, s.floor_distance, inliers.indices);
+    double a = model[0], b = model[1], c = model[2], d = model[3];
+    const double n = std::sqrt(a * a + b * b + c * c);
+    a /= n, b /= n, c /= n, d /= n;
+    if (c < 0)
+      a = -a, b = -b, c = -c, d = -d;
+    const double tilt = std::acos(std::min(1.0, c));
+    const double offset = -(a * ws.widthM() / 2 + b * ws.heightM() / 2 + d) / c;
+    if (tilt > s.max_floor_tilt || std::fabs(offset) > s.max_floor_offset)
+    {
+      why << "the best plane is tilted " << tilt << " rad and " << offset << " m from z = 0 (limits "
+          << s.max_floor_tilt << " rad, " << s.max_floor_offset << " m): not the floor";
+      floor.error = why.str();
+      return false;
+    }
+    double sum2 = 0.0;
+    for (int i : inliers.indices)
+    {
+      const pcl::PointXYZ& p = (*voxels)[i];
+      const double dist = a * p.x + b * p.y + c * p.z + d;
+      sum2 += dist * dist;
+    }
+    floor.valid = true;
+    floor.tilt = tilt;
+    floor.offset = offset;
+    floor.inliers = static_cast<int>(inliers.indices.size());
+    floor.residual = std::sqrt(sum2 / inliers.indices.size());
+    floor.correction = floorCorrection(a, b, c, d);
+    floor.error.clear();
+    return true;
+  }
+};
+
+ObstacleDetector::ObstacleDetector(const TeamWorkspace& workspace, const ObstacleDetectorSettings& settings)
+  : impl_(new Impl)
+{
+  const std::string bad = checkSettings(settings);
+  if (!bad.empty())
+    throw std::invalid_argument(bad);
+  if (workspace.geometry.width < 1 || workspace.geometry.height < 1 || !(workspace.geometry.cell_size > 0.0))
+    throw std::invalid_argument("workspace of team '" + workspace.team + "' has no cells");
+  Impl& m = *impl_;
+  m.ws = workspace;
+  m.s = settings;
+  m.width = workspace.geometry.width;
+  m.height = workspace.geometry.height;
+  m.cell = workspace.geometry.cell_size;
+  m.k = std::max(1, int(std::lround(m.cell / settings.column_size)));
+  m.column = m.cell / m.k;
+  const int per_cell = m.k * m.k;
+  const int edge = int(std::ceil(settings.edge_margin / m.column - 1e-9));  // columns
+  m.in_edge.assign(m.width * m.height * per_cell, false);
+  m.usable.assign(m.width * m.height, 0);
+  for (int y = 1; y <= m.height; ++y)
+    for (int x = 1; x <= m.width; ++x)
+      for (int sy = 0; sy < m.k; ++sy)
+        for (int sx = 0; sx < m.k; ++sx)
+        {
+          const int gx = (x - 1) * m.k + sx, gy = (y - 1) * m.k + sy;
+          const bool near_edge = gx < edge || gy < edge || gx >= m.width * m.k - edge || gy >= m.height * m.k - edge;
+          const int ci = m.index(Cell{ x, y });
+          m.in_edge[ci * per_cell + sy * m.k + sx] = near_edge;
+          m.usable[ci] += near_edge ? 0 : 1;
+        }
+  for (int ci = 0; ci < m.width * m.height; ++ci)
+    if (m.usable[ci] == 0)
+      throw std::invalid_argument("edge_margin " + std::to_string(settings.edge_margin) +
+                                  " m leaves no column of a cell; make it smaller than half a cell");
+  m.is_static.assign(m.width * m.height, false);
+  for (const Cell& c : workspace.obstacles)
+    if (workspace.geometry.contains(c))
+      m.is_static[m.index(c)] = true;
+  m.tracks.assign(m.width * m.height, Impl::Track());
+  m.visible.assign(m.width * m.height, false);
+  m.under_robot.assign(m.width * m.height, false);
+  m.need_fit = settings.fit_floor;
+}
+
+ObstacleDetector::~ObstacleDetector() = default;
+
+FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& pose,
+                                      const std::vector<RobotFootprint>& robots, const std::string& expected_frame)
+{
+  Impl& m = *impl_;
+  const ObstacleDetectorSettings& s = m.s;
+  FrameResult result;
+  CloudExpectation expected{ s.cloud_width, s.cloud_height, expected_frame };
+  XyzOffsets at;
+  result.error = checkCloudLayout(view, expected, &at);
+  if (!result.error.empty())
+    return result;
+
+  // --- the finite points, unorganised (PCL's filters skip NaN anyway; this way they never see them)
+  const std::size_t n = std::size_t(view.width) * view.height;
+  Cloud& raw = *m.raw;
+  raw.resize(n);
+  std::size_t kept = 0;
+  for (std::uint32_t row = 0; row < view.height; ++row)
+  {
+    const std::uint8_t* p = view.data + std::size_t(row) * view.row_step;
+    for (std::uint32_t col = 0; col < view.width; ++col, p += view.point_step)
+    {
+      float xyz[3];
+      std::memcpy(&xyz[0], p + at.x, 4);
+      std::memcpy(&xyz[1], p + at.y, 4);
+      std::memcpy(&xyz[2], p + at.z, 4);
+      if (std::isfinite(xyz[0]) && std::isfinite(xyz[1]) && std::isfinite(xyz[2]))
+        raw[kept++] = pcl::PointXYZ(xyz[0], xyz[1], xyz[2]);
+    }
+  }
+  raw.resize(kept);
+  raw.width = static_cast<std::uint32_t>(kept);
+  raw.height = 1;
+  raw.is_dense = true;
+  result.finite_points = static_cast<int>(kept);
+  if (kept == 0 || kept < s.min_valid_fraction * n)
+  {
+    std::ostringstream why;
+    why << "cloud has no usable depth: " << kept << " of " << n << " points finite (need "
+        << int(std::ceil(s.min_valid_fraction * n)) << "); is the sensor covered or blinded?";
+    result.error = why.str();
+    return result;
+  }
+
+  // --- floor plane: once, then only when the camera moved or the floor drifted
+  if (s.fit_floor)
+  {
+    if (m.floor.valid && (translationBetween(pose, m.fit_pose) > s.pose_change_translation ||
+                          rotationBetween(pose, m.fit_pose) > s.pose_change_rotation))
+      m.need_fit = true;
+    if (!m.floor.valid && m.retry_in > 0 && --m.retry_in == 0)
+      m.need_fit = true;
+    if (m.need_fit)
+    {
+      pcl::transformPointCloud(raw, *m.in_workspace, toEigen(toTransform(pose)));
+      m.fit_pose = pose;
+      m.need_fit = false;
+      m.drift_frames = 0;
+      result.refitted = true;
+      if (!m.fitFloor(m.in_workspace))
+      {
+        m.floor.valid = false;
+        m.floor.correction = RigidTransform();
+        m.retry_in = s.refit_retry_frames;
+      }
+    }
+  }
+  const RigidTransform to_workspace = compose(m.floor.correction, toTransform(pose));
+  pcl::transformPointCloud(raw, *m.in_workspace, toEigen(to_workspace));
+
+  // --- the workspace box and the height band
+  pcl::CropBox<pcl::PointXYZ> crop;
+  crop.setMin(Eigen::Vector4f(0.f, 0.f, -float(s.floor_band), 1.f));
+  crop.setMax(Eigen::Vector4f(float(m.ws.widthM()), float(m.ws.heightM()), float(s.max_height), 1.f));
+  crop.setInputCloud(m.in_workspace);
+  crop.filter(*m.cropped);
+  result.cropped_points = static_cast<int>(m.cropped->size());
+
+  // --- what the bare floor would give each column (organised clouds: one ray per pixel)
+  const bool organised = view.height > 1;
+  if (organised && (!m.have_expected || m.expected_width != view.width || m.expected_height != view.height ||
+                    m.expected_for.r != to_workspace.r || m.expected_for.t != to_workspace.t))
+    m.computeExpected(to_workspace, view.width, view.height);
+
+  // --- columns
+  const int cells = m.width * m.height, per_cell = m.k * m.k;
+  m.total.assign(cells * per_cell, 0);
+  m.above.assign(cells * per_cell, 0);
+  m.floor_n.assign(cells * per_cell, 0);
+  m.floor_sum.assign(cells * per_cell, 0.0);
+  for (const pcl::PointXYZ& p : *m.cropped)
+  {
+    const int col = m.columnOf(p.x, p.y);
+    if (col < 0)
+      continue;  // on the far edge of the box (half-open cells)
+    m.total[col]++;
+    if (p.z >= s.min_height)
+      m.above[col]++;
+    if (std::fabs(p.z) < s.floor_band)
+    {
+      m.floor_n[col]++;
+      m.floor_sum[col] += p.z;
+    }
+  }
+
+  // --- robots: the cell of each centre is cleared, cells the footprint touches are frozen
+  const factory_geometry::WorkspaceGeometry& g = m.ws.geometry;
+  std::vector<bool> robot_centre(cells, false);
+  std::fill(m.under_robot.begin(), m.under_robot.end(), false);
+  for (const RobotFootprint& r : robots)
+  {
+    const double reach = r.radius + s.robot_margin;
+    const Cell at_centre = g.cellAtLocal(r.x, r.y);
+    for (int y = 1; y <= m.height; ++y)
+      for (int x = 1; x <= m.width; ++x)
+      {
+        const factory_geometry::Point2D c = g.cellCentreLocal(Cell{ x, y });
+        const double dx = std::max(0.0, std::fabs(r.x - c.x) - m.cell / 2);
+        const double dy = std::max(0.0, std::fabs(r.y - c.y) - m.cell / 2);
+        if (dx * dx + dy * dy <= reach * reach)
+          m.under_robot[m.index(Cell{ x, y })] = true;
+      }
+    if (g.contains(at_centre) && at_centre.x >= 1 && at_centre.y >= 1)
+      robot_centre[m.index(at_centre)] = true;
+  }
+
+  // --- evidence and hysteresis
+  const std::vector<Cell> before = perceivedCells();
+  result.cells.resize(cells);
+  int floor_cells = 0;
+  for (int y = 1; y <= m.height; ++y)
+    for (int x = 1; x <= m.width; ++x)
+    {
+      const int ci = m.index(Cell{ x, y });
+      CellEvidence& e = result.cells[ci];
+      e.cell = Cell{ x, y };
+      int seen = 0, obstacle = 0, floor_n = 0;
+      double floor_sum = 0.0;
+      for (int j = ci * per_cell; j < (ci + 1) * per_cell; ++j)
+      {
+        if (m.in_edge[j])
+          continue;
+        // the count a seen column is judged against: the floor's expected, or its own
+        const double base = organised ? double(m.expected[j]) : double(m.total[j]);
+        if (base < s.min_column_points || m.total[j] < s.min_column_fill * base)
+          continue;
+        ++seen;
+        if (m.above[j] >= s.column_obstacle_ratio * base)
+          ++obstacle;
+        else
+        {
+          floor_n += m.floor_n[j];
+          floor_sum += m.floor_sum[j];
+        }
+      }
+      e.visible_fraction = double(seen) / m.usable[ci];
+      e.evidence = seen ? double(obstacle) / seen : 0.0;
+      e.obstacle_columns = obstacle;
+      e.visible = e.visible_fraction >= s.min_visible_fraction;
+      e.hit = e.visible && obstacle >= s.min_obstacle_columns && e.evidence >= s.min_evidence;
+      e.robot = m.under_robot[ci];
+      m.visible[ci] = e.visible;
+      Impl::Track& track = m.tracks[ci];
+      if (robot_centre[ci])
+        track = Impl::Track();
+      else if (!e.robot && e.visible)
+      {
+        if (e.hit)
+        {
+          track.misses = 0;
+          if (++track.hits >= s.frames_to_occupy)
+            track.occupied = true;
+        }
+        else
+        {
+          track.hits = 0;
+          if (++track.misses >= s.frames_to_free)
+            track.occupied = false;
+        }
+      }
+      // floor drift: the mean height of the floor columns (|z| < floor_band)
+      if (e.visible && !e.robot && floor_n >= 50)
+      {
+        ++floor_cells;
+        result.floor_drift = std::max(result.floor_drift, std::fabs(floor_sum / floor_n));
+      }
+    }
+  if (s.fit_floor && floor_cells > 0 && !result.refitted)
+  {
+    m.drift_frames = result.floor_drift > s.refit_offset ? m.drift_frames + 1 : 0;
+    if (m.drift_frames >= s.refit_frames)
+      m.need_fit = true;
+  }
+  result.changed = perceivedCells() != before;
+  result.ok = true;
+  return result;
+}
+
+CellState ObstacleDetector::state(const Cell& c) const
+{
+  const Impl& m = *impl_;
+  if (!m.ws.geometry.contains(c) || c.x < 1 || c.y < 1)
+    return CellState::Unknown;
+  const int i = m.index(c);
+  if (m.is_static[i] || m.tracks[i].occupied)
+    return CellState::Occupied;
+  return (m.visible[i] || m.under_robot[i]) ? CellState::Free : CellState::Unknown;
+}
+
+std::vector<CellState> ObstacleDetector::states() const
+{
+  std::vector<CellState> out;
+  for (int y = 1; y <= impl_->height; ++y)
+    for (int x = 1; x <= impl_->width; ++x)
+      out.push_back(state(Cell{ x, y }));
+  return out;
+}
+
+std::vector<Cell> ObstacleDetector::perceivedCells() const
+{
+  const Impl& m = *impl_;
+  std::vector<Cell> out;
+  for (int y = 1; y <= m.height; ++y)
+    for (int x = 1; x <= m.width; ++x)
+    {
+      const int i = m.index(Cell{ x, y });
+      if (m.tracks[i].occupied && !m.is_static[i])
+        out.push_back(Cell{ x, y });
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+const std::vector<Cell>& ObstacleDetector::staticCells() const
+{
+  return impl_->ws.obstacles;
+}
+
+const FloorFit& ObstacleDetector::floor() const
+{
+  return impl_->floor;
+}
+
+const TeamWorkspace& ObstacleDetector::workspace() const
+{
+  return impl_->ws;
+}
+
+const ObstacleDetectorSettings& ObstacleDetector::settings() const
+{
+  return impl_->s;
+}
+
+void ObstacleDetector::requestRefit()
+{
+  impl_->need_fit = impl_->s.fit_floor;
+}
+
+void ObstacleDetector::reset()
+{
+  for (Impl::Track& t : impl_->tracks)
+    t = Impl::Track();
+}
+
+}  // namespace factory_perception
