@@ -8,9 +8,17 @@ catkin_package()
 # Source files are not executable; these relays run them with the
 # workspace's Python, so rosrun finds exactly one program each.
 catkin_install_python(PROGRAMS
+  nodes/mock_kinect
   nodes/mock_nxt_brick
   nodes/mock_youbot
   nodes/mock_transport
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # ROS-free unit tests of the mocks' cores (pytest, no roscore).
+  catkin_run_tests_target(pytest unit pytest-unit.xml
+    COMMAND "env PYTHONDONTWRITEBYTECODE=1 ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

@@ -6,8 +6,9 @@
     Hardware mocks of the cognitive factory that sit at the hardware boundary:
     mock_youbot (the standard youBot topics), mock_nxt_brick (a LEGO NXT
     answering direct commands on a pseudo-terminal; also runs without a
-    roscore) and mock_transport (carries lent robots between pit stops), each
-    with fault injection from params.
+    roscore), mock_transport (carries lent robots between pit stops), each
+    with fault injection from params, and mock_kinect (a Kinect v1's organised
+    depth cloud of a team's floor, obstacles and robots, with its noise).
   </description>
   <maintainer email="dev@cogfactory.example">Cognitive Factory developers</maintainer>
   <license>BSD-3-Clause</license>
@@ -23,4 +24,6 @@
   <exec_depend>brics_actuator</exec_depend>
   <exec_depend>factory_msgs</exec_depend>
   <exec_depend>factory_planning</exec_depend>   <!-- scenario.Workspace: cell <-> map -->
+  <exec_depend>python3-numpy</exec_depend>
+  <test_depend>python3-pytest</test_depend>
 </package>

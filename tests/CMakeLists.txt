@@ -19,6 +19,7 @@ if(CATKIN_ENABLE_TESTING)
     test/factory_launch_check
     test/mediator_check
     test/mediator_unreachable_check
+    test/obstacle_detection_check
     test/team_planner_check
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -31,6 +32,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/factory_launch.test)
   add_rostest(test/mediator.test)
   add_rostest(test/mediator_unreachable.test)
+  add_rostest(test/obstacle_detection.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/workspace_publisher.test)
 endif()

@@ -16,6 +16,9 @@
   <test_depend>factory_execution</test_depend>
   <test_depend>factory_drivers</test_depend>
   <test_depend>factory_hardware_mocks</test_depend>
+  <test_depend>factory_perception</test_depend>
+  <test_depend>geometry_msgs</test_depend>
+  <test_depend>sensor_msgs</test_depend>
   <test_depend>nav_msgs</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>rosgraph</test_depend>

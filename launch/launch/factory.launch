@@ -3,7 +3,8 @@
        once per team), the mediator, optionally a bag and rviz. Headless and on mock hardware by
        default:
          roslaunch factory_bringup factory.launch scenario:=FILE hardware:=mock|real
-                   rviz:=true|false record:=true|false bag:=FILE.bag execute:=true|false -->
+                   rviz:=true|false record:=true|false bag:=FILE.bag execute:=true|false
+                   perception:=true|false -->
   <arg name="scenario" default="$(find factory_config)/scenarios/toy_factory.yaml"/>
   <arg name="hardware" default="mock"/>   <!-- mock | real: robot backends -->
   <arg name="rviz" default="false"/>      <!-- open rviz with config/rviz/factory.rviz -->
@@ -13,6 +14,7 @@
   <arg name="wait_for_teams" default="60.0"/>  <!-- [s] the mediator waits for every team -->
   <arg name="execute" default="true"/>    <!-- run the plan on the robots (false: plan only) -->
   <arg name="transport_delay" default="1.0"/>  <!-- [s] mock transport, pit stop to pit stop -->
+  <arg name="perception" default="false"/>  <!-- Kinect obstacle detection per team (docs/perception.md) -->
 
   <!-- Record first, so the latched plans and statuses are all in the bag. -->
   <include if="$(arg record)" file="$(find factory_bringup)/launch/record.launch">
@@ -26,6 +28,7 @@
     <param name="jobs" value="$(arg jobs)"/>
     <param name="execute" value="$(arg execute)"/>
     <param name="transport_delay" value="$(arg transport_delay)"/>
+    <param name="perception" value="$(arg perception)"/>
   </node>
 
   <include file="$(find factory_bringup)/launch/includes/mediator.launch">

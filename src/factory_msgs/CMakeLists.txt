@@ -18,7 +18,9 @@ add_message_files(FILES
   TransferEvent.msg
 )
 add_service_files(FILES
+  AddObstacle.srv
   Assign.srv
+  RemoveObstacle.srv
   Replan.srv
   TeamQuery.srv
   TeamQueryBatch.srv

@@ -12,10 +12,17 @@
   <arg name="execute" default="true"/>   <!-- run the executor (false: plan only) -->
   <arg name="step_duration" default="2.0"/>  <!-- [s] scenario factory.step_duration -->
   <arg name="workspaces" default=""/>    <!-- generated workspaces.yaml; empty: no deviation checks -->
+  <arg name="perception" default="false"/>  <!-- Kinect obstacle detection (includes/obstacle_detection.launch) -->
 
   <include file="$(find factory_bringup)/launch/includes/workspace.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="team" value="$(arg team)"/>
+    <arg name="perception" value="$(arg perception)"/>
+  </include>
+  <include if="$(arg perception)" file="$(find factory_bringup)/launch/includes/obstacle_detection.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="team" value="$(arg team)"/>
+    <arg name="hardware" value="$(arg hardware)"/>
   </include>
 
   <group ns="$(arg team)">

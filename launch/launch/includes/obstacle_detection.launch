@@ -1,0 +1,48 @@
+<launch>
+  <!-- One team's Kinect obstacle detection (issue 11, docs/perception.md): the Kinect
+       (hardware:=mock: mock_kinect renders the floor, obstacles and robots; hardware:=real:
+       kinect_node via libfreenect) and <team>/obstacle_detector, which publishes the latched
+       `obstacles` the team's planner and executor take (scenario + perceived cells),
+       `obstacle_grid` and `obstacle_markers`. With it, workspace_publisher's static obstacles
+       move to `static_obstacles` (team.launch), so `obstacles` has one publisher. -->
+  <arg name="scenario"/>                                 <!-- scenario YAML file -->
+  <arg name="team"/>                                     <!-- team name, also the namespace -->
+  <arg name="hardware" default="mock"/>                  <!-- mock | real -->
+  <!-- mounting calibration of this team's Kinect; empty: mock_kinect mounts itself where it
+       sees the whole grid (a real Kinect needs one) -->
+  <arg name="kinect_pose" default=""/>
+  <arg name="camera_info" default="$(find factory_config)/perception/kinect_depth.yaml"/>
+  <arg name="robot_pose_source" default="tf"/>           <!-- tf | robot_poses | ground_truth | none -->
+  <arg name="rate" default="10.0"/>                      <!-- [Hz] mock Kinect frames -->
+  <arg name="seed" default="1"/>                         <!-- mock Kinect noise seed -->
+  <arg name="launch_prefix" default=""/>
+
+  <group ns="$(arg team)">
+    <node if="$(eval hardware == 'mock')" name="mock_kinect" pkg="factory_hardware_mocks" type="mock_kinect"
+          clear_params="true" output="log">
+      <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_kinect.yaml"/>
+      <rosparam command="load" file="$(arg camera_info)" ns="camera_info"/>
+      <rosparam if="$(eval kinect_pose != '')" command="load" file="$(arg kinect_pose)"/>
+      <param name="scenario_yaml"
+             command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+      <param name="rate" value="$(arg rate)"/>
+      <param name="seed" value="$(arg seed)"/>
+    </node>
+  </group>
+  <include if="$(eval hardware == 'real')" file="$(find factory_perception)/launch/kinect.launch">
+    <arg name="team" value="$(arg team)"/>
+    <arg name="kinect_pose" value="$(arg kinect_pose)"/>
+    <arg name="camera_info" value="$(arg camera_info)"/>
+  </include>
+
+  <group ns="$(arg team)">
+    <node name="obstacle_detector" pkg="factory_perception" type="obstacle_detector" clear_params="true"
+          output="screen" launch-prefix="$(arg launch_prefix)">
+      <rosparam command="load" file="$(find factory_perception)/config/obstacle_detector.yaml"/>
+      <param name="scenario_yaml"
+             command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+      <param name="robot_pose_source" value="$(arg robot_pose_source)"/>
+      <remap from="diagnostics" to="/diagnostics"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,21 @@
+<launch>
+  <!-- A real Kinect v1 alone: kinect_node (libfreenect) publishing the registered depth as an
+       organised PointCloud2 on /<team>/kinect/depth/points, its camera_info, and the static tf
+       <team>/workspace -> <team>/kinect_link -> <team>/kinect_optical_frame from the mounting
+       calibration.
+         roslaunch factory_perception kinect.launch team:=team1 kinect_pose:=FILE.yaml -->
+  <arg name="team"/>                                   <!-- team name, also the namespace -->
+  <arg name="kinect_pose"/>                            <!-- mounting calibration (config/perception/kinect_pose_example.yaml) -->
+  <arg name="camera_info" default="$(find factory_config)/perception/kinect_depth.yaml"/>
+  <arg name="device" default="0"/>                     <!-- libfreenect device index -->
+  <arg name="rate" default="30.0"/>                    <!-- [Hz] publish at most this often -->
+  <group ns="$(arg team)">
+    <node name="kinect_node" pkg="factory_perception" type="kinect_node" clear_params="true" output="screen">
+      <param name="team" value="$(arg team)"/>
+      <param name="device" value="$(arg device)"/>
+      <param name="rate" value="$(arg rate)"/>
+      <rosparam command="load" file="$(arg kinect_pose)"/>
+      <rosparam command="load" file="$(arg camera_info)" ns="camera_info"/>
+    </node>
+  </group>
+</launch>
