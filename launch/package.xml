@@ -19,6 +19,7 @@
   <exec_depend>factory_execution</exec_depend>
   <exec_depend>factory_drivers</exec_depend>
   <exec_depend>factory_hardware_mocks</exec_depend>
+  <exec_depend>factory_perception</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rviz</exec_depend>  <!-- optional at run time: rviz:=true -->
 </package>

@@ -11,7 +11,9 @@ find_package(catkin REQUIRED COMPONENTS
 
 catkin_package(
   INCLUDE_DIRS include
-  CATKIN_DEPENDS factory_geometry factory_msgs geometry_msgs nav_msgs roscpp sensor_msgs std_msgs
+  LIBRARIES ${PROJECT_NAME}_obstacles
+  CATKIN_DEPENDS diagnostic_msgs factory_geometry factory_msgs geometry_msgs nav_msgs roscpp sensor_msgs std_msgs
+                 visualization_msgs
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS})
@@ -59,6 +61,7 @@ add_executable(detect_obstacles src/detect_obstacles.cpp)
 target_link_libraries(detect_obstacles ${PROJECT_NAME}_obstacles)
 target_compile_options(detect_obstacles PRIVATE -Wall -Wextra)
 add_executable(bench_obstacles src/bench_obstacles.cpp)
+target_include_directories(bench_obstacles PRIVATE test)  # the tests' synthetic scenes
 target_link_libraries(bench_obstacles ${PROJECT_NAME}_obstacles)
 target_compile_options(bench_obstacles PRIVATE -Wall -Wextra)
 
@@ -66,7 +69,7 @@ install(TARGETS ${PROJECT_NAME}_obstacles
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS obstacle_detector kinect_node detect_obstacles bench_obstacles
+install(TARGETS bench_obstacles detect_obstacles kinect_node obstacle_detector
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -29,6 +29,7 @@
   <depend>pcl_conversions</depend>
   <depend>libpcl-all-dev</depend>
   <depend>libfreenect</depend>
+  <depend>yaml-cpp</depend>
   <!-- AprilTag localisation -->
   <depend>apriltag</depend>
   <depend>cv_bridge</depend>
@@ -36,5 +37,6 @@
   <depend>camera_info_manager</depend>
   <depend>libopencv-dev</depend>
 
+  <exec_depend>factory_config</exec_depend>
   <test_depend>rostest</test_depend>
 </package>

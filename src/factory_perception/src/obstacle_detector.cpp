@@ -13,6 +13,7 @@
 #include <pcl/common/transforms.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -91,6 +92,16 @@ std::string checkSettings(const ObstacleDetectorSettings& s)
 
 namespace
 {
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point& t)
+{
+  const Clock::time_point now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
+
 Eigen::Affine3f toEigen(const RigidTransform& t)
 {
   Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
@@ -345,6 +356,8 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
   Impl& m = *impl_;
   const ObstacleDetectorSettings& s = m.s;
   FrameResult result;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point t = start;
   CloudExpectation expected{ s.cloud_width, s.cloud_height, expected_frame };
   XyzOffsets at;
   result.error = checkCloudLayout(view, expected, &at);
@@ -374,6 +387,7 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
   raw.height = 1;
   raw.is_dense = true;
   result.finite_points = static_cast<int>(kept);
+  result.timings.read = msSince(t);
   if (kept == 0 || kept < s.min_valid_fraction * n)
   {
     std::ostringstream why;
@@ -406,8 +420,10 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
       }
     }
   }
+  result.timings.floor_fit = msSince(t);
   const RigidTransform to_workspace = compose(m.floor.correction, toTransform(pose));
   pcl::transformPointCloud(raw, *m.in_workspace, toEigen(to_workspace));
+  result.timings.transform = msSince(t);
 
   // --- the workspace box and the height band
   pcl::CropBox<pcl::PointXYZ> crop;
@@ -416,12 +432,14 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
   crop.setInputCloud(m.in_workspace);
   crop.filter(*m.cropped);
   result.cropped_points = static_cast<int>(m.cropped->size());
+  result.timings.crop = msSince(t);
 
   // --- what the bare floor would give each column (organised clouds: one ray per pixel)
   const bool organised = view.height > 1;
   if (organised && (!m.have_expected || m.expected_width != view.width || m.expected_height != view.height ||
                     m.expected_for.r != to_workspace.r || m.expected_for.t != to_workspace.t))
     m.computeExpected(to_workspace, view.width, view.height);
+  result.timings.expected = msSince(t);
 
   // --- columns
   const int cells = m.width * m.height, per_cell = m.k * m.k;
@@ -443,6 +461,8 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
       m.floor_sum[col] += p.z;
     }
   }
+
+  result.timings.columns = msSince(t);
 
   // --- robots: the cell of each centre is cleared, cells the footprint touches are frozen
   const factory_geometry::WorkspaceGeometry& g = m.ws.geometry;
@@ -534,6 +554,8 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
   }
   result.changed = perceivedCells() != before;
   result.ok = true;
+  result.timings.cells = msSince(t);
+  result.timings.total = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return result;
 }
 

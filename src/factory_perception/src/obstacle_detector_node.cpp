@@ -280,13 +280,32 @@ private:
       ROS_WARN_THROTTLE(10.0, "%s: poses of %s older than %.1f s; masking their last known cells", team_.c_str(),
                         join(stale).c_str(), robot_pose_timeout_s_);
 
+    // --- the cloud's layout and frame, before tf or PCL see it
+    CloudView view;
+    view.data = msg->data.data();
+    view.size = msg->data.size();
+    view.width = msg->width;
+    view.height = msg->height;
+    view.point_step = msg->point_step;
+    view.row_step = msg->row_step;
+    view.is_bigendian = msg->is_bigendian;
+    view.frame_id = msg->header.frame_id;
+    for (const auto& f : msg->fields)
+      view.fields.push_back(CloudField{ f.name, f.offset, f.datatype, f.count });
+    const std::string bad = checkCloudLayout(view, CloudExpectation{ settings_.cloud_width, settings_.cloud_height,
+                                                                     camera_frame_ }, nullptr);
+    if (!bad.empty())
+    {
+      reject(bad);
+      return;
+    }
+
     // --- the cloud frame's pose in the workspace at the cloud's stamp
     CameraPose pose;
     try
     {
       const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(
-          workspace_frame_, msg->header.frame_id.empty() ? camera_frame_ : msg->header.frame_id, msg->header.stamp,
-          ros::Duration(tf_timeout_s_));
+          workspace_frame_, msg->header.frame_id, msg->header.stamp, ros::Duration(tf_timeout_s_));
       const auto& q = t.transform.rotation;
       pose = poseFromQuaternion(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z, q.x,
                                 q.y, q.z, q.w);
@@ -304,17 +323,6 @@ private:
                  info_sub_.getTopic().c_str(), settings_.camera.fx);
       detector_.reset(new ObstacleDetector(workspace_, settings_));
     }
-    CloudView view;
-    view.data = msg->data.data();
-    view.size = msg->data.size();
-    view.width = msg->width;
-    view.height = msg->height;
-    view.point_step = msg->point_step;
-    view.row_step = msg->row_step;
-    view.is_bigendian = msg->is_bigendian;
-    view.frame_id = msg->header.frame_id;
-    for (const auto& f : msg->fields)
-      view.fields.push_back(CloudField{ f.name, f.offset, f.datatype, f.count });
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<Cell> before = detector_->perceivedCells();
@@ -354,11 +362,19 @@ private:
     return out;
   }
 
+  // One warning per kind of problem every 5 s (a kind: the reason's first words), so a second
+  // problem is not hidden behind the first one's throttle.
   void reject(const std::string& why)
   {
     ++rejected_;
     last_error_ = why;
-    ROS_WARN_THROTTLE(5.0, "%s: cloud ignored, last good map kept: %s", team_.c_str(), why.c_str());
+    const std::string kind = why.substr(0, std::min<std::size_t>(why.size(), 20));
+    const ros::Time now = ros::Time::now();
+    auto it = warned_.find(kind);
+    if (it != warned_.end() && (now - it->second).toSec() < 5.0)
+      return;
+    warned_[kind] = now;
+    ROS_WARN("%s: cloud ignored, last good map kept: %s", team_.c_str(), why.c_str());
   }
 
   void publishGrid(const ros::Time& stamp, const std::vector<CellState>& states, bool obstacles_changed)
@@ -567,6 +583,7 @@ private:
   double ms_sum_ = 0.0;
   long ms_count_ = 0;
   std::string last_error_;
+  std::map<std::string, ros::Time> warned_;
 };
 
 }  // namespace factory_perception

@@ -130,6 +130,19 @@ struct FloorFit
   RigidTransform correction; // applied after the pose: the fitted floor becomes z = 0
 };
 
+// Where a frame's time went [ms], for the benchmark and the diagnostics.
+struct FrameTimings
+{
+  double read = 0.0;       // layout check, finite points out of the cloud
+  double floor_fit = 0.0;  // only in frames that fit the floor
+  double transform = 0.0;  // into the workspace frame (pcl::transformPointCloud)
+  double crop = 0.0;       // pcl::CropBox
+  double expected = 0.0;   // the floor's expected counts (only when the pose changed)
+  double columns = 0.0;    // binning the points into columns
+  double cells = 0.0;      // evidence, robots, hysteresis
+  double total = 0.0;
+};
+
 struct FrameResult
 {
   bool ok = false;
@@ -140,6 +153,7 @@ struct FrameResult
   bool refitted = false;   // the floor was fitted in this frame
   double floor_drift = 0.0;  // [m] largest |mean height| of a cell's floor columns in this frame
   bool changed = false;    // the perceived cells changed
+  FrameTimings timings;
 };
 
 class ObstacleDetector
