@@ -6,8 +6,10 @@ import pytest
 
 from factory_hardware_mocks.kinect_sim import (Box, Cylinder, KinectSim, PinholeModel, World, cell_box,
                                                default_body_pose, optical_pose, rotation)
+from factory_planning.scenario import Workspace
 
 POSE = (1.25, -0.4, 2.2, 0.0, 1.089, math.pi / 2)   # team1 of the toy factory, 5 x 3 cells of 0.5 m
+TEAM1 = Workspace(width=5, height=3, pit_stop=(1, 1), obstacles=frozenset({(3, 2)}), cell_size=0.5)
 
 
 def test_default_pose_sees_the_whole_grid_and_matches_the_detector_tests():
@@ -34,7 +36,8 @@ def test_noise_free_floor_comes_back_at_z_zero_in_the_optical_convention():
 
 
 def test_a_box_top_is_seen_at_its_height_and_its_edges_have_no_depth():
-    box = cell_box((3, 2), 0.5, 0.25, 0.05)
+    box = cell_box(TEAM1, (3, 2), 0.25, 0.05)
+    assert (box.min_x, box.min_y, box.max_x, box.max_y) == pytest.approx((1.05, 0.55, 1.45, 0.95))
     sim = KinectSim(PinholeModel(), POSE, depth_noise=0.0, dropout=0.0, quantise=False)
     w = sim.to_workspace(sim.frame([box], []))
     ok = np.isfinite(w[:, 2])
@@ -95,7 +98,7 @@ def test_optical_pose_looks_along_the_bodys_x():
 
 
 def test_world_add_and_remove_by_cell_box_and_name():
-    world = World(5, 3, 0.5, [(3, 2)])
+    world = World(TEAM1)
     assert len(world.boxes()) == 1
     a = world.add("", (4, 1), 0.0, [])
     assert a == "obstacle_1" and world.added[a].max_z == pytest.approx(0.20)

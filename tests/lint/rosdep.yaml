@@ -24,6 +24,8 @@ python3-dev:
   debian: [python3-dev]
 python3-matplotlib:
   debian: [python3-matplotlib]
+python3-numpy:
+  debian: [python3-numpy]
 python3-pytest:
   debian: [python3-pytest]
 python3-rospkg:

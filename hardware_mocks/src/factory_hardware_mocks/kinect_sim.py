@@ -14,6 +14,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from factory_planning.scenario import Cell, Workspace
+
 Pose6 = Tuple[float, float, float, float, float, float]   # x, y, z [m], roll, pitch, yaw [rad]
 
 DEPTH_NOISE = 2.85e-3      # sigma = DEPTH_NOISE * z^2 [m], Kinect v1
@@ -221,32 +223,33 @@ class KinectSim:
         return cloud.reshape(-1, 3).astype(np.float64) @ self.r.T + self.origin
 
 
-def cell_box(cell: Tuple[int, int], cell_size: float, height: float, inset: float) -> Box:
-    """A block over cell (x, y): DESIGN section 3's [(x-1)c, xc) x [(y-1)c, yc), `inset` in."""
-    x, y = cell
-    return Box((x - 1) * cell_size + inset, (y - 1) * cell_size + inset, 0.0,
-               x * cell_size - inset, y * cell_size - inset, height)
+def cell_box(workspace: Workspace, cell: Cell, height: float, inset: float) -> Box:
+    """A block over a cell of the workspace (DESIGN section 3 cells), `inset` in from its sides."""
+    cx, cy = workspace.cell_centre_local(cell)
+    half = workspace.cell_size / 2 - inset
+    return Box(cx - half, cy - half, 0.0, cx + half, cy + half, height)
 
 
 class World:
     """The mock's obstacles: the scenario's (fixed) and those added at run time (by name)."""
 
-    def __init__(self, width: int, height: int, cell_size: float, static_cells: Sequence[Tuple[int, int]],
-                 static_height: float = 0.25, inset: float = 0.05, obstacle_height: float = 0.20) -> None:
-        self.width, self.height, self.cell_size = width, height, cell_size
+    def __init__(self, workspace: Workspace, static_height: float = 0.25, inset: float = 0.05,
+                 obstacle_height: float = 0.20) -> None:
+        self.workspace = workspace
         self.inset, self.obstacle_height = inset, obstacle_height
-        self.static = [cell_box(c, cell_size, static_height, inset) for c in static_cells]
+        self.static = [cell_box(workspace, c, static_height, inset) for c in sorted(workspace.obstacles)]
         self.added: Dict[str, Box] = {}
         self._count = 0
 
-    def add(self, name: str, cell: Optional[Tuple[int, int]], height: float, box: Sequence[float]) -> str:
+    def add(self, name: str, cell: Optional[Cell], height: float, box: Sequence[float]) -> str:
         """Adds a block over `cell` (or `box` when cell is None); returns its name. ValueError names the problem."""
+        ws = self.workspace
         if cell is not None:
-            if not (1 <= cell[0] <= self.width and 1 <= cell[1] <= self.height):
-                raise ValueError(f"cell ({cell[0]},{cell[1]}) is off the {self.width}x{self.height} grid")
+            if not ws.inside(cell):
+                raise ValueError(f"cell ({cell[0]},{cell[1]}) is off the {ws.width}x{ws.height} grid")
             if height < 0:
                 raise ValueError(f"height {height} m is negative")
-            b = cell_box(cell, self.cell_size, height or self.obstacle_height, self.inset)
+            b = cell_box(ws, cell, height or self.obstacle_height, self.inset)
         else:
             if len(box) != 6:
                 raise ValueError(f"box has {len(box)} numbers; give min_x, min_y, min_z, max_x, max_y, max_z [m] "
@@ -265,7 +268,7 @@ class World:
         self.added[name] = b
         return name
 
-    def remove(self, name: str, cell: Optional[Tuple[int, int]]) -> List[str]:
+    def remove(self, name: str, cell: Optional[Cell]) -> List[str]:
         if name:
             if name not in self.added:
                 raise ValueError(f"no added obstacle named '{name}' (added: {', '.join(sorted(self.added)) or 'none'})")
@@ -274,8 +277,7 @@ class World:
         if cell is None:
             raise ValueError("give a name or a cell")
         gone = [n for n, b in self.added.items()
-                if (math.floor((b.min_x + b.max_x) / 2 / self.cell_size) + 1,
-                    math.floor((b.min_y + b.max_y) / 2 / self.cell_size) + 1) == tuple(cell)]
+                if self.workspace.cell_at_local(((b.min_x + b.max_x) / 2, (b.min_y + b.max_y) / 2)) == tuple(cell)]
         if not gone:
             raise ValueError(f"no added obstacle over cell ({cell[0]},{cell[1]})")
         for n in gone:

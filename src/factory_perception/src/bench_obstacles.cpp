@@ -119,10 +119,11 @@ int main(int argc, char** argv)
   {
     std::ofstream out(json);
     out << "{\"benchmark\": \"obstacles\", \"frames\": " << frames << ", \"median_ms\": " << median
-        << ", \"p95_ms\": " << p95 << ", \"first_frame_ms\": " << first_ms << ", \"stages_median_ms\": {\"read\": "
-        << percentile(read, 0.5) << ", \"transform\": " << percentile(transform, 0.5)
-        << ", \"crop\": " << percentile(crop, 0.5) << ", \"columns\": " << percentile(columns, 0.5)
-        << ", \"cells\": " << percentile(cells, 0.5) << "}, \"load_average\": \"" << loadAverage() << "\"}\n";
+        << ", \"p95_ms\": " << p95 << ", \"first_frame_ms\": " << first_ms
+        << ", \"stages_median_ms\": {\"read\": " << percentile(read, 0.5)
+        << ", \"transform\": " << percentile(transform, 0.5) << ", \"crop\": " << percentile(crop, 0.5)
+        << ", \"columns\": " << percentile(columns, 0.5) << ", \"cells\": " << percentile(cells, 0.5)
+        << "}, \"load_average\": \"" << loadAverage() << "\"}\n";
     if (!out)
     {
       std::fprintf(stderr, "bench_obstacles: cannot write %s\n", json.c_str());

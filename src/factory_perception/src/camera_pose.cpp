@@ -19,9 +19,15 @@ RigidTransform toTransform(const CameraPose& p)
   const double cy = std::cos(p.yaw), sy = std::sin(p.yaw);
   RigidTransform t;
   // Rz(yaw) * Ry(pitch) * Rx(roll)
-  t.r = { cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,  //
-          -sp,     cp * sr,                cp * cr };
+  t.r = { cy * cp,
+          cy * sp * sr - sy * cr,
+          cy * sp * cr + sy * sr,  //
+          sy * cp,
+          sy * sp * sr + cy * cr,
+          sy * sp * cr - cy * sr,  //
+          -sp,
+          cp * sr,
+          cp * cr };
   t.t = { p.x, p.y, p.z };
   return t;
 }

@@ -79,8 +79,8 @@ std::string checkCloudLayout(const CloudView& cloud, const CloudExpectation& exp
   }
   if (cloud.row_step < std::uint64_t(cloud.width) * cloud.point_step)
   {
-    out << "cloud row step " << cloud.row_step << " bytes is less than width x point step = "
-        << std::uint64_t(cloud.width) * cloud.point_step;
+    out << "cloud row step " << cloud.row_step
+        << " bytes is less than width x point step = " << std::uint64_t(cloud.width) * cloud.point_step;
     return out.str();
   }
   const std::uint64_t needed = std::uint64_t(cloud.row_step) * cloud.height;
@@ -105,7 +105,9 @@ CloudView XyzCloud::view() const
   v.point_step = 12;
   v.row_step = 12 * width;
   v.is_bigendian = hostIsBigEndian();
-  v.fields = { { "x", 0, CloudField::kFloat32, 1 }, { "y", 4, CloudField::kFloat32, 1 }, { "z", 8, CloudField::kFloat32, 1 } };
+  v.fields = { { "x", 0, CloudField::kFloat32, 1 },
+               { "y", 4, CloudField::kFloat32, 1 },
+               { "z", 8, CloudField::kFloat32, 1 } };
   v.frame_id = frame_id;
   return v;
 }

@@ -72,8 +72,9 @@ public:
       return "~team is empty and the node runs in the root namespace; launch it in <group ns=\"TEAM\">";
     std::vector<double> pose;
     if (!pnh_.getParam("kinect_pose", pose) || pose.size() != 6)
-      return "no ~kinect_pose [x, y, z, roll, pitch, yaw] (the mounting calibration of " + team_ +
-             "'s Kinect in " + team_ + "/workspace); load one: kinect_pose:=FILE.yaml "
+      return "no ~kinect_pose [x, y, z, roll, pitch, yaw] (the mounting calibration of " + team_ + "'s Kinect in " +
+             team_ +
+             "/workspace); load one: kinect_pose:=FILE.yaml "
              "(config/perception/kinect_pose_example.yaml, docs/perception.md)";
     body_ = CameraPose{ pose[0], pose[1], pose[2], pose[3], pose[4], pose[5] };
     std::vector<double> k;
@@ -109,16 +110,15 @@ public:
     freenect_select_subdevices(context_, FREENECT_DEVICE_CAMERA);
     const int devices = freenect_num_devices(context_);
     if (devices <= index)
-      return "no Kinect v1 found (" + std::to_string(devices) + " device(s), asked for index " +
-             std::to_string(index) +
+      return "no Kinect v1 found (" + std::to_string(devices) + " device(s), asked for index " + std::to_string(index) +
              "): plug it in with its power adapter, check `lsusb | grep 045e:02ae`, and that this user may use "
              "it (udev rule for Microsoft Xbox NUI Camera); or run hardware:=mock";
     if (freenect_open_device(context_, &device_, index) < 0)
       return "the Kinect at index " + std::to_string(index) +
              " could not be opened: another process holds it, or no permission (udev rule)";
     freenect_set_user(device_, this);
-    if (freenect_set_depth_mode(device_, freenect_find_depth_mode(FREENECT_RESOLUTION_MEDIUM,
-                                                                  FREENECT_DEPTH_REGISTERED)) < 0)
+    if (freenect_set_depth_mode(device_,
+                                freenect_find_depth_mode(FREENECT_RESOLUTION_MEDIUM, FREENECT_DEPTH_REGISTERED)) < 0)
       return "the Kinect refused the registered 640x480 depth mode";
     freenect_set_depth_callback(device_, &KinectNode::onDepth);
     if (freenect_start_depth(device_) < 0)
@@ -126,9 +126,9 @@ public:
 
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("kinect/depth/points", 1);
     info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("kinect/depth/camera_info", 1);
-    broadcaster_.sendTransform({ staticTransform(team_ + "/workspace", team_ + "/kinect_link", body_),
-                                 staticTransform(team_ + "/kinect_link", optical_frame_,
-                                                 CameraPose{ 0, 0, 0, -M_PI / 2, 0, -M_PI / 2 }) });
+    broadcaster_.sendTransform(
+        { staticTransform(team_ + "/workspace", team_ + "/kinect_link", body_),
+          staticTransform(team_ + "/kinect_link", optical_frame_, CameraPose{ 0, 0, 0, -M_PI / 2, 0, -M_PI / 2 }) });
     ROS_INFO("%s: Kinect %d streaming registered depth at %s", team_.c_str(), index, formatPose(body_).c_str());
     return "";
   }

@@ -123,9 +123,9 @@ RigidTransform floorCorrection(double a, double b, double c, double d)
   {
     // Rodrigues about the unit axis k = (b, -a, 0) / s by the angle acos(c)
     const double kx = b / s, ky = -a / s, cos_t = c, sin_t = s, v = 1 - cos_t;
-    t.r = { cos_t + kx * kx * v, kx * ky * v,          ky * sin_t,  //
-            kx * ky * v,         cos_t + ky * ky * v,  -kx * sin_t,  //
-            -ky * sin_t,         kx * sin_t,           cos_t };
+    t.r = { cos_t + kx * kx * v, kx * ky * v,         ky * sin_t,   //
+            kx * ky * v,         cos_t + ky * ky * v, -kx * sin_t,  //
+            -ky * sin_t,         kx * sin_t,          cos_t };
   }
   t.t = { 0.0, 0.0, d };
   return t;
@@ -146,8 +146,8 @@ struct ObstacleDetector::Impl
   int width = 0, height = 0, k = 1;  // cells, columns per cell edge
   double cell = 0.5, column = 0.05;
   std::vector<bool> is_static;
-  std::vector<bool> in_edge;     // per column: within edge_margin of the grid's outer edge
-  std::vector<int> usable;       // per cell: columns outside the edge band
+  std::vector<bool> in_edge;  // per column: within edge_margin of the grid's outer edge
+  std::vector<int> usable;    // per cell: columns outside the edge band
   std::vector<Track> tracks;
   std::vector<bool> visible;
   std::vector<bool> under_robot;

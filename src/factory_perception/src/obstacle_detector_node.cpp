@@ -154,8 +154,10 @@ public:
       {
         std::string topic = ground_truth_topic_;
         topic.replace(topic.find("{robot}"), 7, r.name);
-        truth_subs_.push_back(nh_.subscribe<nav_msgs::Odometry>(
-            topic, 5, [this, r](const nav_msgs::Odometry::ConstPtr& m) { onGroundTruth(r.name, *m); }));
+        truth_subs_.push_back(
+            nh_.subscribe<nav_msgs::Odometry>(topic, 5, [this, r](const nav_msgs::Odometry::ConstPtr& m) {
+              onGroundTruth(r.name, *m);
+            }));
       }
     cloud_sub_ = nh_.subscribe("kinect/depth/points", 1, &ObstacleDetectorNode::onCloud, this);
     diagnostics_timer_ = nh_.createTimer(ros::Duration(1.0), &ObstacleDetectorNode::onDiagnostics, this);
@@ -195,8 +197,8 @@ private:
     std::lock_guard<std::mutex> lock(poses_mutex_);
     for (const factory_msgs::RobotPose& p : m->poses)
     {
-      const factory_geometry::Point2D local = workspace_.geometry.toLocal(
-          factory_geometry::Point2D{ p.pose.position.x, p.pose.position.y });
+      const factory_geometry::Point2D local =
+          workspace_.geometry.toLocal(factory_geometry::Point2D{ p.pose.position.x, p.pose.position.y });
       poses_[p.robot] = TrackedPose{ local.x, local.y, p.header.stamp.isZero() ? m->header.stamp : p.header.stamp };
     }
   }
@@ -224,8 +226,8 @@ private:
       {
         const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(workspace_frame_, f, ros::Time(0));
         std::lock_guard<std::mutex> lock(poses_mutex_);
-        poses_[f.substr(0, f.size() - suffix.size())] =
-            TrackedPose{ t.transform.translation.x, t.transform.translation.y, t.header.stamp };
+        poses_[f.substr(0, f.size() - suffix.size())] = TrackedPose{ t.transform.translation.x,
+                                                                     t.transform.translation.y, t.header.stamp };
       }
       catch (const tf2::TransformException&)
       {
@@ -292,8 +294,9 @@ private:
     view.frame_id = msg->header.frame_id;
     for (const auto& f : msg->fields)
       view.fields.push_back(CloudField{ f.name, f.offset, f.datatype, f.count });
-    const std::string bad = checkCloudLayout(view, CloudExpectation{ settings_.cloud_width, settings_.cloud_height,
-                                                                     camera_frame_ }, nullptr);
+    const std::string bad =
+        checkCloudLayout(view, CloudExpectation{ settings_.cloud_width, settings_.cloud_height, camera_frame_ },
+                         nullptr);
     if (!bad.empty())
     {
       reject(bad);
@@ -304,8 +307,9 @@ private:
     CameraPose pose;
     try
     {
-      const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(
-          workspace_frame_, msg->header.frame_id, msg->header.stamp, ros::Duration(tf_timeout_s_));
+      const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(workspace_frame_, msg->header.frame_id,
+                                                                           msg->header.stamp,
+                                                                           ros::Duration(tf_timeout_s_));
       const auto& q = t.transform.rotation;
       pose = poseFromQuaternion(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z, q.x,
                                 q.y, q.z, q.w);
@@ -413,7 +417,8 @@ private:
       for (int x = 1; x <= workspace_.geometry.width; ++x)
       {
         const std::size_t i = std::size_t((y - 1) * workspace_.geometry.width + (x - 1));
-        const CellState s = i < states.size() ? states[i] : (fixed.count({ x, y }) ? CellState::Occupied : CellState::Unknown);
+        const CellState s = i < states.size() ? states[i]
+                                              : (fixed.count({ x, y }) ? CellState::Occupied : CellState::Unknown);
         grid.data.push_back(s == CellState::Occupied ? 100 : s == CellState::Free ? 0 : -1);
       }
     grid_pub_.publish(grid);
@@ -502,8 +507,7 @@ private:
       st.level = diagnostic_msgs::DiagnosticStatus::ERROR;
       st.message = "no cloud on " + cloud_sub_.getTopic();
       ROS_WARN_THROTTLE(5.0, "%s: no cloud on %s for %.1f s (expected every 0.1 s or faster)", team_.c_str(),
-                        cloud_sub_.getTopic().c_str(),
-                        (now - (last_cloud_.isZero() ? started_ : last_cloud_)).toSec());
+                        cloud_sub_.getTopic().c_str(), (now - (last_cloud_.isZero() ? started_ : last_cloud_)).toSec());
     }
     else if (!last_error_.empty())
     {

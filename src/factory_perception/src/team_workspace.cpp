@@ -114,8 +114,8 @@ TeamWorkspace parseTeamWorkspace(const std::string& yaml_text, const std::string
       index = static_cast<int>(i);
   }
   if (index < 0)
-    throw WorkspaceError(source + ": teams: " + (team.empty() ? std::string("several teams and none chosen") :
-                                                                "no team '" + team + "'") +
+    throw WorkspaceError(source + ": teams: " +
+                         (team.empty() ? std::string("several teams and none chosen") : "no team '" + team + "'") +
                          "; the teams are: " + names);
   const YAML::Node t = teams[index];
   const std::string path = "teams[" + std::to_string(index) + "]";

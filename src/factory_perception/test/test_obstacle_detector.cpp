@@ -54,9 +54,9 @@ TEST(ObstacleDetector, KnownBoxesGiveExactlyThoseCells)
   const TeamWorkspace ws = toyTeam();
   ObstacleDetector d(ws, ObstacleDetectorSettings());
   // a 3 cm high plate far away, a 10 cm box near, a 20 cm box across no boundary, in a corner cell
-  const SyntheticScene scene = sceneWith(ws, { boxInCell(ws, Cell{ 2, 3 }, 0.15, 0.03),
-                                               boxInCell(ws, Cell{ 4, 1 }, 0.12, 0.10),
-                                               boxInCell(ws, Cell{ 5, 3 }, 0.25, 0.20) });
+  const SyntheticScene scene =
+      sceneWith(ws, { boxInCell(ws, Cell{ 2, 3 }, 0.15, 0.03), boxInCell(ws, Cell{ 4, 1 }, 0.12, 0.10),
+                      boxInCell(ws, Cell{ 5, 3 }, 0.25, 0.20) });
   const FrameResult r = run(d, scene, 4, 100);
   EXPECT_EQ(hits(r), (std::set<std::pair<int, int>>{ { 2, 3 }, { 3, 2 }, { 4, 1 }, { 5, 3 } }));
   EXPECT_EQ(cellSet(d.perceivedCells()), (std::set<std::pair<int, int>>{ { 2, 3 }, { 4, 1 }, { 5, 3 } }));
@@ -210,8 +210,8 @@ TEST(ObstacleDetector, AHalfSeenCellIsJudgedOnWhatIsSeen)
   const TeamWorkspace ws = toyTeam();
   ObstacleDetector d(ws, ObstacleDetectorSettings());
   // a tall box in (2, 1) hides part of (2, 2) behind it; an object in the seen part of (2, 2)
-  const SyntheticScene scene = sceneWith(ws, { SceneBox{ 0.55, 0.30, 0.0, 0.95, 0.48, 0.6 },
-                                               SceneBox{ 0.85, 0.85, 0.0, 0.95, 0.95, 0.05 } });
+  const SyntheticScene scene =
+      sceneWith(ws, { SceneBox{ 0.55, 0.30, 0.0, 0.95, 0.48, 0.6 }, SceneBox{ 0.85, 0.85, 0.0, 0.95, 0.95, 0.05 } });
   const FrameResult r = run(d, scene, 3, 1000);
   const CellEvidence& half = r.cells[1 * 5 + 1];  // (2, 2)
   EXPECT_LT(half.visible_fraction, 0.9);
@@ -221,8 +221,8 @@ TEST(ObstacleDetector, AHalfSeenCellIsJudgedOnWhatIsSeen)
 TEST(ObstacleDetector, FloorFitCorrectsACalibrationAFewCentimetresOff)
 {
   const TeamWorkspace ws = toyTeam();
-  const SyntheticScene scene = sceneWith(ws, { boxInCell(ws, Cell{ 2, 3 }, 0.15, 0.03),
-                                               boxInCell(ws, Cell{ 4, 1 }, 0.15, 0.05) });
+  const SyntheticScene scene =
+      sceneWith(ws, { boxInCell(ws, Cell{ 2, 3 }, 0.15, 0.03), boxInCell(ws, Cell{ 4, 1 }, 0.15, 0.05) });
   CameraPose believed_body = kinectBody();
   believed_body.z += 0.04;       // 4 cm too high
   believed_body.pitch -= 0.008;  // 0.5 deg; more also shifts the boxes sideways, which no floor fit corrects

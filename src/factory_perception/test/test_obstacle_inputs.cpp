@@ -65,8 +65,8 @@ TEST(DepthCloud, APlaneFacingTheCameraAtKnownDistance)
   k.cx = 31.5;
   k.cy = 23.5;
   std::vector<std::uint16_t> depth(64 * 48, 2000);  // a wall 2 m ahead
-  depth[0] = 0;                                       // no return
-  depth[1] = 300;                                     // closer than the sensor's range
+  depth[0] = 0;                                     // no return
+  depth[1] = 300;                                   // closer than the sensor's range
   const XyzCloud c = depthToCloud(depth.data(), k, "team1/kinect_optical_frame");
   ASSERT_EQ(c.width, 64u);
   ASSERT_EQ(c.height, 48u);

@@ -54,36 +54,36 @@ struct ObstacleDetectorSettings
   // --- evidence
   // The depth camera's model: it says how many points the bare floor gives each column from the
   // current pose (the "expected" count), so evidence is normalised by what the camera could see.
-  PinholeIntrinsics camera;             // Kinect v1 registered depth by default; scaled to the cloud's size
-  double column_size = 0.05;            // [m] edge of the columns a cell is split into
-  int min_column_points = 3;            // a column the floor would give fewer points is out of view
-  double min_column_fill = 0.3;         // a column holding less of its expected points is hidden (unknown)
-  double column_obstacle_ratio = 0.5;   // points in the band, over the expected, that make an obstacle column
-  double min_visible_fraction = 0.25;   // a cell seen less than this is unknown this frame
+  PinholeIntrinsics camera;            // Kinect v1 registered depth by default; scaled to the cloud's size
+  double column_size = 0.05;           // [m] edge of the columns a cell is split into
+  int min_column_points = 3;           // a column the floor would give fewer points is out of view
+  double min_column_fill = 0.3;        // a column holding less of its expected points is hidden (unknown)
+  double column_obstacle_ratio = 0.5;  // points in the band, over the expected, that make an obstacle column
+  double min_visible_fraction = 0.25;  // a cell seen less than this is unknown this frame
   // [m] columns this close to the grid's outer edge give no evidence: depth noise runs along
   // the rays, and carries floor points from beyond the far edge into the box, lifted
   double edge_margin = 0.0;
-  double min_evidence = 0.02;           // obstacle share of the seen part of a cell that is evidence
-  int min_obstacle_columns = 2;         // and at least this many obstacle columns
+  double min_evidence = 0.02;    // obstacle share of the seen part of a cell that is evidence
+  int min_obstacle_columns = 2;  // and at least this many obstacle columns
   // --- hysteresis
   int frames_to_occupy = 3;  // N: consecutive frames with evidence before a cell is occupied
   int frames_to_free = 5;    // M: consecutive frames seen without evidence before it is free again
   // --- robots
   double robot_margin = 0.05;  // [m] added to each robot's footprint radius
   // --- floor plane
-  bool fit_floor = true;               // false: trust the calibrated pose (floor exactly z = 0)
-  double floor_fit_band = 0.10;        // [m] points within this of z = 0 take part in the fit
-  double floor_voxel = 0.03;           // [m] VoxelGrid leaf of the fit's input
+  bool fit_floor = true;         // false: trust the calibrated pose (floor exactly z = 0)
+  double floor_fit_band = 0.10;  // [m] points within this of z = 0 take part in the fit
+  double floor_voxel = 0.03;     // [m] VoxelGrid leaf of the fit's input
   // [m] RANSAC inlier distance: wider than the depth noise at 3 m (sigma ~2.5 cm), so the least
   // squares refit on the inliers sees the whole noisy floor, not a slice biased to one tilt
   double floor_distance = 0.04;
-  int floor_iterations = 200;          // RANSAC iterations
-  int min_floor_inliers = 300;         // fewer: no floor found
-  double max_floor_tilt = 0.17;        // [rad] a plane tilted more (~10 deg) is not the floor
-  double max_floor_offset = 0.10;      // [m] a plane farther from z = 0 is not the floor
-  double refit_offset = 0.008;         // [m] floor drift (a cell's mean floor height) that triggers a refit
-  int refit_frames = 3;                // consecutive drifting frames before refitting
-  int refit_retry_frames = 30;         // after a failed fit, try again this many frames later
+  int floor_iterations = 200;             // RANSAC iterations
+  int min_floor_inliers = 300;            // fewer: no floor found
+  double max_floor_tilt = 0.17;           // [rad] a plane tilted more (~10 deg) is not the floor
+  double max_floor_offset = 0.10;         // [m] a plane farther from z = 0 is not the floor
+  double refit_offset = 0.008;            // [m] floor drift (a cell's mean floor height) that triggers a refit
+  int refit_frames = 3;                   // consecutive drifting frames before refitting
+  int refit_retry_frames = 30;            // after a failed fit, try again this many frames later
   double pose_change_translation = 0.01;  // [m] a camera pose change that triggers a refit
   double pose_change_rotation = 0.01;     // [rad]
 };
@@ -93,7 +93,7 @@ std::string checkSettings(const ObstacleDetectorSettings& s);
 
 enum class CellState : std::uint8_t
 {
-  Unknown,   // not seen in the last frame, and not occupied
+  Unknown,  // not seen in the last frame, and not occupied
   Free,
   Occupied,  // a scenario obstacle or a perceived one
 };
@@ -102,9 +102,9 @@ enum class CellState : std::uint8_t
 struct RobotFootprint
 {
   std::string name;
-  double x = 0.0;       // [m]
-  double y = 0.0;       // [m]
-  double radius = 0.15; // [m] without the margin
+  double x = 0.0;        // [m]
+  double y = 0.0;        // [m]
+  double radius = 0.15;  // [m] without the margin
 };
 
 struct CellEvidence
@@ -120,14 +120,14 @@ struct CellEvidence
 
 struct FloorFit
 {
-  bool valid = false;        // false: the calibrated pose is used as it is
-  int fits = 0;              // plane fits so far
-  double tilt = 0.0;         // [rad] of the fitted floor against the calibrated z = 0
-  double offset = 0.0;       // [m] height of the fitted floor at the workspace centre
-  double residual = 0.0;     // [m] RMS distance of the inliers to the plane
+  bool valid = false;     // false: the calibrated pose is used as it is
+  int fits = 0;           // plane fits so far
+  double tilt = 0.0;      // [rad] of the fitted floor against the calibrated z = 0
+  double offset = 0.0;    // [m] height of the fitted floor at the workspace centre
+  double residual = 0.0;  // [m] RMS distance of the inliers to the plane
   int inliers = 0;
-  std::string error;         // why the last fit was rejected
-  RigidTransform correction; // applied after the pose: the fitted floor becomes z = 0
+  std::string error;          // why the last fit was rejected
+  RigidTransform correction;  // applied after the pose: the fitted floor becomes z = 0
 };
 
 // Where a frame's time went [ms], for the benchmark and the diagnostics.
@@ -146,13 +146,13 @@ struct FrameTimings
 struct FrameResult
 {
   bool ok = false;
-  std::string error;  // why the frame was rejected (the map is kept as it was)
+  std::string error;                // why the frame was rejected (the map is kept as it was)
   std::vector<CellEvidence> cells;  // row-major: y = 1..H, x = 1..W within
   int finite_points = 0;
-  int cropped_points = 0;  // in the workspace box and height band
-  bool refitted = false;   // the floor was fitted in this frame
+  int cropped_points = 0;    // in the workspace box and height band
+  bool refitted = false;     // the floor was fitted in this frame
   double floor_drift = 0.0;  // [m] largest |mean height| of a cell's floor columns in this frame
-  bool changed = false;    // the perceived cells changed
+  bool changed = false;      // the perceived cells changed
   FrameTimings timings;
 };
 
@@ -174,8 +174,8 @@ public:
                       const std::string& expected_frame = "");
 
   CellState state(const Cell& c) const;
-  std::vector<CellState> states() const;       // row-major like FrameResult::cells
-  std::vector<Cell> perceivedCells() const;    // occupied and not a scenario obstacle, sorted
+  std::vector<CellState> states() const;     // row-major like FrameResult::cells
+  std::vector<Cell> perceivedCells() const;  // occupied and not a scenario obstacle, sorted
   const std::vector<Cell>& staticCells() const;
   const FloorFit& floor() const;
   const TeamWorkspace& workspace() const;

@@ -30,7 +30,7 @@ struct TeamRobot
 struct TeamWorkspace
 {
   std::string team;
-  factory_geometry::WorkspaceGeometry geometry;  // width, height, cell size, origin in map
+  factory_geometry::WorkspaceGeometry geometry;   // width, height, cell size, origin in map
   std::vector<factory_geometry::Cell> obstacles;  // static, from the scenario
   std::vector<TeamRobot> robots;
   double max_robot_radius = 0.15;  // [m] over the scenario's robot types, for robots of other teams
