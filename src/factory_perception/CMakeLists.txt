@@ -65,6 +65,8 @@ target_include_directories(bench_obstacles PRIVATE test)  # the tests' synthetic
 target_link_libraries(bench_obstacles ${PROJECT_NAME}_obstacles)
 target_compile_options(bench_obstacles PRIVATE -Wall -Wextra)
 
+catkin_install_python(PROGRAMS scripts/plot_bench_obstacles DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(TARGETS ${PROJECT_NAME}_obstacles
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -10,7 +10,7 @@ import pytest
 import rosbag
 from std_msgs.msg import String
 
-from factory_msgs.msg import ExecutionStatus, Plan, TimedAction
+from factory_msgs.msg import Cell, ExecutionStatus, ObstacleGrid, Plan, TimedAction
 from factory_monitoring.report import (ReportError, ThrottledProgress, read_bag, require_plan,
                                        summary, write_report)
 from factory_planning.scenario import parse_scenario_text
@@ -293,3 +293,29 @@ def test_cli_bad_scenario_is_exit_2(tmp_path):
     result = run_cli(bag, "--scenario", str(tmp_path / "nope.yaml"))
     assert result.returncode == 2
     assert "cannot read the scenario file" in result.stderr and "Traceback" not in result.stderr
+
+
+def obstacles(team, perceived):
+    return ObstacleGrid(team=team, width=5, height=3, cell_size=0.5, static_cells=[Cell(3, 2)],
+                        perceived_cells=[Cell(*c) for c in perceived])
+
+
+def test_obstacle_changes_and_the_replans_after_them(tmp_path):
+    bag = factory_bag(str(tmp_path / "f.bag"), extra=[
+        (3.0, "/team1/obstacles", obstacles("team1", [])),
+        (5.0, "/team1/obstacles", obstacles("team1", [(2, 2)])),
+        (5.5, "/team1/execution/status", ExecutionStatus(team="team1", state="replanning", step=3,
+                                                          makespan=11, detail="(2,2) blocked")),
+        (6.0, "/team1/obstacles", obstacles("team1", [(2, 2)])),      # no change: not listed
+        (7.0, "/team2/obstacles", obstacles("team2", [(4, 1)])),
+        (9.0, "/team1/obstacles", obstacles("team1", [])),
+    ])
+    report = read_bag(bag)
+    changes = [(c.team, c.added, c.removed, c.replans) for c in report.obstacle_changes]
+    assert changes == [("team1", [(2, 2)], [], ["(2,2) blocked"]), ("team2", [(4, 1)], [], []),
+                       ("team1", [], [(2, 2)], [])]
+    text = summary(report, TWO_TEAMS_PLAN)
+    assert "team1: +(2,2); 1 replan(s) after it: (2,2) blocked" in text
+    assert "team2: +(4,1); no replan after it" in text
+    assert "team1: -(2,2); no replan after it" in text
+    assert "team1: perceived obstacles +(2,2)" in text

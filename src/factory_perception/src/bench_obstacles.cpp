@@ -3,6 +3,7 @@
 // box, three obstacles, two robots, depth noise 2.85e-3 z^2, 1 % dropouts; fixed seeds).
 // Single-threaded (PCL's filters are); pin it to one core: taskset -c 0 rosrun ...
 //   rosrun factory_perception bench_obstacles [--frames N] [--json FILE]
+// `rosrun factory_perception plot_bench_obstacles FILE.json OUT.png` draws the JSON.
 #include "obstacle_scene.h"
 
 #include <algorithm>
@@ -123,7 +124,10 @@ int main(int argc, char** argv)
         << ", \"stages_median_ms\": {\"read\": " << percentile(read, 0.5)
         << ", \"transform\": " << percentile(transform, 0.5) << ", \"crop\": " << percentile(crop, 0.5)
         << ", \"columns\": " << percentile(columns, 0.5) << ", \"cells\": " << percentile(cells, 0.5)
-        << "}, \"load_average\": \"" << loadAverage() << "\"}\n";
+        << "}, \"load_average\": \"" << loadAverage() << "\", \"frames_ms\": [";
+    for (std::size_t i = 0; i < total.size(); ++i)
+      out << (i ? ", " : "") << total[i];
+    out << "]}\n";
     if (!out)
     {
       std::fprintf(stderr, "bench_obstacles: cannot write %s\n", json.c_str());

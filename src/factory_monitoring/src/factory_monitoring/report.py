@@ -1,5 +1,6 @@
 """Report of a factory bag (recorded by factory_bringup's record.launch): the global plan from
-/mediator/plan, each team's latest Plan, the status timeline, a summary text and the Gantt
+/mediator/plan, each team's latest Plan, the status timeline, the perceived obstacles as they
+changed (/<team>/obstacles) with the replans that followed, a summary text and the Gantt
 chart (drawn by factory_planning.gantt, the same chart `cogfactory plan --gantt` draws).
 
 Needs no roscore: the bag is read with the rosbag Python API, and messages are decoded from
@@ -19,6 +20,7 @@ MEDIATOR_PLAN = "/mediator/plan"
 MEDIATOR_STATUS = "/mediator/status"
 PLAN_TYPE = "factory_msgs/Plan"
 EXECUTION_TYPE = "factory_msgs/ExecutionStatus"
+OBSTACLES_TYPE = "factory_msgs/ObstacleGrid"
 STRING_TYPE = "std_msgs/String"
 
 Progress = Callable[[int, int], None]      # (messages read, messages to read)
@@ -59,6 +61,16 @@ class ExecutionRecord:
 
 
 @dataclass
+class ObstacleChange:
+    """The perceived cells of a team changed (/<team>/obstacles)."""
+    time_s: float          # [s] since the start of the bag
+    team: str
+    added: List[Tuple[int, int]]
+    removed: List[Tuple[int, int]]
+    replans: List[str] = field(default_factory=list)   # details of the replans that followed
+
+
+@dataclass
 class BagReport:
     path: str
     duration_s: float
@@ -67,6 +79,8 @@ class BagReport:
     team_plans: Dict[str, TeamPlanRecord] = field(default_factory=dict)
     events: List[Event] = field(default_factory=list)
     executions: Dict[str, ExecutionRecord] = field(default_factory=dict)
+    obstacle_changes: List[ObstacleChange] = field(default_factory=list)
+    perceived: Dict[str, frozenset] = field(default_factory=dict)   # team -> its last cells
 
     @property
     def last_mediator_status(self) -> str:
@@ -110,7 +124,7 @@ def read_bag(path: str, progress: Optional[Progress] = None) -> BagReport:
     try:
         info = bag.get_type_and_topic_info()
         wanted = [topic for topic, t in info.topics.items()
-                  if t.msg_type in (PLAN_TYPE, EXECUTION_TYPE)
+                  if t.msg_type in (PLAN_TYPE, EXECUTION_TYPE, OBSTACLES_TYPE)
                   or (t.msg_type == STRING_TYPE and topic in (MEDIATOR_PLAN, MEDIATOR_STATUS))]
         total = sum(info.topics[t].message_count for t in wanted)
         start = bag.get_start_time() if bag.get_message_count() else 0.0
@@ -156,8 +170,21 @@ def _take(report: BagReport, topic: str, msg: Any, time_s: float) -> None:
             cost=dict(zip(msg.cost_names, msg.cost_values)),
             updates=(previous.updates if previous else 0) + 1)
         report.events.append(Event(time_s, team, f"plan published, makespan {msg.makespan}"))
+    elif msg_type == OBSTACLES_TYPE:
+        team = _team_of(topic, msg.team)
+        cells = frozenset((c.x, c.y) for c in msg.perceived_cells)
+        before = report.perceived.get(team, frozenset())
+        report.perceived[team] = cells
+        if cells != before:
+            change = ObstacleChange(time_s, team, sorted(cells - before), sorted(before - cells))
+            report.obstacle_changes.append(change)
+            report.events.append(Event(time_s, team, f"perceived obstacles {_change_text(change)}"))
     elif msg_type == EXECUTION_TYPE:
         team = _team_of(topic, msg.team)
+        if msg.state == "replanning":       # goes with the team's latest obstacle change
+            last = next((c for c in reversed(report.obstacle_changes) if c.team == team), None)
+            if last is not None:
+                last.replans.append(msg.detail or "replanning")
         detail = f" ({msg.detail})" if msg.detail else ""
         report.events.append(Event(time_s, team, f"execution {msg.state}, step {msg.step}/"
                                                  f"{msg.makespan}{detail}"))
@@ -168,6 +195,11 @@ def _take(report: BagReport, topic: str, msg: Any, time_s: float) -> None:
             record.started_s = time_s
         if msg.state in ("done", "failed"):
             record.ended_s = time_s
+
+
+def _change_text(change: ObstacleChange) -> str:
+    parts = [f"+({x},{y})" for x, y in change.added] + [f"-({x},{y})" for x, y in change.removed]
+    return " ".join(parts)
 
 
 def require_plan(report: BagReport) -> Dict[str, Any]:
@@ -215,6 +247,12 @@ def summary(report: BagReport, plan: Dict[str, Any]) -> str:
             if record.state not in ("done",) and record.detail:
                 line += f": {record.detail}"
             lines.append(line)
+    if report.obstacle_changes:
+        lines.append("perceived obstacles (changes, and the replans until the team's next change):")
+        for c in report.obstacle_changes:
+            replans = (f"; {len(c.replans)} replan(s) after it: {'; '.join(c.replans)}"
+                       if c.replans else "; no replan after it")
+            lines.append(f"  {c.time_s:7.1f}  {c.team}: {_change_text(c)}{replans}")
     lines.append("status timeline [s since the bag start]:")
     lines.extend(f"  {e.time_s:7.1f}  {e.source}: {e.text}" for e in report.events)
     return "\n".join(lines)
