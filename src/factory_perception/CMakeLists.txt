@@ -56,6 +56,12 @@ target_include_directories(kinect_node SYSTEM PRIVATE ${FREENECT_INCLUDE_DIRS})
 target_link_libraries(kinect_node ${PROJECT_NAME}_obstacles ${catkin_LIBRARIES} ${FREENECT_LIBRARIES})
 target_compile_options(kinect_node PRIVATE -Wall -Wextra)
 
+# save_cloud: the next cloud to a PCD file, for detect_obstacles.
+add_executable(save_cloud src/save_cloud.cpp)
+add_dependencies(save_cloud ${catkin_EXPORTED_TARGETS})
+target_link_libraries(save_cloud ${PROJECT_NAME}_obstacles ${catkin_LIBRARIES})
+target_compile_options(save_cloud PRIVATE -Wall -Wextra)
+
 # Offline tool and benchmark: no roscore.
 add_executable(detect_obstacles src/detect_obstacles.cpp)
 target_link_libraries(detect_obstacles ${PROJECT_NAME}_obstacles)
@@ -71,7 +77,7 @@ install(TARGETS ${PROJECT_NAME}_obstacles
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS bench_obstacles detect_obstacles kinect_node obstacle_detector
+install(TARGETS bench_obstacles detect_obstacles kinect_node obstacle_detector save_cloud
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -95,4 +95,40 @@ bool readPcd(const std::string& path, OwnedCloud* cloud, std::string* error)
   return true;
 }
 
+bool writePcd(const std::string& path, const CloudView& cloud, std::string* error)
+{
+  const std::string bad = checkCloudLayout(cloud, CloudExpectation{ 0, 0, "" }, nullptr);
+  if (!bad.empty())
+  {
+    *error = bad;
+    return false;
+  }
+  pcl::PCLPointCloud2 blob;
+  blob.width = cloud.width;
+  blob.height = cloud.height;
+  blob.point_step = cloud.point_step;
+  blob.row_step = cloud.row_step;
+  blob.is_bigendian = cloud.is_bigendian;
+  blob.is_dense = false;
+  blob.header.frame_id = cloud.frame_id;
+  for (const CloudField& f : cloud.fields)
+  {
+    pcl::PCLPointField p;
+    p.name = f.name;
+    p.offset = f.offset;
+    p.datatype = f.datatype;
+    p.count = f.count;
+    blob.fields.push_back(p);
+  }
+  blob.data.assign(cloud.data, cloud.data + std::size_t(cloud.row_step) * cloud.height);
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  pcl::PCDWriter writer;
+  if (writer.writeBinaryCompressed(path, blob) != 0)
+  {
+    *error = path + ": cannot write the PCD file (directory missing, or no permission)";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace factory_perception

@@ -3,6 +3,7 @@
 #include "obstacle_scene.h"
 
 #include <factory_perception/detect_obstacles_tool.h>
+#include <factory_perception/pcd_cloud.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -174,6 +175,27 @@ TEST_F(DetectObstaclesTool, BadInputIsOneLineAndExitTwo)
     EXPECT_NE(err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   }
+}
+
+TEST_F(DetectObstaclesTool, WrittenCloudsReadBackTheSame)
+{
+  const std::string path = dir_ + "/written.pcd";
+  std::string error;
+  ASSERT_TRUE(writePcd(path, scene_.view(), &error)) << error;
+  OwnedCloud back;
+  ASSERT_TRUE(readPcd(path, &back, &error)) << error;
+  const CloudView v = back.view();
+  EXPECT_EQ(v.width, 640u);
+  EXPECT_EQ(v.height, 480u);
+  ASSERT_EQ(v.size, scene_.xyz.size() * sizeof(float));
+  const float* f = reinterpret_cast<const float*>(v.data);
+  for (std::size_t i = 0; i < scene_.xyz.size(); i += 997)
+    ASSERT_TRUE((std::isnan(f[i]) && std::isnan(scene_.xyz[i])) || f[i] == scene_.xyz[i]) << i;
+  std::string out, err;
+  EXPECT_EQ(run(args(path, kinectOptical()), &out, &err), 0) << err;
+  EXPECT_EQ(out, kExpected);
+  EXPECT_FALSE(writePcd("/nonexistent/dir/x.pcd", scene_.view(), &error));
+  EXPECT_NE(error.find("cannot write"), std::string::npos) << error;
 }
 
 int main(int argc, char** argv)

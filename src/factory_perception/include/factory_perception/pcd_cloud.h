@@ -22,6 +22,10 @@ struct OwnedCloud
 // false with a one-line reason (missing file, not a PCD, no float32 x y z ...).
 bool readPcd(const std::string& path, OwnedCloud* cloud, std::string* error);
 
+// Writes a cloud (all its fields, organised as it is) as binary_compressed PCD; false with a
+// one-line reason.
+bool writePcd(const std::string& path, const CloudView& cloud, std::string* error);
+
 }  // namespace factory_perception
 
 #endif  // FACTORY_PERCEPTION_PCD_CLOUD_H
