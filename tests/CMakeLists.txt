@@ -20,6 +20,7 @@ if(CATKIN_ENABLE_TESTING)
     test/mediator_check
     test/mediator_unreachable_check
     test/obstacle_detection_check
+    test/obstacle_detector_tf_check
     test/team_planner_check
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -33,6 +34,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/mediator.test)
   add_rostest(test/mediator_unreachable.test)
   add_rostest(test/obstacle_detection.test)
+  add_rostest(test/obstacle_detector_tf.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/workspace_publisher.test)
 endif()

@@ -30,6 +30,7 @@ robot_pose_timeout:      2.0      # [s] older poses are stale (still masked, war
 # Floor plane (PCL VoxelGrid + SACSegmentation RANSAC)
 fit_floor:               true     # false: trust the calibrated pose; default true
 floor_fit_band:          0.10     # [m] points within this of z = 0 take part; default 0.10
+floor_fit_margin:        1.0      # [m] from the grid and this far around it; default 1.0
 floor_voxel:             0.03     # [m] VoxelGrid leaf of the fit's input; default 0.03
 floor_distance:          0.04     # [m] RANSAC inlier distance; default 0.04
 floor_iterations:        200      # RANSAC iterations; default 200

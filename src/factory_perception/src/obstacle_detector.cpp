@@ -69,6 +69,8 @@ std::string checkSettings(const ObstacleDetectorSettings& s)
   {
     if (!(s.floor_fit_band > 0.0))
       return bad("floor_fit_band", s.floor_fit_band, "must be > 0 m");
+    if (!(s.floor_fit_margin >= 0.0))
+      return bad("floor_fit_margin", s.floor_fit_margin, "must be >= 0 m");
     if (!(s.floor_voxel > 0.0))
       return bad("floor_voxel", s.floor_voxel, "must be > 0 m");
     if (!(s.floor_distance > 0.0))
@@ -219,8 +221,12 @@ struct ObstacleDetector::Impl
   {
     floor.fits++;
     pcl::CropBox<pcl::PointXYZ> crop;
-    crop.setMin(Eigen::Vector4f(0.f, 0.f, -float(s.floor_fit_band), 1.f));
-    crop.setMax(Eigen::Vector4f(float(ws.widthM()), float(ws.heightM()), float(s.floor_fit_band), 1.f));
+    // The floor around the grid too: at a crop's far edge, depth noise along the rays brings
+    // lifted points in and takes lowered ones out, which tilts a plane fitted to the grid alone.
+    const float margin = float(s.floor_fit_margin);
+    crop.setMin(Eigen::Vector4f(-margin, -margin, -float(s.floor_fit_band), 1.f));
+    crop.setMax(
+        Eigen::Vector4f(float(ws.widthM()) + margin, float(ws.heightM()) + margin, float(s.floor_fit_band), 1.f));
     crop.setInputCloud(cloud);
     crop.filter(*band);
     pcl::VoxelGrid<pcl::PointXYZ> grid;
@@ -254,10 +260,10 @@ struct ObstacleDetector::Impl
       floor.error = why.str();
       return false;
     }
-    // RANSAC's best plane is one of many near the floor, and the least squares refit on its
-    // inliers keeps some of its tilt (the inlier slab is cut off at an angle): select and
-    // refit again until the plane settles
-    pcl::SampleConsensusModelPlane<pcl::PointXYZ> plane(voxels);
+    // RANSAC on the voxels finds the floor; its plane is one of many near it, and the voxel
+    // centroids (two per column, split at z = 0) carry a tilt of their own. The plane is
+    // refined on the points themselves: select the inliers, refit, until it settles.
+    pcl::SampleConsensusModelPlane<pcl::PointXYZ> plane(band);
     Eigen::VectorXf model(4), refined(4);
     for (int i = 0; i < 4; ++i)
       model[i] = coefficients.values[i];
@@ -288,7 +294,7 @@ struct ObstacleDetector::Impl
     double sum2 = 0.0;
     for (int i : inliers.indices)
     {
-      const pcl::PointXYZ& p = (*voxels)[i];
+      const pcl::PointXYZ& p = (*band)[i];
       const double dist = a * p.x + b * p.y + c * p.z + d;
       sum2 += dist * dist;
     }

@@ -103,6 +103,7 @@ public:
     if (!pnh_.getParam("fit_floor", s.fit_floor))
       defaults.push_back(std::string("fit_floor ") + (s.fit_floor ? "true" : "false"));
     number("floor_fit_band", s.floor_fit_band);
+    number("floor_fit_margin", s.floor_fit_margin);
     number("floor_voxel", s.floor_voxel);
     number("floor_distance", s.floor_distance);
     whole("floor_iterations", s.floor_iterations);

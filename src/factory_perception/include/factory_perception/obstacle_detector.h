@@ -71,9 +71,10 @@ struct ObstacleDetectorSettings
   // --- robots
   double robot_margin = 0.05;  // [m] added to each robot's footprint radius
   // --- floor plane
-  bool fit_floor = true;         // false: trust the calibrated pose (floor exactly z = 0)
-  double floor_fit_band = 0.10;  // [m] points within this of z = 0 take part in the fit
-  double floor_voxel = 0.03;     // [m] VoxelGrid leaf of the fit's input
+  bool fit_floor = true;          // false: trust the calibrated pose (floor exactly z = 0)
+  double floor_fit_band = 0.10;   // [m] points within this of z = 0 take part in the fit
+  double floor_fit_margin = 1.0;  // [m] ... from the grid and this far around it
+  double floor_voxel = 0.03;      // [m] VoxelGrid leaf of the fit's input
   // [m] RANSAC inlier distance: wider than the depth noise at 3 m (sigma ~2.5 cm), so the least
   // squares refit on the inliers sees the whole noisy floor, not a slice biased to one tilt
   double floor_distance = 0.04;
