@@ -5,7 +5,9 @@
        calibration.
          roslaunch factory_perception kinect.launch team:=team1 kinect_pose:=FILE.yaml -->
   <arg name="team"/>                                   <!-- team name, also the namespace -->
-  <arg name="kinect_pose"/>                            <!-- mounting calibration (config/perception/kinect_pose_example.yaml) -->
+  <!-- mounting calibration (config/perception/kinect_pose_example.yaml); without one kinect_node
+       refuses to start and says so -->
+  <arg name="kinect_pose" default=""/>
   <arg name="camera_info" default="$(find factory_config)/perception/kinect_depth.yaml"/>
   <arg name="device" default="0"/>                     <!-- libfreenect device index -->
   <arg name="rate" default="30.0"/>                    <!-- [Hz] publish at most this often -->
@@ -14,7 +16,7 @@
       <param name="team" value="$(arg team)"/>
       <param name="device" value="$(arg device)"/>
       <param name="rate" value="$(arg rate)"/>
-      <rosparam command="load" file="$(arg kinect_pose)"/>
+      <rosparam if="$(eval kinect_pose != '')" command="load" file="$(arg kinect_pose)"/>
       <rosparam command="load" file="$(arg camera_info)" ns="camera_info"/>
     </node>
   </group>
