@@ -213,8 +213,9 @@ private:
   }
 
   // Every `<robot>/base_link` tf knows, in the workspace frame: the team's robots and any robot
-  // another team lent us.
-  void updatePosesFromTf()
+  // another team lent us. At the cloud's stamp where tf has it (a moving robot is where the
+  // camera saw it), else the latest.
+  void updatePosesFromTf(const ros::Time& stamp)
   {
     std::vector<std::string> frames;
     tf_buffer_._getFrameStrings(frames);
@@ -223,15 +224,19 @@ private:
     {
       if (f.size() <= suffix.size() || f.compare(f.size() - suffix.size(), suffix.size(), suffix) != 0)
         continue;
-      try
+      for (const ros::Time& at : { stamp, ros::Time(0) })
       {
-        const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(workspace_frame_, f, ros::Time(0));
-        std::lock_guard<std::mutex> lock(poses_mutex_);
-        poses_[f.substr(0, f.size() - suffix.size())] = TrackedPose{ t.transform.translation.x,
-                                                                     t.transform.translation.y, t.header.stamp };
-      }
-      catch (const tf2::TransformException&)
-      {
+        try
+        {
+          const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(workspace_frame_, f, at);
+          std::lock_guard<std::mutex> lock(poses_mutex_);
+          poses_[f.substr(0, f.size() - suffix.size())] = TrackedPose{ t.transform.translation.x,
+                                                                       t.transform.translation.y, t.header.stamp };
+          break;
+        }
+        catch (const tf2::TransformException&)
+        {
+        }
       }
     }
   }
@@ -265,7 +270,7 @@ private:
     last_cloud_ = now;
     // --- robots first: an untracked robot must not become an obstacle
     if (pose_source_ == "tf")
-      updatePosesFromTf();
+      updatePosesFromTf(msg->header.stamp);
     std::vector<std::string> missing, stale;
     std::vector<RobotFootprint> robots;
     if (pose_source_ != "none")
