@@ -264,7 +264,7 @@ def test_cli_no_collaboration_is_an_answer(tmp_path, capsys) -> None:
 BAD_INPUTS = [
     ({k: v for k, v in base().items() if k != "horizon"}, "missing key(s) horizon"),
     (base(horizon="ten"), "horizon: found"),
-    (base(horizon=-1), "expected an integer >= 0"),
+    (base(horizon=-1), "expected an integer in 0..500"),
     (base(lend_earliest=[["l1", 1, "oily", 2]]), "unknown type"),
     (base(max_robots={"wet": 2, "oily": 1}), "unknown type 'oily'"),
     (base(max_robots={}), "no bound for type 'wet'"),
@@ -275,7 +275,7 @@ BAD_INPUTS = [
     (base(delay=[["l1", "b", "wet", -1]]), "steps -1"),
     (base(delay=[["l1", "b", "wet"]]), "expected [lender, borrower, type, steps]"),
     (base(delay=[["l1", "l1", "wet", 1]]), "a delay joins two teams"),
-    (base(lend_earliest=[[["l1"], 1, "wet", 1]]), "a team is a string or an integer"),
+    (base(lend_earliest=[[["l1"], 1, "wet", 1]]), "a team is a string (at most 64 characters)"),
     (base(lend_earliest=[["l1", 1, "wet", 1], ["l1", 1, "wet", 2]]), "second row"),
     (base(lend_earliest=[["b", 1, "wet", 1]], borrow_latest=[["b", 1, "wet", 4]]),
      "not both"),
@@ -296,7 +296,7 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys, content, message
 
 def test_cli_not_json_and_missing_file(tmp_path, capsys) -> None:
     code, _, err = run_cli(tmp_path, capsys, None, raw="{ not json")
-    assert code == 2 and "not valid JSON" in err and err.count("\n") == 1
+    assert code == 2 and "malformed JSON" in err and err.count("\n") == 1
     code = cli.main(["collaborate", str(tmp_path / "absent.json")])
     _, err = capsys.readouterr()
     assert code == 2 and "cannot read" in err and err.count("\n") == 1

@@ -255,7 +255,8 @@ def test_validate_command(tmp_path, capsys):
     assert main(["validate", str(scenario_file), str(good)]) == 0
     assert capsys.readouterr().out.startswith("valid: 1 team plan(s), makespan 7")
     bad = tmp_path / "bad.json"
-    bad.write_text(json.dumps({"teams": {"team1": replaced(VALID, 1, act(1, "w1", "move",
+    bad.write_text(json.dumps({"scenario": "tiny", "makespan": 7,
+                               "teams": {"team1": replaced(VALID, 1, act(1, "w1", "move",
                                                                          to=[3, 2]))}}))
     assert main(["validate", str(scenario_file), str(bad)]) == 1
     assert capsys.readouterr().out.startswith("move-adjacent: team1 step 1 w1")
@@ -264,7 +265,8 @@ def test_validate_command(tmp_path, capsys):
     assert main(["validate", str(scenario_file), str(broken)]) == 2
     assert "malformed JSON" in capsys.readouterr().err
     shapeless = tmp_path / "shapeless.json"
-    shapeless.write_text(json.dumps({"teams": {"team1": {"makespan": 1, "actions": [
+    shapeless.write_text(json.dumps({"scenario": "tiny", "makespan": 1,
+                                     "teams": {"team1": {"makespan": 1, "actions": [
         {"t": 0, "robot": "w1", "action": "fly"}]}}}))
     assert main(["validate", str(scenario_file), str(shapeless)]) == 2
     assert "unknown action 'fly'" in capsys.readouterr().err
@@ -325,17 +327,17 @@ def test_transfer_rules(changes, message):
     ({"makespan": -1, "actions": []},
      "teams.team1.makespan: expected a step count >= 0, found -1"),
     ({"makespan": 1, "actions": [act(0, ["w1"], "move", to=[1, 2])]},
-     "teams.team1.actions[0].robot: expected a robot name, found ['w1']"),
+     "teams.team1.actions[0].robot: expected a robot name, found [w1]"),
     ({"makespan": 1, "actions": [act(0, "w1", "move")]},
      "teams.team1.actions[0]: move needs 'to'"),
     ({"makespan": 1, "actions": [act(0, "w1", "move", to=[1])]},
      "teams.team1.actions[0].to: expected a cell [x, y], found [1]"),
     ({"makespan": 1, "actions": [act(0, "w1", "change_tool", tool=["cut"])]},
-     "teams.team1.actions[0].tool: expected a name, found ['cut']"),
+     "teams.team1.actions[0].tool: expected a name, found [cut]"),
     ({"makespan": 1, "actions": [act(0, "w1", "lend", to=2)]},
      "teams.team1.actions[0].to: expected a name or null, found 2"),
     ({"makespan": 1, "actions": [{"t": True, "robot": "w1", "action": "lend"}]},
-     "teams.team1.actions[0].t: expected a step >= 0, found True"),
+     "teams.team1.actions[0].t: expected a step >= 0, found true"),
 ])
 def test_malformed_team_plans_name_the_field(team_plan, message):
     with pytest.raises(PlanFormatError) as err:
@@ -347,8 +349,8 @@ def test_malformed_team_plans_name_the_field(team_plan, message):
 
 
 @pytest.mark.parametrize("changes, message", [
-    ({"count": "1"}, "transfers[0].count: expected a whole number, found '1'"),
-    ({"to": None}, "transfers[0].to: expected a name, found None"),
+    ({"count": "1"}, "transfers[0].count: expected a whole number >= 0, found '1'"),
+    ({"to": None}, "transfers[0].to: expected a name, found nothing"),
     ({"robots": [1]}, "transfers[0].robots: expected 1 robot names"),
 ])
 def test_malformed_transfers_name_the_field(changes, message):

@@ -12,13 +12,14 @@ the reductions the encoding uses.
 """
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, field
 from typing import Any, Dict, Iterable, List, Optional, Set, Tuple, Union
 
 import clingo
 
+from factory_planning import limits
+from factory_planning.inputs import InputError, decode_utf8, describe, load_json, read_bytes
 from factory_planning.paths import mediator_encoding
 
 TeamId = Union[str, int]
@@ -32,7 +33,7 @@ OPTIONAL_KEYS = ("teams",)
 SOLVER_OPTIONS = ("--configuration=frumpy",)
 
 
-class CollaborationInputError(Exception):
+class CollaborationInputError(InputError):
     """A collaboration instance is malformed; the message is one line meant for an operator."""
 
 
@@ -104,14 +105,15 @@ class CollaborationResult:
 
 def load_instance(path: str) -> CollaborationInstance:
     """Read a JSON instance file; every problem raises CollaborationInputError (one line)."""
-    try:
-        with open(path, encoding="utf-8") as stream:
-            data = json.load(stream)
-    except OSError as err:
-        raise CollaborationInputError(f"{path}: cannot read: {err.strerror}") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise CollaborationInputError(f"{path}: not valid JSON: {err}") from None
-    return instance_from_dict(data, source=path)
+    data = read_bytes(path, limits.MAX_INSTANCE_BYTES, "instance file", CollaborationInputError)
+    return instance_from_bytes(data, path)
+
+
+def instance_from_bytes(data: bytes, source: str) -> CollaborationInstance:
+    """An instance from a file's bytes: strict UTF-8, bounded JSON (`factory_planning.inputs`),
+    then `instance_from_dict`."""
+    text = decode_utf8(data, source, CollaborationInputError)
+    return instance_from_dict(load_json(text, source, CollaborationInputError), source=source)
 
 
 def instance_from_dict(data: Any, source: str = "<instance>") -> CollaborationInstance:
@@ -133,9 +135,11 @@ def instance_from_dict(data: Any, source: str = "<instance>") -> CollaborationIn
     types = data["types"]
     if not isinstance(types, list):
         fail("types", f"found {_kind(types)}; expected a list of type names")
+    if len(types) > limits.MAX_ROBOT_TYPES:
+        fail("types", f"{len(types)} types (limit {limits.MAX_ROBOT_TYPES})")
     for k, x in enumerate(types):
         if not _is_id(x):
-            fail(f"types[{k}]", f"found {_kind(x)}; a type is a string or an integer")
+            fail(f"types[{k}]", f"found {_kind(x)}; {_TYPE_RULE}")
     bounds = data["max_robots"]
     if not isinstance(bounds, dict):
         fail("max_robots", f"found {_kind(bounds)}; expected an object {{type: count}}")
@@ -143,7 +147,8 @@ def instance_from_dict(data: Any, source: str = "<instance>") -> CollaborationIn
     max_robots: Dict[TypeId, int] = {}
     for key, value in bounds.items():
         if key not in by_name:
-            fail(f"max_robots.{key}", f"unknown type {key!r}; types are {show_list(types)}")
+            fail(f"max_robots.{describe(key, 40)}", f"unknown type {describe(key)}; types are "
+                                                  f"{show_list(types)}")
         max_robots[by_name[key]] = value
     for x in types:
         if x not in max_robots:
@@ -153,14 +158,19 @@ def instance_from_dict(data: Any, source: str = "<instance>") -> CollaborationIn
         value = data[key]
         if not isinstance(value, list):
             fail(key, f"found {_kind(value)}; expected a list of 4-element lists")
+        if len(value) > _MAX_ROWS[key]:
+            fail(key, f"{len(value)} rows (limit {_MAX_ROWS[key]}: one per team, count and "
+                      "type; one delay per pair of teams and type)")
         for k, row in enumerate(value):
             if not isinstance(row, list) or len(row) != 4:
-                fail(f"{key}[{k}]", f"found {json.dumps(row)}; expected [{_ROW_FORMS[key]}]")
+                fail(f"{key}[{k}]", f"found {describe(row)}; expected [{_ROW_FORMS[key]}]")
         rows[key] = [tuple(row) for row in value]
     # JSON rows are [i, m, type, l]; the dataclass keeps the same order.
     teams = data.get("teams")
     if teams is not None and not isinstance(teams, list):
         fail("teams", f"found {_kind(teams)}; expected a list of team names")
+    if teams is not None and len(teams) > limits.MAX_TEAMS:
+        fail("teams", f"{len(teams)} teams (limit {limits.MAX_TEAMS})")
     return CollaborationInstance(types=list(types), max_robots=max_robots,
                                  horizon=data["horizon"], delay=rows["delay"],
                                  lend_earliest=rows["lend_earliest"],
@@ -168,6 +178,12 @@ def instance_from_dict(data: Any, source: str = "<instance>") -> CollaborationIn
                                  teams=list(teams) if teams is not None else None, source=source)
 
 
+_TYPE_RULE = f"a type is a string (at most {limits.MAX_NAME_LENGTH} characters) or an integer"
+_TEAM_RULE = f"a team is a string (at most {limits.MAX_NAME_LENGTH} characters) or an integer"
+_MAX_ROWS = {
+    "delay": limits.MAX_TEAMS * (limits.MAX_TEAMS - 1) * limits.MAX_ROBOT_TYPES,
+    "lend_earliest": limits.MAX_TEAMS * limits.MAX_ROBOT_TYPES * limits.MAX_TRANSFER_ROBOTS,
+    "borrow_latest": limits.MAX_TEAMS * limits.MAX_ROBOT_TYPES * limits.MAX_TRANSFER_ROBOTS}
 _ROW_FORMS = {"delay": "lender, borrower, type, steps",
               "lend_earliest": "lender, count, type, step",
               "borrow_latest": "borrower, count, type, step"}
@@ -183,38 +199,43 @@ def _validate(inst: CollaborationInstance) -> None:
     seen_names: Set[str] = set()
     for k, x in enumerate(inst.types):
         if not _is_id(x):
-            fail(f"types[{k}]", f"found {_kind(x)}; a type is a string or an integer")
+            fail(f"types[{k}]", f"found {_kind(x)}; {_TYPE_RULE}")
         if str(x) in seen_names:
             fail(f"types[{k}]", f"duplicate type {x!r}; type names are unique")
         seen_names.add(str(x))
     for x in inst.types:
         bound = inst.max_robots.get(x)
         if not is_int(bound) or bound < 0:
-            fail(f"max_robots.{x}", f"found {json.dumps(bound)}; expected an integer >= 0")
+            fail(f"max_robots.{describe(x, 40)}", f"found {describe(bound)}; expected an "
+                                                 "integer >= 0")
+        if bound > limits.MAX_TRANSFER_ROBOTS:
+            fail(f"max_robots.{describe(x, 40)}", f"{bound} robots (limit "
+                 f"{limits.MAX_TRANSFER_ROBOTS}); the coordination grounds every count")
     if set(inst.max_robots) - set(inst.types):
         extra = sorted(map(str, set(inst.max_robots) - set(inst.types)))
         fail("max_robots", f"unknown type(s) {', '.join(extra)}; types are {show_list(inst.types)}")
-    if not is_int(inst.horizon) or inst.horizon < 0:
-        fail("horizon", f"found {json.dumps(inst.horizon)}; expected an integer >= 0")
+    if not is_int(inst.horizon) or not 0 <= inst.horizon <= limits.MAX_MAKESPAN:
+        fail("horizon", f"found {describe(inst.horizon)}; expected an integer in "
+                        f"0..{limits.MAX_MAKESPAN} (limit)")
     known_teams: Optional[Set[TeamId]] = None
     if inst.teams is not None:
         known_teams = set()
         for k, team in enumerate(inst.teams):
             if not _is_id(team):
-                fail(f"teams[{k}]", f"found {_kind(team)}; a team is a string or an integer")
+                fail(f"teams[{k}]", f"found {_kind(team)}; {_TEAM_RULE}")
             if team in known_teams:
                 fail(f"teams[{k}]", f"duplicate team {team!r}; team names are unique")
             known_teams.add(team)
 
     def check_team(where: str, team: Any) -> None:
         if not _is_id(team):
-            fail(where, f"found {_kind(team)}; a team is a string or an integer")
+            fail(where, f"found {_kind(team)}; {_TEAM_RULE}")
         if known_teams is not None and team not in known_teams:
             fail(where, f"unknown team {team!r}; teams are {show_list(inst.teams or [])}")
 
     def check_type(where: str, x: Any) -> None:
         if not _is_id(x) or x not in inst.max_robots:
-            fail(where, f"unknown type {json.dumps(x)}; types are {show_list(inst.types)}")
+            fail(where, f"unknown type {describe(x)}; types are {show_list(inst.types)}")
 
     delays: Dict[Tuple[TeamId, TeamId, TypeId], int] = {}
     for k, row in enumerate(inst.delay):
@@ -227,8 +248,9 @@ def _validate(inst: CollaborationInstance) -> None:
         check_type(where, x)
         if i == j:
             fail(where, f"lender and borrower are both {i!r}; a delay joins two teams")
-        if not is_int(t) or t < 0:
-            fail(where, f"steps {json.dumps(t)}; a delay is an integer >= 0")
+        if not is_int(t) or not 0 <= t <= limits.MAX_DELAY:
+            fail(where, f"steps {describe(t)}; a delay is an integer in 0..{limits.MAX_DELAY} "
+                        "(limit)")
         if (i, j, x) in delays:
             fail(where, f"second delay for {i!r} -> {j!r} type {x!r}; give one per pair and type")
         delays[(i, j, x)] = t
@@ -248,10 +270,10 @@ def _validate(inst: CollaborationInstance) -> None:
             check_type(where, x)
             bound = inst.max_robots[x]
             if not is_int(m) or not 1 <= m <= bound:
-                fail(where, f"count {json.dumps(m)}; a count is an integer in 1..max_robots"
-                            f"[{x}] = {bound}")
+                fail(where, f"count {describe(m)}; a count is an integer in 1..max_robots"
+                            f"[{describe(x, 40)}] = {bound}")
             if not is_int(step) or not 0 <= step <= inst.horizon:
-                fail(where, f"step {json.dumps(step)}; a step is an integer in 0..horizon = "
+                fail(where, f"step {describe(step)}; a step is an integer in 0..horizon = "
                             f"{inst.horizon}")
             if (team, m, x) in seen:
                 fail(where, f"second row for team {team!r} count {m} type {x!r}; "
@@ -262,8 +284,17 @@ def _validate(inst: CollaborationInstance) -> None:
     both = roles["lend_earliest"] & roles["borrow_latest"]
     if both:
         team = sorted(both, key=str)[0]
-        fail("borrow_latest", f"team {team!r} also has lend_earliest rows; a team is either a "
-                              f"borrower (no to Q1) or a lender (yes to Q1), not both")
+        fail("borrow_latest", f"team {describe(team)} also has lend_earliest rows; a team is "
+                              "either a borrower (no to Q1) or a lender (yes to Q1), not both")
+    teams = inst.all_teams()
+    if len(teams) > limits.MAX_TEAMS:
+        fail("teams", f"{len(teams)} teams in the rows (limit {limits.MAX_TEAMS})")
+    # give(i, j, x, n) is grounded per lender, borrower, type and count (collaboration.lp)
+    atoms = (len(roles["lend_earliest"]) * len(roles["borrow_latest"]) * len(inst.types)
+             * max([1] + [inst.max_robots[x] for x in inst.types]))
+    if atoms > limits.MAX_COLLABORATION_ATOMS:
+        fail("top level", f"lenders x borrowers x types x max_robots = {atoms} (limit "
+                          f"{limits.MAX_COLLABORATION_ATOMS}); split the instance")
 
 
 # --- solving ----------------------------------------------------------------------------------
@@ -279,11 +310,10 @@ def instance_facts(inst: CollaborationInstance) -> Tuple[str, List[TeamId]]:
     lines = ["% horizon", f"horizon({inst.horizon})."]
     lines.append("% robot types")
     for x in inst.types:
-        lines.append(f"type({type_index[x]}). max_robots({type_index[x]},{inst.max_robots[x]}). "
-                     f"% {x}")
+        lines.append(f"type({type_index[x]}). max_robots({type_index[x]},{inst.max_robots[x]}).")
     lines.append("% teams")
     for team in teams:
-        lines.append(f"team({team_index[team]}). % {team}")
+        lines.append(f"team({team_index[team]}).")
     lines.append("% delays")
     for i, j, x, t in inst.delay:
         lines.append(f"delay({team_index[i]},{team_index[j]},{type_index[x]},{t}).")
@@ -327,24 +357,19 @@ def is_int(value: Any) -> bool:
 
 
 def _is_id(value: Any) -> bool:
-    return (isinstance(value, str) and value != "") or is_int(value)
+    """A team or type name: a string of 1..MAX_NAME_LENGTH characters or an integer. Names
+    never enter the ASP program (they become indices), so any characters are allowed."""
+    return (isinstance(value, str) and 0 < len(value) <= limits.MAX_NAME_LENGTH) or is_int(value)
 
 
 def _kind(value: Any) -> str:
-    name = type(value).__name__
-    return f"{name} {json.dumps(value)}" if _jsonable(value) else name
-
-
-def _jsonable(value: Any) -> bool:
-    try:
-        json.dumps(value)
-        return True
-    except (TypeError, ValueError):
-        return False
+    return f"{type(value).__name__} {describe(value)}"
 
 
 def show_list(values: Iterable[Any]) -> str:
-    return "[" + ", ".join(repr(v) for v in values) + "]"
+    values = list(values)
+    shown = ", ".join(describe(v, 40) for v in values[:10])
+    return "[" + shown + (f", ... ({len(values)} in all)" if len(values) > 10 else "") + "]"
 
 
 def _unique(values: Iterable[Any]) -> List[Any]:

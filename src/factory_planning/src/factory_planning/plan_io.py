@@ -9,6 +9,8 @@ import json
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence
 
+from factory_planning import limits
+from factory_planning.inputs import decode_utf8, load_json, read_bytes
 from factory_planning.plan_schema import (PlanFormatError, action_json, parse_actions,
                                           parse_makespan)
 
@@ -55,6 +57,17 @@ def plan_document(scenario: str, teams: Dict[str, TeamPlan],
     return {"scenario": scenario, "makespan": makespan, "transfers": [dict(t) for t in transfers],
             "teams": {name: team_plan_to_json(plan) for name, plan in teams.items()},
             "stats": dict(stats or {})}
+
+
+def load_plan(path: str) -> Any:
+    """The decoded plan JSON of a file, read with the input limits (size, UTF-8, nesting,
+    numbers); its shape and rules are checked by the validator. Raises PlanFormatError."""
+    return load_plan_bytes(read_bytes(path, limits.MAX_PLAN_BYTES, "plan file", PlanFormatError),
+                           path)
+
+
+def load_plan_bytes(data: bytes, source: str) -> Any:
+    return load_json(decode_utf8(data, source, PlanFormatError), source, PlanFormatError)
 
 
 def write_json(path: str, document: Dict[str, Any]) -> None:

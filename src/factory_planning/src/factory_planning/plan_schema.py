@@ -11,11 +11,14 @@ optional: a team plan does not know the borrower, the global plan names it}.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
+from factory_planning import limits
+from factory_planning.inputs import InputError, describe
 from factory_planning.protocol import BORROW, Commitment
-from factory_planning.scenario import BORROWED_PREFIX, Cell
+from factory_planning.scenario import BORROWED_PREFIX, NAME_RE, Cell
 
 ACTIONS = ("move", "change_tool", "process", "charge", "lend")
 # Required fields per action (besides t, robot, action).
@@ -27,18 +30,30 @@ OPTIONAL_FIELDS: Dict[str, Tuple[str, ...]] = {"lend": ("to",)}
 COMMON_FIELDS = ("t", "robot", "action")
 
 
-class PlanFormatError(ValueError):
+class PlanFormatError(InputError, ValueError):
     """The plan document does not have the shape of DESIGN section 5 (one line)."""
+
+
+# Names in a plan are scenario names (decisions.md) or `borrowed:<type>:<k>`.
+BORROWED_RE = re.compile(r"borrowed:[a-z][a-z0-9_]*:[1-9][0-9]{0,3}")
+MAX_PLAN_NAME = 2 * limits.MAX_NAME_LENGTH
 
 
 def is_step(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool) and value >= 0
 
 
+def is_name(value: Any, borrowed: bool = False) -> bool:
+    """A scenario name, or (borrowed=True) also a `borrowed:<type>:<k>` robot."""
+    return (isinstance(value, str) and len(value) <= MAX_PLAN_NAME
+            and (NAME_RE.match(value) is not None
+                 or (borrowed and BORROWED_RE.fullmatch(value) is not None)))
+
+
 def parse_cell(value: Any, where: str) -> Cell:
     if (not isinstance(value, (list, tuple)) or len(value) != 2
             or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
-        raise PlanFormatError(f"{where}: expected a cell [x, y], found {value!r}")
+        raise PlanFormatError(f"{where}: expected a cell [x, y], found {describe(value)}")
     return (value[0], value[1])
 
 
@@ -51,14 +66,14 @@ def parse_action(action: Any, where: str) -> Dict[str, Any]:
         if key not in action:
             raise PlanFormatError(f"{where}: missing {key!r}")
     if not is_step(action["t"]):
-        raise PlanFormatError(f"{where}.t: expected a step >= 0, found {action['t']!r}")
+        raise PlanFormatError(f"{where}.t: expected a step >= 0, found {describe(action['t'])}")
     kind = action["action"]
-    if kind not in ACTIONS:
-        raise PlanFormatError(f"{where}.action: unknown action {kind!r}; expected one of "
-                              f"{', '.join(ACTIONS)}")
-    if not isinstance(action["robot"], str) or not action["robot"]:
+    if not isinstance(kind, str) or kind not in ACTIONS:
+        raise PlanFormatError(f"{where}.action: unknown action {describe(kind)}; expected one "
+                              f"of {', '.join(ACTIONS)}")
+    if not is_name(action["robot"], borrowed=True):
         raise PlanFormatError(f"{where}.robot: expected a robot name, found "
-                              f"{action['robot']!r}")
+                              f"{describe(action['robot'])}")
     for key in ACTION_FIELDS[kind]:
         if key not in action:
             raise PlanFormatError(f"{where}: {kind} needs {key!r}")
@@ -67,12 +82,13 @@ def parse_action(action: Any, where: str) -> Dict[str, Any]:
         item["to"] = parse_cell(action["to"], f"{where}.to")
     else:
         for key in ACTION_FIELDS[kind]:
-            if not isinstance(action[key], str):
-                raise PlanFormatError(f"{where}.{key}: expected a name, found {action[key]!r}")
+            if not is_name(action[key], borrowed=key == "target"):
+                raise PlanFormatError(f"{where}.{key}: expected a name, found "
+                                      f"{describe(action[key])}")
         for key in OPTIONAL_FIELDS.get(kind, ()):
-            if action.get(key) is not None and not isinstance(action[key], str):
+            if action.get(key) is not None and not is_name(action[key]):
                 raise PlanFormatError(f"{where}.{key}: expected a name or null, found "
-                                      f"{action[key]!r}")
+                                      f"{describe(action[key])}")
     return item
 
 
@@ -89,7 +105,7 @@ def parse_makespan(team_plan: Mapping[str, Any], team_name: str) -> int:
     makespan = team_plan.get("makespan")
     if not is_step(makespan):
         raise PlanFormatError(f"teams.{team_name}.makespan: expected a step count >= 0, "
-                              f"found {makespan!r}")
+                              f"found {describe(makespan)}")
     return makespan
 
 
@@ -101,12 +117,13 @@ def parse_transfer(transfer: Any, where: str) -> Tuple[str, str, str, int, int, 
     if not isinstance(transfer, dict) or any(key not in transfer for key in TRANSFER_FIELDS):
         raise PlanFormatError(f"{where}: needs {', '.join(TRANSFER_FIELDS)}")
     for key in ("from", "to", "type"):
-        if not isinstance(transfer[key], str):
-            raise PlanFormatError(f"{where}.{key}: expected a name, found {transfer[key]!r}")
+        if not is_name(transfer[key]):
+            raise PlanFormatError(f"{where}.{key}: expected a name, found "
+                                  f"{describe(transfer[key])}")
     for key in ("count", "lend_step", "arrive_step"):
-        if not isinstance(transfer[key], int) or isinstance(transfer[key], bool):
-            raise PlanFormatError(f"{where}.{key}: expected a whole number, found "
-                                  f"{transfer[key]!r}")
+        if not is_step(transfer[key]):
+            raise PlanFormatError(f"{where}.{key}: expected a whole number >= 0, found "
+                                  f"{describe(transfer[key])}")
     return (transfer["from"], transfer["to"], transfer["type"], transfer["count"],
             transfer["lend_step"], transfer["arrive_step"])
 
@@ -139,7 +156,8 @@ def borrowed_name(robot_type: str, index: int) -> str:
 def parse_borrowed(name: str) -> Optional[Tuple[str, int]]:
     """('wet_worker', 2) for 'borrowed:wet_worker:2', None for other names."""
     parts = name.split(":")
-    if len(parts) == 3 and parts[0] == BORROWED_PREFIX and parts[2].isdigit():
+    if (len(parts) == 3 and parts[0] == BORROWED_PREFIX and parts[2].isascii()
+            and parts[2].isdigit() and len(parts[2]) <= 6):
         return parts[1], int(parts[2])
     return None
 

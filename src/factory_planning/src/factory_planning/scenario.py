@@ -9,9 +9,11 @@ import math
 import os
 import re
 from dataclasses import dataclass, field
-from typing import Any, Dict, FrozenSet, List, Optional, Sequence, Tuple
+from typing import Any, Dict, FrozenSet, List, Optional, Sequence, Set, Tuple
 
-import yaml
+
+from factory_planning import limits
+from factory_planning.inputs import InputError, decode_utf8, describe, load_yaml, read_bytes
 
 Cell = Tuple[int, int]
 Point = Tuple[float, float]                 # [m] x, y
@@ -40,7 +42,7 @@ DEFAULT_MAX_REPLANS = 200
 MAX_REPLANS_LIMIT = 10_000
 
 
-class ScenarioError(Exception):
+class ScenarioError(InputError):
     """A scenario violates DESIGN section 3; the message is one line meant for an operator."""
 
 
@@ -231,6 +233,11 @@ def transfer_delay(transfer: TransferSpec, from_team: str, to_team: str, robot_t
     return transfer.delay
 
 
+def delay_table(transfer: TransferSpec) -> Dict[Tuple[str, str, str], int]:
+    """The overrides by (from, to, type), for many look-ups (the default is transfer.delay)."""
+    return {(o.from_team, o.to_team, o.type): o.steps for o in transfer.delays}
+
+
 # ---------------------------------------------------------------------------------------------
 # Public / private views (privacy, DESIGN section 3)
 # ---------------------------------------------------------------------------------------------
@@ -271,27 +278,25 @@ def _deep_copy(value: Any) -> Any:
 
 def load_scenario(path: str) -> Scenario:
     """Read and validate a scenario file; raises ScenarioError with a one-line message."""
-    source = os.path.basename(path)
-    try:
-        with open(path, encoding="utf-8") as stream:
-            text = stream.read()
-    except OSError as err:
-        raise ScenarioError(f"{path}: cannot read the scenario file ({err.strerror}); "
-                            "check the path") from None
-    return parse_scenario_text(text, source)
+    data = read_bytes(path, limits.MAX_SCENARIO_BYTES, "scenario file", ScenarioError)
+    return parse_scenario_bytes(data, os.path.basename(path))
+
+
+def parse_scenario_bytes(data: bytes, source: str = "<memory>") -> Scenario:
+    """A scenario from the bytes of a file: strict UTF-8, then `parse_scenario_text`."""
+    return parse_scenario_text(decode_utf8(data, source, ScenarioError), source)
 
 
 def parse_scenario_text(text: str, source: str = "<memory>") -> Scenario:
-    try:
-        document = yaml.safe_load(text)
-    except yaml.MarkedYAMLError as err:
-        mark = err.problem_mark
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
-        raise ScenarioError(f"{source}: {where}: malformed YAML ({err.problem}); "
-                            "fix the YAML syntax") from None
-    except yaml.YAMLError as err:
-        raise ScenarioError(f"{source}: malformed YAML ({err}); fix the YAML syntax") from None
-    return parse_scenario(document, source)
+    """A scenario from YAML text (a file's or a node parameter's), checked before it is built
+    (size, nesting, duplicate keys, integer literals: `factory_planning.inputs`)."""
+    if not isinstance(text, str):
+        raise ScenarioError(f"{source}: expected the scenario as YAML text, found "
+                            f"{describe(text)}; pass `cogfactory view SCENARIO --team TEAM`")
+    if len(text) > limits.MAX_SCENARIO_BYTES:
+        raise ScenarioError(f"{source}: the scenario text has {len(text)} characters (limit "
+                            f"{limits.MAX_SCENARIO_BYTES}); this is not a scenario")
+    return parse_scenario(load_yaml(text, source, ScenarioError), source)
 
 
 def parse_scenario(document: Any, source: str = "<memory>") -> Scenario:
@@ -299,7 +304,10 @@ def parse_scenario(document: Any, source: str = "<memory>") -> Scenario:
 
 
 class _Parser:
-    """Walks the YAML document, keeping the YAML path for messages."""
+    """Walks the YAML document, keeping the YAML path for messages. Every list is measured
+    against its limit (`factory_planning.limits`) before it is looped over, every name and
+    number is type-checked before it is compared, hashed or stored, and duplicates are found
+    with sets (linear time)."""
 
     def __init__(self, source: str):
         self.source = source
@@ -313,12 +321,12 @@ class _Parser:
     def mapping(self, value: Any, path: str, required: Sequence[str],
                 optional: Sequence[str] = ()) -> Dict[str, Any]:
         if not isinstance(value, dict):
-            self.fail(path or "<top level>", f"expected a mapping, found {_describe(value)}",
+            self.fail(path or "<top level>", f"expected a mapping, found {describe(value)}",
                       f"write it as keys: {', '.join(required)}")
         for key in value:
             if key not in required and key not in optional:
                 allowed = ", ".join(list(required) + list(optional))
-                self.fail(_join(path, str(key)), "unknown key",
+                self.fail(_join(path, _key(key)), "unknown key",
                           f"remove it or use one of: {allowed}")
         for key in required:
             if key not in value:
@@ -328,7 +336,7 @@ class _Parser:
     def integer(self, value: Any, path: str, minimum: Optional[int] = None,
                 maximum: Optional[int] = None, what: str = "") -> int:
         if isinstance(value, bool) or not isinstance(value, int):
-            self.fail(path, f"expected an integer, found {_describe(value)}",
+            self.fail(path, f"expected an integer, found {describe(value)}",
                       "write a whole number")
         if minimum is not None and value < minimum:
             self.fail(path, f"{value} is below {minimum}{what}",
@@ -338,43 +346,70 @@ class _Parser:
                       f"use a value of at most {maximum}")
         return value
 
-    def number(self, value: Any, path: str, positive: bool = False) -> float:
+    def number(self, value: Any, path: str, positive: bool = False,
+               maximum: float = limits.MAX_COORDINATE_M) -> float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.fail(path, f"expected a number, found {_describe(value)}", "write a number")
+            self.fail(path, f"expected a number, found {describe(value)}", "write a number")
+        if isinstance(value, int) and abs(value) > maximum:        # before float(): no overflow
+            self.fail(path, f"{value} is above {maximum:g} (limit)",
+                      f"use a value of at most {maximum:g}")
+        value = float(value)
+        if not math.isfinite(value):
+            self.fail(path, f"{value} is not a finite number", "write a finite number")
         if positive and value <= 0:
-            self.fail(path, f"{value} must be greater than 0", "use a positive value")
-        return float(value)
+            self.fail(path, f"{value:g} must be greater than 0", "use a positive value")
+        if abs(value) > maximum:
+            self.fail(path, f"{value:g} is above {maximum:g} (limit)",
+                      f"use a value of at most {maximum:g}")
+        return value
+
+    def numbers(self, value: Any, path: str, count: int, form: str, fix: str) -> List[float]:
+        """A list of `count` finite numbers within the coordinate limit."""
+        if not isinstance(value, list) or len(value) != count or any(
+                isinstance(v, bool) or not isinstance(v, (int, float)) for v in value):
+            self.fail(path, f"expected {form}, found {describe(value)}", fix)
+        return [self.number(v, f"{path}[{i}]") for i, v in enumerate(value)]
 
     def boolean(self, value: Any, path: str) -> bool:
         if not isinstance(value, bool):
-            self.fail(path, f"expected true or false, found {_describe(value)}",
+            self.fail(path, f"expected true or false, found {describe(value)}",
                       "write true or false")
         return value
 
     def name(self, value: Any, path: str, what: str) -> str:
-        if not isinstance(value, str) or not NAME_RE.match(value):
-            self.fail(path, f"{_describe(value)} is not a valid {what} name",
-                      "use lower-case letters, digits and _ , starting with a letter")
+        if (not isinstance(value, str) or len(value) > limits.MAX_NAME_LENGTH
+                or not NAME_RE.match(value)):
+            self.fail(path, f"{describe(value)} is not a valid {what} name",
+                      f"use lower-case letters, digits and _ , starting with a letter, at most "
+                      f"{limits.MAX_NAME_LENGTH} characters")
         return value
 
-    def sequence(self, value: Any, path: str, what: str) -> List[Any]:
+    def sequence(self, value: Any, path: str, what: str, limit: int) -> List[Any]:
         if not isinstance(value, list):
-            self.fail(path, f"expected a list of {what}, found {_describe(value)}",
+            self.fail(path, f"expected a list of {what}, found {describe(value)}",
                       f"write a YAML list of {what}")
+        if len(value) > limit:
+            self.fail(path, f"{len(value)} {what} (limit {limit})",
+                      f"list at most {limit} {what}")
         return value
 
-    def cell(self, value: Any, path: str, workspace_size: Optional[Cell] = None) -> Cell:
+    def cell(self, value: Any, path: str, workspace_size: Cell) -> Cell:
         if (not isinstance(value, list) or len(value) != 2
                 or any(isinstance(v, bool) or not isinstance(v, int) for v in value)):
-            self.fail(path, f"expected a cell [x, y], found {_describe(value)}",
+            self.fail(path, f"expected a cell [x, y], found {describe(value)}",
                       "write two whole numbers, e.g. [1, 2]")
         cell = (value[0], value[1])
-        if workspace_size is not None:
-            width, height = workspace_size
-            if not (1 <= cell[0] <= width and 1 <= cell[1] <= height):
-                self.fail(path, f"[{cell[0]}, {cell[1]}] is outside the {width}x{height} grid",
-                          f"use x in 1..{width} and y in 1..{height}")
+        width, height = workspace_size
+        if not (1 <= cell[0] <= width and 1 <= cell[1] <= height):
+            self.fail(path, f"[{cell[0]}, {cell[1]}] is outside the {width}x{height} grid",
+                      f"use x in 1..{width} and y in 1..{height}")
         return cell
+
+    def choice(self, value: Any, path: str, allowed: Sequence[str], what: str) -> str:
+        if not isinstance(value, str) or value not in allowed:
+            self.fail(path, f"{describe(value)} is not a {what}",
+                      f"use one of: {', '.join(allowed)}")
+        return value
 
     # -- document ------------------------------------------------------------------------------
 
@@ -387,11 +422,12 @@ class _Parser:
                                ("step_duration", "transfer"))
         name = self.name(factory["name"], "factory.name", "factory")
         max_makespan = self.integer(factory["max_makespan"], "factory.max_makespan", minimum=1,
+                                    maximum=limits.MAX_MAKESPAN,
                                     what=" (a plan needs at least one step)")
         step_duration = self.number(factory.get("step_duration", 2.0), "factory.step_duration",
-                                    positive=True)
+                                    positive=True, maximum=limits.MAX_STEP_DURATION_S)
         robot_types = self.robot_types(top["robot_types"])
-        teams_raw = self.sequence(top["teams"], "teams", "teams")
+        teams_raw = self.sequence(top["teams"], "teams", "teams", limits.MAX_TEAMS)
         if not teams_raw:
             self.fail("teams", "the factory has no team", "add at least one team")
         team_names: Dict[str, str] = {}
@@ -409,22 +445,44 @@ class _Parser:
         tags: Dict[int, str] = {}
         teams = tuple(self.team(raw, f"teams[{i}]", robot_types, robot_names, tags)
                       for i, raw in enumerate(teams_raw))
+        for i, team in enumerate(teams):
+            self.grounding_size(team, f"teams[{i}]", transfer, max_makespan)
         return Scenario(name=name, max_makespan=max_makespan, step_duration=step_duration,
                         transfer=transfer, robot_types=robot_types, teams=teams,
                         source=self.source, raw=document)
 
+    def grounding_size(self, team: Team, path: str, transfer: TransferSpec,
+                       max_makespan: int) -> None:
+        """Refuse a team whose planning problem the encoding could not ground in reasonable
+        memory (limits.MAX_GROUND_ATOMS): position atoms per robot (own and borrowable),
+        free cell and step, plus battery levels per robot and step."""
+        ws = team.workspace
+        free = ws.width * ws.height - len(ws.obstacles)
+        robots = len(team.robots) + sum(transfer.max_robots.values())
+        steps = max_makespan + 1
+        atoms = free * robots * steps + sum((r.battery or 0) + 1 for r in team.robots) * steps
+        if atoms > limits.MAX_GROUND_ATOMS:
+            self.fail(path, f"the planning problem is too large: {free} free cells x {robots} "
+                      f"robots (own and borrowable) x {steps} steps ~ {atoms} atoms (limit "
+                      f"{limits.MAX_GROUND_ATOMS})",
+                      "use a smaller grid, fewer robots, smaller transfer bounds or a smaller "
+                      "max_makespan")
+
     def robot_types(self, value: Any) -> Dict[str, RobotType]:
         if not isinstance(value, dict) or not value:
-            self.fail("robot_types", f"expected a mapping of robot types, found {_describe(value)}",
+            self.fail("robot_types", f"expected a mapping of robot types, found {describe(value)}",
                       "define at least one type, e.g. wet_worker: {exchangeable: true, can: [cut]}")
+        if len(value) > limits.MAX_ROBOT_TYPES:
+            self.fail("robot_types", f"{len(value)} robot types (limit {limits.MAX_ROBOT_TYPES})",
+                      f"define at most {limits.MAX_ROBOT_TYPES} types")
         types: Dict[str, RobotType] = {}
         for type_name, spec in value.items():
-            path = f"robot_types.{type_name}"
+            path = f"robot_types.{_key(type_name)}"
             self.name(type_name, path, "robot type")
             spec = self.mapping(spec, path, ("exchangeable", "can"),
                                 ("radius", "max_speed", "max_accel"))
             exchangeable = self.boolean(spec["exchangeable"], f"{path}.exchangeable")
-            can = self.sequence(spec["can"], f"{path}.can", "stages")
+            can = self.sequence(spec["can"], f"{path}.can", "stages", limits.MAX_STAGES + 1)
             if not can:
                 self.fail(f"{path}.can", "the type can do nothing",
                           "list the stages it can do, or `charge`")
@@ -440,11 +498,13 @@ class _Parser:
             types[type_name] = RobotType(
                 name=type_name, exchangeable=exchangeable, can=capabilities,
                 radius_m=self.number(spec.get("radius", DEFAULT_RADIUS_M), f"{path}.radius",
-                                     positive=True),
+                                     positive=True, maximum=limits.MAX_ROBOT_SIZE_M),
                 max_speed=self.number(spec.get("max_speed", DEFAULT_MAX_SPEED),
-                                      f"{path}.max_speed", positive=True),
+                                      f"{path}.max_speed", positive=True,
+                                      maximum=limits.MAX_SPEED),
                 max_accel=self.number(spec.get("max_accel", DEFAULT_MAX_ACCEL),
-                                      f"{path}.max_accel", positive=True))
+                                      f"{path}.max_accel", positive=True,
+                                      maximum=limits.MAX_SPEED))
         return types
 
     def transfer(self, value: Any, robot_types: Dict[str, RobotType],
@@ -454,25 +514,29 @@ class _Parser:
         max_robots_raw = spec.get("max_robots", {})
         if not isinstance(max_robots_raw, dict):
             self.fail(f"{path}.max_robots", f"expected a mapping type: count, found "
-                      f"{_describe(max_robots_raw)}", "write e.g. {wet_worker: 2}")
+                      f"{describe(max_robots_raw)}", "write e.g. {wet_worker: 2}")
         max_robots: Dict[str, int] = {}
         for type_name, count in max_robots_raw.items():
-            type_path = f"{path}.max_robots.{type_name}"
+            type_path = f"{path}.max_robots.{_key(type_name)}"
             self.known_type(type_name, type_path, robot_types)
             if not robot_types[type_name].exchangeable:
                 self.fail(type_path, f"{type_name} is not exchangeable",
                           "remove it, or set exchangeable: true in robot_types")
-            max_robots[type_name] = self.integer(count, type_path, minimum=0)
+            max_robots[type_name] = self.integer(count, type_path, minimum=0,
+                                                 maximum=limits.MAX_TRANSFER_ROBOTS)
         delay = self.integer(spec.get("delay", 0), f"{path}.delay", minimum=0,
+                             maximum=limits.MAX_DELAY,
                              what=" (a transfer cannot arrive before it leaves)")
         overrides = []
+        seen: Dict[Tuple[str, str, str], str] = {}
+        most = len(team_names) * (len(team_names) - 1) * max(1, len(max_robots))
         for i, raw in enumerate(self.sequence(spec.get("delays", []), f"{path}.delays",
-                                              "delay overrides")):
+                                              "delay overrides", most)):
             item_path = f"{path}.delays[{i}]"
             raw = self.mapping(raw, item_path, ("from", "to", "type", "steps"))
             for key in ("from", "to"):
-                if raw[key] not in team_names:
-                    self.fail(f"{item_path}.{key}", f"unknown team {raw[key]!r}",
+                if not isinstance(raw[key], str) or raw[key] not in team_names:
+                    self.fail(f"{item_path}.{key}", f"unknown team {describe(raw[key])}",
                               f"use one of: {', '.join(team_names)}")
             if raw["from"] == raw["to"]:
                 self.fail(item_path, "a team cannot transfer robots to itself",
@@ -482,20 +546,26 @@ class _Parser:
                 self.fail(f"{item_path}.type", f"{raw['type']} has no transfer bound",
                           "add it to factory.transfer.max_robots")
             steps = self.integer(raw["steps"], f"{item_path}.steps", minimum=0,
+                                 maximum=limits.MAX_DELAY,
                                  what=" (a transfer cannot arrive before it leaves)")
+            key = (raw["from"], raw["to"], raw["type"])
+            if key in seen:
+                self.fail(item_path, f"a second delay for {key[0]} -> {key[1]} {key[2]} (the "
+                          f"first is {seen[key]})", "give one delay per pair and type")
+            seen[key] = item_path
             overrides.append(DelayOverride(raw["from"], raw["to"], raw["type"], steps))
         return TransferSpec(max_robots=max_robots, delay=delay, delays=tuple(overrides))
 
     def known_type(self, type_name: Any, path: str, robot_types: Dict[str, RobotType]) -> str:
-        if type_name not in robot_types:
-            self.fail(path, f"unknown robot type {type_name!r}",
+        if not isinstance(type_name, str) or type_name not in robot_types:
+            self.fail(path, f"unknown robot type {describe(type_name)}",
                       f"use one of: {', '.join(robot_types)}")
         return type_name
 
     def team(self, raw: Dict[str, Any], path: str, robot_types: Dict[str, RobotType],
              robot_names: Dict[str, str], tags: Dict[int, str]) -> Team:
         name = raw["name"]
-        stages_raw = self.sequence(raw["stages"], f"{path}.stages", "stages")
+        stages_raw = self.sequence(raw["stages"], f"{path}.stages", "stages", limits.MAX_STAGES)
         if not stages_raw:
             self.fail(f"{path}.stages", "the team has no stage", "list the stages of its toys")
         stages: List[str] = []
@@ -521,12 +591,12 @@ class _Parser:
                                                  workspace))
 
     def optimize(self, value: Any, path: str) -> Tuple[str, ...]:
-        items = self.sequence(value, path, "criteria")
+        items = self.sequence(value, path, "criteria", 2)
         if not items or items[0] != "makespan":
-            self.fail(path, f"{_describe(value)} does not start with makespan",
+            self.fail(path, f"{describe(value)} does not start with makespan",
                       "write [makespan] or [makespan, actions|early|fuel|time]")
-        if len(items) > 2 or (len(items) == 2 and items[1] not in SECONDARY_COSTS):
-            self.fail(path, f"{_describe(value)} is not a known optimisation",
+        if len(items) == 2 and (not isinstance(items[1], str) or items[1] not in SECONDARY_COSTS):
+            self.fail(path, f"{describe(value)} is not a known optimisation",
                       f"write [makespan] or [makespan, one of {'|'.join(SECONDARY_COSTS)}]")
         return tuple(items)
 
@@ -535,33 +605,37 @@ class _Parser:
         size = spec["size"]
         if (not isinstance(size, list) or len(size) != 2
                 or any(isinstance(v, bool) or not isinstance(v, int) for v in size)):
-            self.fail(f"{path}.size", f"expected [columns, rows], found {_describe(size)}",
+            self.fail(f"{path}.size", f"expected [columns, rows], found {describe(size)}",
                       "write two whole numbers, e.g. [5, 3]")
         if size[0] <= 0 or size[1] <= 0:
-            self.fail(f"{path}.size", f"{size} has a size <= 0",
+            self.fail(f"{path}.size", f"{describe(size)} has a size <= 0",
                       "use at least one column and one row")
+        side = limits.MAX_GRID_SIDE
+        if size[0] > side or size[1] > side or size[0] * size[1] > limits.MAX_GRID_CELLS:
+            self.fail(f"{path}.size", f"{describe(size)} is too large (limit {side} cells a "
+                      f"side, {limits.MAX_GRID_CELLS} cells)",
+                      "split the workspace between teams or use larger cells")
         grid = (size[0], size[1])
-        obstacles: List[Cell] = []
+        obstacles: Set[Cell] = set()
         for i, raw in enumerate(self.sequence(spec.get("obstacles", []), f"{path}.obstacles",
-                                              "cells")):
+                                              "cells", grid[0] * grid[1])):
             cell = self.cell(raw, f"{path}.obstacles[{i}]", grid)
             if cell in obstacles:
                 self.fail(f"{path}.obstacles[{i}]", f"{list(cell)} is listed twice",
                           "list each obstacle cell once")
-            obstacles.append(cell)
+            obstacles.add(cell)
         pit_stop = self.cell(spec["pit_stop"], f"{path}.pit_stop", grid)
         if pit_stop in obstacles:
             self.fail(f"{path}.pit_stop", f"{list(pit_stop)} is an obstacle cell",
                       "move the pit stop or the obstacle")
-        cell_size = self.number(spec.get("cell_size", 0.5), f"{path}.cell_size", positive=True)
-        origin_raw = spec.get("origin", [0.0, 0.0, 0.0])
-        if (not isinstance(origin_raw, list) or len(origin_raw) != 3
-                or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in origin_raw)):
-            self.fail(f"{path}.origin", f"expected [x, y, yaw], found {_describe(origin_raw)}",
-                      "write three numbers in metres and radians, e.g. [0.0, 0.0, 0.0]")
-        origin = (float(origin_raw[0]), float(origin_raw[1]), float(origin_raw[2]))
+        cell_size = self.number(spec.get("cell_size", 0.5), f"{path}.cell_size", positive=True,
+                                maximum=limits.MAX_CELL_SIZE_M)
+        origin = self.numbers(spec.get("origin", [0.0, 0.0, 0.0]), f"{path}.origin", 3,
+                              "[x, y, yaw]", "write three numbers in metres and radians, e.g. "
+                              "[0.0, 0.0, 0.0]")
         return Workspace(width=grid[0], height=grid[1], pit_stop=pit_stop,
-                         obstacles=frozenset(obstacles), cell_size=cell_size, origin=origin)
+                         obstacles=frozenset(obstacles), cell_size=cell_size,
+                         origin=(origin[0], origin[1], origin[2]))
 
     def feasibility(self, value: Any, path: str,
                     workspace: Workspace) -> Optional[FeasibilitySpec]:
@@ -573,24 +647,18 @@ class _Parser:
         for key, allowed, default in (("moves", FEASIBILITY_MOVES, "grid"),
                                       ("collisions", FEASIBILITY_COLLISIONS, "none"),
                                       ("collision_scope", COLLISION_SCOPES, "any")):
-            method = spec.get(key, default)
-            if method not in allowed:
-                self.fail(f"{path}.{key}", f"{_describe(method)} is not a {key} method",
-                          f"use one of: {', '.join(allowed)}")
-            methods[key] = method
+            methods[key] = self.choice(spec.get(key, default), f"{path}.{key}", allowed,
+                                       f"{key} method")
         width_m = workspace.width * workspace.cell_size
         height_m = workspace.height * workspace.cell_size
         boxes = []
         for i, raw in enumerate(self.sequence(spec.get("boxes", []), f"{path}.boxes",
-                                              "boxes")):
+                                              "boxes", limits.MAX_BOXES)):
             box_path = f"{path}.boxes[{i}]"
-            if (not isinstance(raw, list) or len(raw) != 4
-                    or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in raw)):
-                self.fail(box_path, f"expected [min_x, min_y, max_x, max_y], found "
-                          f"{_describe(raw)}", "write four numbers in metres")
-            x0, y0, x1, y1 = (float(v) for v in raw)
+            x0, y0, x1, y1 = self.numbers(raw, box_path, 4, "[min_x, min_y, max_x, max_y]",
+                                          "write four numbers in metres")
             if not (0 <= x0 < x1 <= width_m and 0 <= y0 < y1 <= height_m):
-                self.fail(box_path, f"{_describe(raw)} is not a box inside the "
+                self.fail(box_path, f"{describe(raw)} is not a box inside the "
                           f"{width_m:g} x {height_m:g} m workspace",
                           "use 0 <= min < max <= the workspace size")
             boxes.append((x0, y0, x1, y1))
@@ -602,13 +670,15 @@ class _Parser:
 
     def toys(self, value: Any, path: str, workspace: Workspace) -> Tuple[Toy, ...]:
         toys: List[Toy] = []
-        for i, raw in enumerate(self.sequence(value, path, "toys")):
+        ids: Set[str] = set()
+        for i, raw in enumerate(self.sequence(value, path, "toys", limits.MAX_TOYS_PER_TEAM)):
             toy_path = f"{path}[{i}]"
             raw = self.mapping(raw, toy_path, ("id", "slot"))
             toy_id = self.name(raw["id"], f"{toy_path}.id", "toy")
-            if any(t.id == toy_id for t in toys):
+            if toy_id in ids:
                 self.fail(f"{toy_path}.id", f"toy id {toy_id} is already used",
                           "give every toy of a team its own id")
+            ids.add(toy_id)
             slot = self.integer(raw["slot"], f"{toy_path}.slot")
             if not 1 <= slot <= workspace.width:
                 self.fail(f"{toy_path}.slot",
@@ -626,7 +696,8 @@ class _Parser:
                tags: Dict[int, str]) -> Tuple[Robot, ...]:
         robots: List[Robot] = []
         occupied: Dict[Cell, str] = {}
-        for i, raw in enumerate(self.sequence(value, path, "robots")):
+        for i, raw in enumerate(self.sequence(value, path, "robots",
+                                              limits.MAX_ROBOTS_PER_TEAM)):
             robot_path = f"{path}[{i}]"
             raw = self.mapping(raw, robot_path, ("name", "type", "start"),
                                ("tool", "battery", "hardware", "tag"))
@@ -654,15 +725,16 @@ class _Parser:
                 if robot_type.is_charger:
                     self.fail(f"{robot_path}.tool", "a charger holds no tool",
                               "remove the tool or write tool: none")
-                if tool not in stages:
-                    self.fail(f"{robot_path}.tool", f"unknown tool {tool!r}",
+                if not isinstance(tool, str) or tool not in stages:
+                    self.fail(f"{robot_path}.tool", f"unknown tool {describe(tool)}",
                               f"use none or one of the team's stages: {', '.join(stages)}")
             battery = raw.get("battery")
             if battery is not None:
-                battery = self.integer(battery, f"{robot_path}.battery", minimum=1)
+                battery = self.integer(battery, f"{robot_path}.battery", minimum=1,
+                                       maximum=limits.MAX_BATTERY)
             hardware = raw.get("hardware", "mock")
-            if hardware not in HARDWARE_KINDS:
-                self.fail(f"{robot_path}.hardware", f"unknown hardware {hardware!r}",
+            if not isinstance(hardware, str) or hardware not in HARDWARE_KINDS:
+                self.fail(f"{robot_path}.hardware", f"unknown hardware {describe(hardware)}",
                           f"use one of: {', '.join(HARDWARE_KINDS)}")
             tag = raw.get("tag")
             if tag is not None:
@@ -681,12 +753,8 @@ def _join(path: str, key: str) -> str:
     return f"{path}.{key}" if path else key
 
 
-def _describe(value: Any) -> str:
-    if value is None:
-        return "nothing"
-    if isinstance(value, str):
-        return repr(value)
-    if isinstance(value, (dict, list)):
-        text = yaml.safe_dump(value, default_flow_style=True, width=10_000).strip()
-        return text if len(text) <= 60 else text[:57] + "..."
-    return str(value)
+def _key(key: Any) -> str:
+    """A mapping key as it appears in a YAML path: names as written, anything else described."""
+    if isinstance(key, str) and len(key) <= limits.MAX_NAME_LENGTH and NAME_RE.match(key):
+        return key
+    return describe(key, 40)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
-from factory_planning import hybrid
+from factory_planning import hybrid, limits
 from factory_planning.costs import (NON_MOVE_TIME_S, TIME_SCALE, MoveTimeEstimate, plan_costs,
                                     trapezoid_time_s)
 from factory_planning.engine_pool import EnginePool
@@ -30,7 +30,8 @@ from factory_planning.query_engine import EngineStats, QueryEngine, QueryError
 from factory_planning.scenario import SECONDARY_COSTS, Scenario, Team
 from factory_planning.solver import DEFAULT_OPTIONS, TeamSolver
 
-__all__ = ["TeamPlanner", "Query", "QueryError", "Commitment", "PlanningError", "TeamPlan",
+__all__ = ["TeamPlanner", "Query", "QueryError", "Commitment", "PlanningError", "NoPlanError",
+           "TeamPlan",
            "TeamState", "RobotState"]
 
 DEFAULT_OPTIMIZE_TIMEOUT_S = 60.0
@@ -38,6 +39,10 @@ DEFAULT_OPTIMIZE_TIMEOUT_S = 60.0
 
 class PlanningError(Exception):
     """No plan exists under the given commitments and horizon, or bad commitments (one line)."""
+
+
+class NoPlanError(PlanningError):
+    """The request was fine, but no plan exists (or none was found in time): cogfactory exit 3."""
 
 
 class TeamPlanner:
@@ -152,6 +157,9 @@ class TeamPlanner:
                 raise PlanningError(f"{where}: {c.robot_type!r} is not an exchangeable type")
             if c.count <= 0:
                 raise PlanningError(f"{where}: count must be at least 1")
+            if c.kind == "borrow" and c.count > self.max_borrow.get(c.robot_type, 0):
+                raise PlanningError(f"{where}: count {c.count} is above the transfer bound "
+                                    f"{self.max_borrow.get(c.robot_type, 0)} for {c.robot_type}")
             if not from_step <= c.step <= horizon:
                 raise PlanningError(f"{where}: step outside {from_step}..{horizon}")
             if c.kind == "lend":
@@ -160,6 +168,14 @@ class TeamPlanner:
             if n > self.lendable.get(x, 0):
                 raise PlanningError(f"{self.team.name}: commitments lend {n} {x}, the team has "
                                     f"{self.lendable.get(x, 0)}")
+        borrowed = sum(c.count for c in commitments if c.kind == "borrow")
+        ws = self.team.workspace
+        atoms = ((len(self.team.robots) + borrowed) * (ws.width * ws.height - len(ws.obstacles))
+                 * (horizon + 1))
+        if atoms > limits.MAX_GROUND_ATOMS:        # same bound as the scenario's (limits.py)
+            raise PlanningError(f"{self.team.name}: commitments borrow {borrowed} robots; the "
+                                f"plan would ground ~{atoms} atoms (limit "
+                                f"{limits.MAX_GROUND_ATOMS})")
 
     def plan(self, commitments: Sequence[Commitment] = (), horizon: Optional[int] = None,
              optimize: Optional[str] = None,
@@ -219,7 +235,7 @@ class TeamPlanner:
             solver = TeamSolver(instance, extra, self.options)
             makespan = self._min_with(lambda L: solver.solve(L) is not None, lo, horizon)
         if makespan is None:
-            raise PlanningError(f"{self.team.name}: no plan within {horizon + offset} steps "
+            raise NoPlanError(f"{self.team.name}: no plan within {horizon + offset} steps "
                                 "under the commitments")
         self.progress(f"{self.team.name}: minimum makespan {makespan + offset}")
         # a fresh Control grounded for exactly the makespan for the final (optimised) plan
@@ -232,7 +248,7 @@ class TeamPlanner:
                        + f"\naction_time({round(TIME_SCALE * NON_MOVE_TIME_S)}).\n")
             model = solver.optimize(makespan, program, timeout_s)
         if model is None:
-            raise PlanningError(f"{self.team.name}: no plan found in time for makespan "
+            raise NoPlanError(f"{self.team.name}: no plan found in time for makespan "
                                 f"{makespan + offset}")
         actions = plan_actions(model, instance)
         for action in actions:

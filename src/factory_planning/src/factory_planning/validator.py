@@ -15,10 +15,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
-from factory_planning.plan_schema import (Arrival, PlanFormatError, borrowed_arrivals,
-                                          parse_actions, parse_makespan, parse_transfer)
+from factory_planning import limits
+from factory_planning.inputs import describe, one_line
+from factory_planning.plan_schema import (Arrival, PlanFormatError, borrowed_arrivals, is_name,
+                                          is_step, parse_actions, parse_makespan,
+                                          parse_transfer)
 from factory_planning.protocol import Commitment
-from factory_planning.scenario import NO_TOOL, Cell, Scenario, Team, transfer_delay
+from factory_planning.scenario import NO_TOOL, Cell, Scenario, Team, delay_table
 
 __all__ = ["Violation", "PlanFormatError", "validate_plan", "validate_team_plan"]
 
@@ -39,7 +42,7 @@ class Violation:
             where += f" step {self.step}"
         if self.robot:
             where += f" {self.robot}"
-        return f"{self.rule}: {where}: {self.detail}"
+        return one_line(f"{self.rule}: {where}: {self.detail}")
 
 
 def _fmt(cell: Cell) -> str:
@@ -60,6 +63,9 @@ class _TeamSimulation:
         self.battery: Dict[str, Optional[int]] = {r.name: r.battery for r in team.robots}
         self.capacity: Dict[str, Optional[int]] = dict(self.battery)
         self.arrivals = {a.robot: a for a in arrivals}
+        self.arriving: Dict[int, List[Arrival]] = {}
+        for arrival in arrivals:
+            self.arriving.setdefault(arrival.step, []).append(arrival)
         for arrival in arrivals:
             self.type_of[arrival.robot] = arrival.robot_type
             self.pos[arrival.robot] = None
@@ -86,11 +92,13 @@ class _TeamSimulation:
         return True
 
     def run(self, actions: Sequence[Dict[str, Any]], makespan: int) -> List[Violation]:
+        """Replays the steps where something happens (an action or an arrival), in order: in
+        between, no state changes, so the time is proportional to the actions, not to the
+        largest step number."""
         by_step: Dict[int, List[Dict[str, Any]]] = {}
         for action in actions:
             by_step.setdefault(action["t"], []).append(action)
-        last = max(list(by_step) + [makespan - 1, 0])
-        for t in range(0, last + 1):
+        for t in sorted(set(by_step) | set(self.arriving)):
             self.arrive(t)
             self.step(t, by_step.get(t, []), makespan)
             if self.violations:
@@ -99,9 +107,8 @@ class _TeamSimulation:
         return self.violations
 
     def arrive(self, t: int) -> None:
-        for arrival in self.arrivals.values():
-            if arrival.step == t:
-                self.pos[arrival.robot] = self.ws.pit_stop
+        for arrival in self.arriving.get(t, ()):
+            self.pos[arrival.robot] = self.ws.pit_stop
 
     # -- one step -----------------------------------------------------------------------------
 
@@ -303,10 +310,14 @@ def validate_team_plan(scenario: Scenario, team_name: str, team_plan: Dict[str, 
     team = scenario.team(team_name)
     if not isinstance(team_plan, dict):
         raise PlanFormatError(f"teams.{team_name}: expected an object")
-    actions = sorted(parse_actions(team_plan, team_name), key=lambda a: (a["t"], a["robot"]))
     makespan = parse_makespan(team_plan, team_name)
+    if makespan > scenario.max_makespan:
+        return [Violation("makespan-limit", team_name, None, None,
+                          f"makespan {makespan} is above the scenario's max_makespan "
+                          f"{scenario.max_makespan}")]
     if arrivals is None:
         arrivals = borrowed_arrivals(commitments)
+    actions = sorted(parse_actions(team_plan, team_name), key=lambda a: (a["t"], a["robot"]))
     simulation = _TeamSimulation(scenario, team, arrivals)
     violations = simulation.run(actions, makespan)
     if violations:
@@ -336,17 +347,54 @@ def _check_lends(team_name: str, actions: Sequence[Dict[str, Any]], type_of: Dic
 
 
 def validate_plan(scenario: Scenario, plan: Dict[str, Any]) -> List[Violation]:
-    """Checks a whole plan document (DESIGN §5): every team's plan and every transfer."""
+    """Checks a whole plan document (DESIGN §5) against the whole scenario: its name, every
+    team present with a makespan within max_makespan, the global makespan the teams' maximum,
+    every transfer, then every team's plan. Raises PlanFormatError for a document that does not
+    have the shape of §5; returns the violations found (the first one first), empty if valid."""
     if not isinstance(plan, dict) or not isinstance(plan.get("teams"), dict):
         raise PlanFormatError("expected an object with a `teams` object (DESIGN section 5)")
+    for key in ("scenario", "makespan"):
+        if key not in plan:
+            raise PlanFormatError(f"{key}: missing; a plan names its scenario and its global "
+                                  "makespan (DESIGN section 5)")
+    if not is_name(plan["scenario"]):
+        raise PlanFormatError(f"scenario: expected a scenario name, found "
+                              f"{describe(plan['scenario'])}")
+    if not is_step(plan["makespan"]):
+        raise PlanFormatError(f"makespan: expected a step count >= 0, found "
+                              f"{describe(plan['makespan'])}")
     transfers = plan.get("transfers", [])
     if not isinstance(transfers, list):
         raise PlanFormatError("transfers: expected a list")
+    if len(transfers) > limits.MAX_TRANSFERS:
+        raise PlanFormatError(f"transfers: {len(transfers)} transfers (limit "
+                              f"{limits.MAX_TRANSFERS}); one batch per pair of teams at most")
     known = set(scenario.team_names)
     for name in plan["teams"]:
         if name not in known:
-            raise PlanFormatError(f"teams.{name}: unknown team; the scenario has "
+            raise PlanFormatError(f"teams.{describe(name, 40)}: unknown team; the scenario has "
                                   f"{', '.join(scenario.team_names)}")
+    makespans = {name: parse_makespan(entry, name) if isinstance(entry, dict) else None
+                 for name, entry in plan["teams"].items()}
+    if plan["scenario"] != scenario.name:
+        return [Violation("scenario-name", "plan", None, None,
+                          f"the plan is for {plan['scenario']}, the scenario is {scenario.name}")]
+    missing = [name for name in scenario.team_names if name not in plan["teams"]]
+    if missing:
+        return [Violation("team-missing", missing[0], None, None,
+                          f"no plan for team {missing[0]}; a global plan has every team of the "
+                          "scenario")]
+    for name in scenario.team_names:
+        if makespans[name] is not None and makespans[name] > scenario.max_makespan:
+            return [Violation("makespan-limit", name, None, None,
+                              f"makespan {makespans[name]} is above the scenario's "
+                              f"max_makespan {scenario.max_makespan}")]
+    worst = max((m for m in makespans.values() if m is not None), default=0)
+    if plan["makespan"] != worst:
+        return [Violation("makespan-global", "plan", None, None,
+                          f"the plan's makespan is {plan['makespan']}, its latest team finishes "
+                          f"at {worst}")]
+    delays = delay_table(scenario.transfer)
     commitments: Dict[str, List[Commitment]] = {name: [] for name in known}
     arrivals: Dict[str, List[Arrival]] = {name: [] for name in known}
     violations: List[Violation] = []
@@ -355,15 +403,17 @@ def validate_plan(scenario: Scenario, plan: Dict[str, Any]) -> List[Violation]:
         frm, to, robot_type, count, lend_step, arrive_step = parse_transfer(transfer, where)
         if frm not in known or to not in known:
             raise PlanFormatError(f"{where}: unknown team in {frm!r} -> {to!r}")
-        delay = transfer_delay(scenario.transfer, frm, to, robot_type)
+        delay = delays.get((frm, to, robot_type), scenario.transfer.delay)
         if robot_type not in scenario.transfer.max_robots:
             violations.append(Violation("transfer-type", frm, lend_step, None,
                                         f"{robot_type} robots are not exchanged"))
-        elif count > scenario.transfer.max_robots[robot_type] or count < 1:
+            continue
+        if count > scenario.transfer.max_robots[robot_type] or count < 1:
             violations.append(Violation("transfer-count", frm, lend_step, None,
                                         f"{count} {robot_type} to {to}; allowed 1.."
                                         f"{scenario.transfer.max_robots[robot_type]}"))
-        elif arrive_step < lend_step + delay:
+            continue
+        if arrive_step < lend_step + delay:
             violations.append(Violation("transfer-delay", to, arrive_step, None,
                                         f"robots lent by {frm} at {lend_step} cannot arrive "
                                         f"before step {lend_step + delay} (delay {delay})"))
@@ -372,7 +422,7 @@ def validate_plan(scenario: Scenario, plan: Dict[str, Any]) -> List[Violation]:
         robots = transfer.get("robots")
         if robots is not None:
             if (not isinstance(robots, list) or len(robots) != count
-                    or not all(isinstance(r, str) for r in robots)):
+                    or not all(is_name(r) for r in robots)):
                 raise PlanFormatError(f"{where}.robots: expected {count} robot names")
             lender = scenario.team(frm)
             for robot in robots:
@@ -383,7 +433,8 @@ def validate_plan(scenario: Scenario, plan: Dict[str, Any]) -> List[Violation]:
                 arrivals[to].append(Arrival(robot, robot_type, arrive_step))
     if violations:
         return violations
-    for name, team_plan in plan["teams"].items():
+    for name in scenario.team_names:
+        team_plan = plan["teams"][name]
         team_arrivals = arrivals[name] or None
         if team_arrivals is not None and any(
                 c.kind == "borrow" for c in commitments[name]) and len(team_arrivals) != sum(

@@ -14,6 +14,7 @@ import sys
 from typing import Any, Callable, Dict, List
 
 from factory_planning.cli import CommandError
+from factory_planning.commands import arguments
 
 Runner = Callable[[argparse.Namespace], List[Dict[str, Any]]]
 
@@ -87,7 +88,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("bench", help="benchmarks (DESIGN §8)")
     parser.add_argument("kind", choices=sorted(RUNNERS) + ["all"], help="benchmark to run")
     parser.add_argument("--json", metavar="FILE", help="write the records as JSON")
-    parser.add_argument("--jobs", type=int, default=1, help="solver processes per team")
+    parser.add_argument("--jobs", type=arguments.jobs, default=1,
+                        help="solver processes per team")
     parser.add_argument("--family", nargs="*", metavar="GRID:ROBOTS",
                         help="table1 and hybrid only: run these families (e.g. 8x3:9)")
     parser.add_argument("--optimize", choices=("makespan", "actions", "early", "fuel", "time"),

@@ -8,7 +8,10 @@ import sys
 import time
 from typing import Any, Dict, List, Optional
 
+from factory_planning.assembly import AssemblyError, assemble
 from factory_planning.cli import EXIT_CHECK_FAILED, EXIT_NO_SOLUTION, CommandError
+from factory_planning.commands import arguments
+from factory_planning.inputs import check_writable
 from factory_planning.local_teams import ProcessTeamClient, TeamWorkerError
 from factory_planning.mediator import Mediator, MediatorError, NoCollaboration, PublicFactory
 from factory_planning.plan_io import write_json
@@ -20,7 +23,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("plan", help="global plan: queries, coordination, local plans")
     parser.add_argument("scenario", help="scenario YAML file")
     parser.add_argument("--out", metavar="FILE", help="plan JSON (default: <factory>-plan.json)")
-    parser.add_argument("--jobs", type=int, default=1, metavar="N",
+    parser.add_argument("--jobs", type=arguments.jobs, default=1, metavar="N",
                         help="solver processes per team for query batches (default 1)")
     parser.add_argument("--optimize", choices=("makespan",) + SECONDARY_COSTS,
                         help="secondary cost for every team (default: each team's own)")
@@ -34,7 +37,11 @@ def progress(message: str) -> None:
 
 def global_plan(scenario: Scenario, jobs: int = 1,
                 optimize: Optional[str] = None) -> Dict[str, Any]:
-    """Plan the whole factory; raises NoCollaboration, MediatorError or TeamWorkerError."""
+    """Plan the whole factory; raises NoCollaboration, MediatorError or TeamWorkerError.
+
+    The mediator gets only answers and makespans; this function owns every team (their
+    worker processes), so it assembles the full plan from the mediator's summary and the
+    teams' own plans, as an operator's `assemble_plan` does over ROS."""
     progress(f"grounding {len(scenario.teams)} team planner(s)")
     clients: List[ProcessTeamClient] = []
     try:
@@ -47,7 +54,8 @@ def global_plan(scenario: Scenario, jobs: int = 1,
             progress(f"{mediator.stats.to_dict()['queries']} questions answered, "
                      f"{mediator.stats.inferred} inferred; global makespan "
                      f"{coordination.makespan}")
-            plan = mediator.global_plan(coordination)
+            summary = mediator.assign_all(coordination)
+            plan = assemble(summary, {client.name: client.plan for client in clients})
             plan["stats"]["own_makespans"] = coordination.own
             return plan
         finally:
@@ -82,21 +90,22 @@ def summary(plan: Dict[str, Any]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.jobs < 1:
-        raise CommandError(f"--jobs {args.jobs}: use at least 1")
     scenario = load_scenario(args.scenario)
+    out = args.out or f"{scenario.name}-plan.json"
+    check_writable(out, "--out", CommandError)          # before any planning, not after it
+    if args.gantt:
+        check_writable(args.gantt, "--gantt", CommandError)
     try:
         plan = global_plan(scenario, jobs=args.jobs, optimize=args.optimize)
     except NoCollaboration as err:
         print(f"cogfactory: {scenario.source}: {err}", file=sys.stderr)
         return EXIT_NO_SOLUTION
-    except (MediatorError, TeamWorkerError) as err:
+    except (MediatorError, TeamWorkerError, AssemblyError) as err:
         raise CommandError(f"{scenario.source}: {err}", code=EXIT_CHECK_FAILED) from None
     violations = validate_plan(scenario, plan)
     if violations:
         raise CommandError(f"{scenario.source}: the global plan fails validation: "
                            f"{violations[0]}", code=EXIT_CHECK_FAILED)
-    out = args.out or f"{scenario.name}-plan.json"
     write_json(out, plan)
     print(summary(plan))
     print(f"  plan written to {out}")

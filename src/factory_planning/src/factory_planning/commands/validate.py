@@ -3,9 +3,9 @@ simulator; exit 1 with the first violated rule."""
 from __future__ import annotations
 
 import argparse
-import json
 
 from factory_planning.cli import EXIT_CHECK_FAILED, CommandError
+from factory_planning.plan_io import load_plan
 from factory_planning.scenario import load_scenario
 from factory_planning.validator import PlanFormatError, validate_plan
 
@@ -19,14 +19,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
-    try:
-        with open(args.plan, encoding="utf-8") as stream:
-            plan = json.load(stream)
-    except OSError as err:
-        raise CommandError(f"{args.plan}: cannot read the plan ({err.strerror}); "
-                           "check the path") from None
-    except json.JSONDecodeError as err:
-        raise CommandError(f"{args.plan}: line {err.lineno}: malformed JSON ({err.msg})") from None
+    plan = load_plan(args.plan)
     try:
         violations = validate_plan(scenario, plan)
     except PlanFormatError as err:
@@ -34,8 +27,6 @@ def run(args: argparse.Namespace) -> int:
     if violations:
         print(str(violations[0]))
         return EXIT_CHECK_FAILED
-    teams = plan["teams"]
-    print(f"valid: {len(teams)} team plan(s), makespan "
-          f"{plan.get('makespan', max(t['makespan'] for t in teams.values()))}, "
+    print(f"valid: {len(plan['teams'])} team plan(s), makespan {plan['makespan']}, "
           f"{len(plan.get('transfers', []))} transfer(s)")
     return 0

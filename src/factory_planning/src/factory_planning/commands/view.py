@@ -8,6 +8,7 @@ import argparse
 import yaml
 
 from factory_planning.cli import CommandError
+from factory_planning.inputs import describe
 from factory_planning.scenario import load_scenario, public_view, team_view
 
 
@@ -27,7 +28,7 @@ def run(args: argparse.Namespace) -> int:
     elif args.team in scenario.team_names:
         view = team_view(scenario, args.team)
     else:
-        raise CommandError(f"{scenario.source}: no team {args.team!r}; the scenario has "
+        raise CommandError(f"{scenario.source}: no team {describe(args.team)}; the scenario has "
                            f"{', '.join(scenario.team_names)}")
     print(yaml.safe_dump(view, sort_keys=False, default_flow_style=None, width=100), end="")
     return 0
