@@ -23,7 +23,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>brics_actuator</exec_depend>
   <exec_depend>factory_msgs</exec_depend>
-  <exec_depend>factory_planning</exec_depend>   <!-- scenario.Workspace: cell <-> map -->
+  <exec_depend>factory_planning</exec_depend>   <!-- Workspace (cell <-> map), plan_schema names -->
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

@@ -21,9 +21,10 @@
     <arg name="bag" value="$(arg bag)"/>
   </include>
 
-  <node name="team_launcher" clear_params="true" pkg="factory_bringup" type="team_launcher" output="screen"
-        required="true">
-    <param name="scenario" value="$(arg scenario)"/>
+  <!-- The scenario path is a command-line argument, not a parameter: no parameter holds the
+       path of the full scenario (docs/security.md). -->
+  <node name="team_launcher" clear_params="true" pkg="factory_bringup" type="team_launcher"
+        output="screen" required="true" args="$(arg scenario)">
     <param name="hardware" value="$(arg hardware)"/>
     <param name="jobs" value="$(arg jobs)"/>
     <param name="execute" value="$(arg execute)"/>

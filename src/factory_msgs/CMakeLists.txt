@@ -7,12 +7,14 @@ add_message_files(FILES
   Cell.msg
   Commitment.msg
   ExecutionStatus.msg
+  GlobalPlan.msg
   ObstacleGrid.msg
   Plan.msg
   Query.msg
   RobotPose.msg
   RobotPoseArray.msg
   RobotState.msg
+  TeamOutcome.msg
   TimedAction.msg
   Transfer.msg
   TransferEvent.msg

@@ -11,6 +11,7 @@ catkin_add_env_hooks(50.factory_python SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURC
 # Devel-space relays get the workspace's Python (the venv) as interpreter; the sources stay
 # non-executable so rosrun finds exactly one program of each name.
 catkin_install_python(PROGRAMS
+  scripts/assemble_plan
   scripts/cogfactory
   nodes/mediator
   nodes/team_planner

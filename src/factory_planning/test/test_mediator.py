@@ -14,8 +14,9 @@ from typing import Dict, List, Optional, Sequence
 
 import pytest
 
-from factory_planning.mediator import (Mediator, MediatorError, NoCollaboration, PublicFactory,
-                                       bind_transfers)
+from factory_planning.assembly import assemble, bind_transfers
+from factory_planning.mediator import (Assignment, Mediator, MediatorError, NoCollaboration,
+                                       PublicFactory, TransferRelay)
 from factory_planning.protocol import LEND, Q1, Q2, Q3, Commitment, Query, implied_answer
 from factory_planning.scenario import TransferSpec
 from factory_planning.plan_schema import borrowed_arrivals
@@ -29,6 +30,7 @@ class ModelTeam:
     useful: Sequence[str]
     batches: List[List[Query]] = field(default_factory=list)
     assigned: Optional[List[Commitment]] = None
+    plan: Optional[dict] = None          # kept by the team; the mediator gets an Assignment
 
     def capacity(self, horizon: int) -> int:
         return sum(n * horizon for x, n in self.robots.items() if x in self.useful)
@@ -59,7 +61,8 @@ class ModelTeam:
         for arrival in borrowed_arrivals(commitments):
             actions.append({"t": arrival.step, "robot": arrival.robot, "action": "move",
                             "to": [1, 2]})
-        return {"makespan": horizon, "actions": actions}
+        self.plan = {"makespan": horizon, "actions": actions}
+        return Assignment(makespan=horizon)
 
 
 def factory(teams, max_robots, horizon, delay=1):
@@ -147,9 +150,13 @@ def test_global_makespan_matches_brute_force(seed):
             return
         coordination = mediator.coordinate()
         assert coordination.makespan == expected
-        plan = mediator.global_plan(coordination)
+        summary = mediator.assign_all(coordination)
     finally:
         mediator.close()
+    # The mediator's summary holds no action, cell or robot of any team.
+    assert "actions" not in repr(summary) and all("robots" not in t
+                                                  for t in summary["transfers"])
+    plan = assemble(summary, {t.name: t.plan for t in teams})
     # Each team was told only its own commitments, and they satisfy it.
     f = {}
     for lender, borrower, step, count, x in coordination.transfers:
@@ -224,7 +231,7 @@ def test_public_factory_from_view_and_delays():
     public = PublicFactory.from_view(view)
     assert public.types == ["wet"]
     assert public.delay("a", "b", "wet") == 5 and public.delay("b", "a", "wet") == 2
-    with pytest.raises(MediatorError, match="public factory parameters are incomplete"):
+    with pytest.raises(MediatorError, match="public factory parameters: factory: nothing"):
         PublicFactory.from_view({"teams": ["a"]})
 
 
@@ -240,7 +247,10 @@ def test_bind_transfers_renames_borrowed_robots_in_arrival_order():
              "c": {"makespan": 6, "actions": [
                  {"t": 2, "robot": "borrowed:wet:1", "action": "move", "to": [1, 2]},
                  {"t": 4, "robot": "borrowed:wet:2", "action": "move", "to": [1, 2]}]}}
-    transfers = bind_transfers(public, coordination, plans)
+    transfers = bind_transfers([
+        {"from": lender, "to": borrower, "type": x, "count": u, "lend_step": step,
+         "arrive_step": step + public.delay(lender, borrower, x)}
+        for lender, borrower, step, u, x in coordination.transfers], plans)
     assert [t["robots"] for t in transfers] == [["wa"], ["wb"]]
     assert [a["robot"] for a in plans["c"]["actions"]] == ["wb", "wa"]   # wb arrives at 2
     assert plans["a"]["actions"][0]["to"] == "c"
@@ -262,7 +272,9 @@ class PlannerTeam:
 
     def assign(self, commitments, horizon):
         from factory_planning.plan_io import team_plan_to_json
-        return team_plan_to_json(self.planner.plan(commitments, horizon=horizon))
+        plan = self.planner.plan(commitments, horizon=horizon)
+        self.plan = team_plan_to_json(plan)
+        return Assignment(plan.makespan, plan.optimal)
 
 
 def test_global_makespan_of_real_planners_matches_brute_force():
@@ -275,7 +287,7 @@ def test_global_makespan_of_real_planners_matches_brute_force():
                            scenario.transfer.delay)
     mediator = Mediator(PublicFactory.from_view(public_view(scenario)), teams)
     coordination = mediator.coordinate()
-    plan = mediator.global_plan(coordination)
+    plan = assemble(mediator.assign_all(coordination), {t.name: t.plan for t in teams})
     mediator.close()
     assert coordination.makespan == expected
     assert plan["makespan"] == expected
@@ -283,7 +295,7 @@ def test_global_makespan_of_real_planners_matches_brute_force():
 
 
 def test_transfer_bindings_number_borrowed_robots_per_type_by_arrival():
-    from factory_planning.mediator import transfer_bindings
+    from factory_planning.assembly import transfer_bindings
     transfers = [
         {"from": "t3", "to": "t1", "type": "wet", "count": 1, "lend_step": 2, "arrive_step": 5,
          "robots": ["x3"]},
@@ -294,3 +306,26 @@ def test_transfer_bindings_number_borrowed_robots_per_type_by_arrival():
     assert transfer_bindings(transfers) == {
         "t1": {"x1": "borrowed:wet:1", "x2": "borrowed:wet:2", "x3": "borrowed:wet:3"},
         "t4": {"d1": "borrowed:dry:1"}}
+
+
+def test_transfer_relay_routes_released_robots_like_the_assembled_plan():
+    transfers = [
+        {"from": "t2", "to": "t1", "type": "wet", "count": 1, "lend_step": 1, "arrive_step": 3},
+        {"from": "t2", "to": "t4", "type": "wet", "count": 1, "lend_step": 1, "arrive_step": 2},
+        {"from": "t3", "to": "t1", "type": "wet", "count": 1, "lend_step": 2, "arrive_step": 5}]
+    relay = TransferRelay(transfers)
+    assert relay.route("t2", 1, "x1") == ("t1", "wet", "borrowed:wet:1")
+    assert relay.route("t2", 1, "x1") == ("t1", "wet", "borrowed:wet:1")    # repeated event
+    assert relay.route("t2", 1, "x2") == ("t4", "wet", "borrowed:wet:1")
+    assert relay.route("t2", 1, "x9") is None                               # no room left
+    assert relay.route("t3", 2, "y1") == ("t1", "wet", "borrowed:wet:2")
+    assert relay.route("t3", 3, "y2") is None                               # wrong step
+    assert relay.route("t3\n", 2, "y2") is None and relay.route("t3", True, "y2") is None
+    plans = {"t2": {"makespan": 2, "actions": [
+                 {"t": 1, "robot": "x2", "action": "lend", "to": None},
+                 {"t": 1, "robot": "x1", "action": "lend", "to": None}]},
+             "t3": {"makespan": 3, "actions": [
+                 {"t": 2, "robot": "y1", "action": "lend", "to": None}]},
+             "t1": {"makespan": 6, "actions": []}, "t4": {"makespan": 6, "actions": []}}
+    bound = bind_transfers(transfers, plans)
+    assert [t["robots"] for t in bound] == [["x1"], ["x2"], ["y1"]]

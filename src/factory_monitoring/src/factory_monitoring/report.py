@@ -1,7 +1,13 @@
-"""Report of a factory bag (recorded by factory_bringup's record.launch): the global plan from
-/mediator/plan, each team's latest Plan, the status timeline, the perceived obstacles as they
-changed (/<team>/obstacles) with the replans that followed, a summary text and the Gantt
-chart (drawn by factory_planning.gantt, the same chart `cogfactory plan --gantt` draws).
+"""Report of a factory bag (recorded by factory_bringup's record.launch): the global plan, each
+team's latest Plan, the status timeline, the perceived obstacles as they changed
+(/<team>/obstacles) with the replans that followed, a summary text and the Gantt chart (drawn
+by factory_planning.gantt, the same chart `cogfactory plan --gantt` draws).
+
+The mediator publishes only makespans and transfers (/mediator/plan, factory_msgs/GlobalPlan);
+the full plan of DESIGN §5 is assembled from it and the plan each team published for it (the
+last one stamped no later than the GlobalPlan: later ones are replans), as the operator's
+`assemble_plan` does (`factory_planning.assembly`). Bags of older versions, whose
+/mediator/plan is the whole plan as JSON (std_msgs/String), are read as before.
 
 Needs no roscore: the bag is read with the rosbag Python API, and messages are decoded from
 the definitions stored in the bag, so a report can be made on a machine without factory_msgs.
@@ -16,8 +22,12 @@ from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import rosbag
 
+from factory_planning.assembly import (AssemblyError, assemble, summary_from_fields,
+                                       team_entry_from_fields)
+
 MEDIATOR_PLAN = "/mediator/plan"
 MEDIATOR_STATUS = "/mediator/status"
+GLOBAL_PLAN_TYPE = "factory_msgs/GlobalPlan"
 PLAN_TYPE = "factory_msgs/Plan"
 EXECUTION_TYPE = "factory_msgs/ExecutionStatus"
 OBSTACLES_TYPE = "factory_msgs/ObstacleGrid"
@@ -75,8 +85,12 @@ class BagReport:
     path: str
     duration_s: float
     messages: int
-    global_plan: Optional[Dict[str, Any]] = None
+    global_plan: Optional[Dict[str, Any]] = None     # the full plan (assembled, or old JSON)
+    global_summary: Optional[Dict[str, Any]] = None  # the mediator's GlobalPlan
+    global_stamp_s: float = 0.0                      # [s] its header stamp
     team_plans: Dict[str, TeamPlanRecord] = field(default_factory=dict)
+    # every Plan a team published: (header stamp [s], `teams.<name>` entry)
+    plan_entries: Dict[str, List[Tuple[float, Dict[str, Any]]]] = field(default_factory=dict)
     events: List[Event] = field(default_factory=list)
     executions: Dict[str, ExecutionRecord] = field(default_factory=dict)
     obstacle_changes: List[ObstacleChange] = field(default_factory=list)
@@ -125,6 +139,7 @@ def read_bag(path: str, progress: Optional[Progress] = None) -> BagReport:
         info = bag.get_type_and_topic_info()
         wanted = [topic for topic, t in info.topics.items()
                   if t.msg_type in (PLAN_TYPE, EXECUTION_TYPE, OBSTACLES_TYPE)
+                  or (t.msg_type == GLOBAL_PLAN_TYPE and topic == MEDIATOR_PLAN)
                   or (t.msg_type == STRING_TYPE and topic in (MEDIATOR_PLAN, MEDIATOR_STATUS))]
         total = sum(info.topics[t].message_count for t in wanted)
         start = bag.get_start_time() if bag.get_message_count() else 0.0
@@ -148,7 +163,12 @@ def read_bag(path: str, progress: Optional[Progress] = None) -> BagReport:
 
 def _take(report: BagReport, topic: str, msg: Any, time_s: float) -> None:
     msg_type = msg._type
-    if topic == MEDIATOR_PLAN and msg_type == STRING_TYPE:
+    if topic == MEDIATOR_PLAN and msg_type == GLOBAL_PLAN_TYPE:
+        report.global_summary = summary_from_fields(msg)
+        report.global_stamp_s = msg.header.stamp.to_sec()
+        report.global_plan = None             # assembled from the team plans when asked for
+        report.events.append(Event(time_s, "mediator", "global plan published"))
+    elif topic == MEDIATOR_PLAN and msg_type == STRING_TYPE:
         try:
             plan = json.loads(msg.data)
         except ValueError as err:
@@ -169,6 +189,8 @@ def _take(report: BagReport, topic: str, msg: Any, time_s: float) -> None:
             team=team, makespan=msg.makespan, actions=len(msg.actions),
             cost=dict(zip(msg.cost_names, msg.cost_values)),
             updates=(previous.updates if previous else 0) + 1)
+        report.plan_entries.setdefault(team, []).append(
+            (msg.header.stamp.to_sec(), team_entry_from_fields(msg)))
         report.events.append(Event(time_s, team, f"plan published, makespan {msg.makespan}"))
     elif msg_type == OBSTACLES_TYPE:
         team = _team_of(topic, msg.team)
@@ -206,10 +228,30 @@ def require_plan(report: BagReport) -> Dict[str, Any]:
     """The global plan, or a ReportError saying why there is none."""
     if report.global_plan is not None:
         return report.global_plan
+    if report.global_summary is not None:
+        report.global_plan = _assembled(report)
+        return report.global_plan
     status = report.last_mediator_status
     hint = f"last mediator status: {status}" if status else \
         f"nothing on {MEDIATOR_STATUS} either; was the mediator running and recorded?"
     raise ReportError(f"{report.path}: no global plan on {MEDIATOR_PLAN} ({hint})")
+
+
+def _assembled(report: BagReport) -> Dict[str, Any]:
+    """The full plan from the GlobalPlan and, per team, the plan published for it."""
+    chosen: Dict[str, Dict[str, Any]] = {}
+    for team in report.global_summary["teams"]:
+        entries = report.plan_entries.get(team)
+        if not entries:
+            raise ReportError(f"{report.path}: no plan of team {team} on /{team}/plan; the "
+                              "global plan cannot be assembled (was it recorded?)")
+        before = [entry for stamp, entry in entries if stamp <= report.global_stamp_s]
+        chosen[team] = before[-1] if before else entries[0][1]
+    try:
+        return assemble(report.global_summary, chosen)
+    except AssemblyError as err:
+        raise ReportError(f"{report.path}: the recorded plans do not fit together ({err})") \
+            from None
 
 
 def summary(report: BagReport, plan: Dict[str, Any]) -> str:

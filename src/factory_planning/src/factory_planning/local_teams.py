@@ -1,6 +1,8 @@
 """Teams as worker processes on this machine: what `cogfactory plan` and the benchmarks use in
 place of ROS services. Each worker is given only its team's share of the scenario (the same
-text a team node receives), so the privacy split holds in one process tree too."""
+text a team node receives), so the privacy split holds in one process tree too: the mediator
+gets an `Assignment` (makespan, optimal) from `assign`, while the team's plan stays with its
+client (`plan`), which only the operator's code that owns every team reads."""
 from __future__ import annotations
 
 import multiprocessing
@@ -10,6 +12,7 @@ from typing import Any, Dict, List, Optional, Sequence
 import yaml
 
 from factory_planning.logs import to_stderr
+from factory_planning.mediator import Assignment
 from factory_planning.plan_io import team_plan_to_json
 from factory_planning.protocol import Commitment, Query
 from factory_planning.scenario import Scenario, parse_scenario_text, team_view
@@ -41,8 +44,8 @@ def _serve(team_text: str, team_name: str, jobs: int, optimize: Optional[str],
                 result: Any = planner.answer_batch(request[1])
             else:
                 commitments, horizon = request[1], request[2]
-                result = team_plan_to_json(planner.plan(commitments, horizon=horizon,
-                                                        optimize=optimize))
+                plan = planner.plan(commitments, horizon=horizon, optimize=optimize)
+                result = (team_plan_to_json(plan), plan.optimal)
             connection.send(("ok", result))
         except Exception as err:
             connection.send(("error", f"{type(err).__name__}: {err}".splitlines()[0]
@@ -55,6 +58,7 @@ class ProcessTeamClient:
     def __init__(self, scenario: Scenario, team_name: str, jobs: int = 1,
                  optimize: Optional[str] = None):
         self.name = team_name
+        self.plan: Optional[Dict[str, Any]] = None      # the team's plan after `assign`
         share = yaml.safe_dump(team_view(scenario, team_name), sort_keys=False)
         context = multiprocessing.get_context("spawn")
         self.connection, child = context.Pipe()
@@ -88,8 +92,9 @@ class ProcessTeamClient:
     def answer_batch(self, queries: Sequence[Query]) -> List[bool]:
         return self._request("answer_batch", list(queries))
 
-    def assign(self, commitments: Sequence[Commitment], horizon: int) -> Dict[str, Any]:
-        return self._request("assign", list(commitments), horizon)
+    def assign(self, commitments: Sequence[Commitment], horizon: int) -> Assignment:
+        self.plan, optimal = self._request("assign", list(commitments), horizon)
+        return Assignment(makespan=self.plan["makespan"], optimal=optimal)
 
     def close(self) -> None:
         if self.process.is_alive():

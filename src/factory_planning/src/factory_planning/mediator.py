@@ -11,7 +11,14 @@ processes or ROS services). Search:
    teams that finish alone are lenders, the others borrowers; earliest lend / latest borrow
    steps by binary searches on Q2 / Q3, run side by side so each round is one batch per team;
    then FINDCOLLABORATION_n;
-3. each team is told only its own commitments and answers with its local plan.
+3. each team is told only its own commitments and answers with success and its makespan
+   (`assign_all`); the local plans stay in the teams. The mediator's result is a summary:
+   global makespan, per-team makespans, transfers, optimality flags (the `/mediator/plan`
+   message). An operator who owns every team assembles the full plan from it and the teams'
+   own plans (`factory_planning.assembly`).
+
+At run time `TransferRelay` addresses the lenders' `transfer_out` events (which name no
+borrower) from the transfers alone.
 
 Answers are cached per team and extended by monotonicity (:class:`protocol.AnswerCache`, the
 rule the teams' query engines use too), so no question is asked twice and many are never asked.
@@ -23,12 +30,22 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tuple
 
+from factory_planning import limits
+from factory_planning.assembly import borrowed_slots
 from factory_planning.collaboration import CollaborationInstance, solve
-from factory_planning.plan_schema import borrowed_arrivals
+from factory_planning.inputs import describe
+from factory_planning.plan_schema import is_name
 from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, AnswerCache, Commitment, Query
 from factory_planning.scenario import DelayOverride, TransferSpec, transfer_delay
 
 Progress = Callable[[str], None]
+
+
+@dataclass(frozen=True)
+class Assignment:
+    """A team's reply to its commitments: all the mediator learns of its local plan."""
+    makespan: int
+    optimal: bool = True           # the secondary cost was proven optimal
 
 
 class TeamClient(Protocol):
@@ -39,9 +56,9 @@ class TeamClient(Protocol):
     def answer_batch(self, queries: Sequence[Query]) -> List[bool]:
         """Answers to yes/no questions, in order."""
 
-    def assign(self, commitments: Sequence[Commitment], horizon: int) -> Dict[str, Any]:
-        """The team's optimal local plan under its commitments within `horizon` steps, as the
-        `teams.<name>` entry of DESIGN §5."""
+    def assign(self, commitments: Sequence[Commitment], horizon: int) -> Assignment:
+        """The team plans under its commitments within `horizon` steps and keeps the plan;
+        the reply is its makespan and whether its cost is proven optimal."""
 
 
 class MediatorError(Exception):
@@ -70,21 +87,65 @@ class PublicFactory:
     teams: List[str]
 
     @classmethod
-    def from_view(cls, view: Dict[str, Any]) -> "PublicFactory":
-        """Reads `cogfactory view --public` (already validated by the scenario loader)."""
-        try:
-            factory, teams = view["factory"], list(view["teams"])
-            transfer = factory.get("transfer", {})
-            delays = tuple(DelayOverride(d["from"], d["to"], d["type"], int(d["steps"]))
-                           for d in transfer.get("delays", []))
-            spec = TransferSpec(max_robots={x: int(m) for x, m in
-                                            transfer.get("max_robots", {}).items()},
-                                delay=int(transfer.get("delay", 0)), delays=delays)
-            return cls(name=str(factory["name"]), max_makespan=int(factory["max_makespan"]),
-                       transfer=spec, teams=teams)
-        except (KeyError, TypeError, ValueError) as err:
-            raise MediatorError(f"public factory parameters are incomplete ({err}); pass the "
-                                "output of `cogfactory view SCENARIO --public`") from None
+    def from_view(cls, view: Any) -> "PublicFactory":
+        """Reads `cogfactory view --public`, checking every value it uses (names, integers
+        within the limits), since a node's parameter is input like any other."""
+        def fail(where: str, found: Any, rule: str) -> None:
+            raise MediatorError(f"public factory parameters: {where}: {describe(found)} "
+                                f"{rule}; pass the output of `cogfactory view SCENARIO "
+                                "--public`")
+
+        def name(value: Any, where: str) -> str:
+            if not is_name(value):
+                fail(where, value, "is not a name")
+            return value
+
+        def integer(value: Any, where: str, highest: int, lowest: int = 0) -> int:
+            if isinstance(value, bool) or not isinstance(value, int) or not (
+                    lowest <= value <= highest):
+                fail(where, value, f"is not a whole number in {lowest}..{highest}")
+            return value
+
+        def mapping(value: Any, where: str) -> Dict[Any, Any]:
+            if not isinstance(value, dict):
+                fail(where, value, "is not a mapping")
+            return value
+
+        view = mapping(view, "<top level>")
+        factory = mapping(view.get("factory"), "factory")
+        teams = view.get("teams")
+        if not isinstance(teams, list) or not 1 <= len(teams) <= limits.MAX_TEAMS:
+            fail("teams", teams, f"is not a list of 1..{limits.MAX_TEAMS} team names")
+        teams = [name(t, f"teams[{i}]") for i, t in enumerate(teams)]
+        if len(set(teams)) != len(teams):
+            fail("teams", teams, "names a team twice")
+        transfer = mapping(factory.get("transfer", {}), "factory.transfer")
+        bounds = mapping(transfer.get("max_robots", {}), "factory.transfer.max_robots")
+        if len(bounds) > limits.MAX_ROBOT_TYPES:
+            fail("factory.transfer.max_robots", bounds, f"has more than "
+                 f"{limits.MAX_ROBOT_TYPES} types")
+        max_robots = {name(x, "factory.transfer.max_robots"): integer(
+            m, f"factory.transfer.max_robots.{x}", limits.MAX_TRANSFER_ROBOTS)
+            for x, m in bounds.items()}
+        raw_delays = transfer.get("delays", [])
+        if not isinstance(raw_delays, list) or len(raw_delays) > (
+                len(teams) ** 2 * max(1, len(max_robots))):
+            fail("factory.transfer.delays", raw_delays, "is not a list of delay overrides")
+        delays = []
+        for i, d in enumerate(raw_delays):
+            d = mapping(d, f"factory.transfer.delays[{i}]")
+            delays.append(DelayOverride(name(d.get("from"), f"delays[{i}].from"),
+                                        name(d.get("to"), f"delays[{i}].to"),
+                                        name(d.get("type"), f"delays[{i}].type"),
+                                        integer(d.get("steps"), f"delays[{i}].steps",
+                                                limits.MAX_DELAY)))
+        spec = TransferSpec(max_robots=max_robots, delays=tuple(delays),
+                            delay=integer(transfer.get("delay", 0), "factory.transfer.delay",
+                                          limits.MAX_DELAY))
+        return cls(name=name(factory.get("name"), "factory.name"),
+                   max_makespan=integer(factory.get("max_makespan"), "factory.max_makespan",
+                                        limits.MAX_MAKESPAN, 1),
+                   transfer=spec, teams=teams)
 
     @property
     def types(self) -> List[str]:
@@ -310,88 +371,81 @@ class Mediator:
 
     # -- local plans ---------------------------------------------------------------------------
 
-    def global_plan(self, coordination: Coordination) -> Dict[str, Any]:
-        """Tell each team its own commitments, gather the local plans, bind borrowed robots."""
+    def assign_all(self, coordination: Coordination) -> Dict[str, Any]:
+        """Tell each team only its own commitments; each plans and keeps its plan, and replies
+        with its makespan. Returns the mediator's summary of the global plan (everything it
+        knows, nothing private): scenario, makespan, `makespan_optimal`, transfers (no robots),
+        per-team makespan / own makespan / optimal, stats."""
         started = time.monotonic()
         commitments = coordination.commitments(self.factory)
         self.progress(f"assigning: global makespan {coordination.makespan}")
 
-        def assign(team: str) -> Dict[str, Any]:
+        def assign(team: str) -> Assignment:
             try:
-                return self.clients[team].assign(commitments[team], coordination.makespan)
+                reply = self.clients[team].assign(commitments[team], coordination.makespan)
             except Exception as err:
                 raise MediatorError(f"team {team} could not plan its commitments "
                                     f"{'; '.join(map(str, commitments[team])) or 'none'}: "
                                     f"{err}") from None
+            if (not isinstance(reply, Assignment) or isinstance(reply.makespan, bool)
+                    or not isinstance(reply.makespan, int)
+                    or not 0 <= reply.makespan <= coordination.makespan):
+                raise MediatorError(f"team {team} answered its commitments with makespan "
+                                    f"{describe(getattr(reply, 'makespan', reply))}; the "
+                                    f"global makespan is {coordination.makespan}")
+            return reply
 
-        plans = self._parallel({team: (lambda t=team: assign(t)) for team in self.factory.teams})
+        replies = self._parallel({team: (lambda t=team: assign(t)) for team in self.factory.teams})
         self.stats.t_local_s = time.monotonic() - started
-        transfers = bind_transfers(self.factory, coordination, plans)
+        transfers = []
+        for lender, borrower, step, count, robot_type in coordination.transfers:
+            transfers.append({"from": lender, "to": borrower, "type": robot_type,
+                              "count": count, "lend_step": step,
+                              "arrive_step": step + self.factory.delay(lender, borrower,
+                                                                       robot_type)})
         return {"scenario": self.factory.name,
-                "makespan": max(p["makespan"] for p in plans.values()),
+                "makespan": max(r.makespan for r in replies.values()),
+                "makespan_optimal": True,     # the bisection proved no smaller L collaborates
                 "transfers": transfers,
-                "teams": plans,
+                "teams": {team: {"makespan": replies[team].makespan,
+                                 "own_makespan": coordination.own.get(team),
+                                 "optimal": replies[team].optimal}
+                          for team in self.factory.teams},
                 "stats": self.stats.to_dict()}
 
     def close(self) -> None:
         self.pool.shutdown(wait=True)
 
 
-def bind_transfers(factory: PublicFactory, coordination: Coordination,
-                   plans: Dict[str, Dict[str, Any]]) -> List[Dict[str, Any]]:
-    """Pick the lenders' robots for each transfer and rename the borrowers' borrowed robots.
+class TransferRelay:
+    """Run-time addressing of transfers: a lender's `transfer_out` names the robot, its team
+    and the step, never the borrower (a team knows only its own commitments). The relay picks
+    the transfer (lender, step) with room left, in the summary's order, and the robot's
+    `borrowed:<type>:<k>` name at the borrower (`assembly.borrowed_slots`). A lender's
+    executor releases the robots of one step in robot-name order, which is the order
+    `assembly.bind_transfers` binds them in, so the relay and an assembled plan agree."""
 
-    A lender lends one type only, so its `lend` actions at a step are the robots of the
-    transfers leaving at that step. Borrowed robots are numbered per type by arrival step
-    (:func:`borrowed_arrivals`), transfers of one step by lender name.
-    """
-    leaving: Dict[Tuple[str, int], List[Dict[str, Any]]] = {}
-    for team, plan in plans.items():
-        for action in plan["actions"]:
-            if action["action"] == "lend":
-                leaving.setdefault((team, action["t"]), []).append(action)
-    for actions in leaving.values():
-        actions.sort(key=lambda a: a["robot"])
-    transfers: List[Dict[str, Any]] = []
-    renames: Dict[str, Dict[str, str]] = {team: {} for team in plans}
-    for lender, borrower, step, count, robot_type in coordination.transfers:
-        actions = leaving.get((lender, step), [])
-        if len(actions) < count:
-            raise MediatorError(f"team {lender} plans {len(actions)} lend(s) at step {step}, "
-                                f"committed to {count}")
-        chosen, leaving[(lender, step)] = actions[:count], actions[count:]
-        for action in chosen:
-            action["to"] = borrower
-        arrival = step + factory.delay(lender, borrower, robot_type)
-        transfer = {"from": lender, "to": borrower, "type": robot_type, "count": count,
-                    "lend_step": step, "arrive_step": arrival,
-                    "robots": [a["robot"] for a in chosen]}
-        transfers.append(transfer)
-    for borrower, names in transfer_bindings(transfers).items():
-        renames[borrower] = {name: robot for robot, name in names.items()}
-    for team, plan in plans.items():
-        for action in plan["actions"]:
-            for key in ("robot", "target"):
-                if key in action and action[key] in renames[team]:
-                    action[key] = renames[team][action[key]]
-    return transfers
+    def __init__(self, transfers: Sequence[Dict[str, Any]]):
+        self.transfers = list(transfers)
+        self.slots = borrowed_slots(self.transfers)
+        self.filled: List[List[str]] = [[] for _ in self.transfers]
+        self.routes: Dict[Tuple[str, int, str], Tuple[str, str, str]] = {}
 
-
-def transfer_bindings(transfers: Sequence[Dict[str, Any]]) -> Dict[str, Dict[str, str]]:
-    """For each borrower, its real incoming robots -> their `borrowed:<type>:<k>` names.
-
-    Borrowed robots are numbered per type by arrival step (:func:`borrowed_arrivals`),
-    transfers arriving at one step by type, then lender name; the robots of one transfer keep
-    their listed order. The executor's run-time binding uses the same numbering.
-    """
-    by_borrower: Dict[str, List[Dict[str, Any]]] = {}
-    for transfer in transfers:
-        by_borrower.setdefault(transfer["to"], []).append(transfer)
-    bindings: Dict[str, Dict[str, str]] = {}
-    for borrower, incoming in by_borrower.items():
-        incoming = sorted(incoming, key=lambda t: (t["arrive_step"], t["type"], t["from"]))
-        names = [a.robot for a in borrowed_arrivals(
-            [Commitment(BORROW, t["type"], t["count"], t["arrive_step"]) for t in incoming])]
-        real = [robot for t in incoming for robot in t["robots"]]
-        bindings[borrower] = dict(zip(real, names))
-    return bindings
+    def route(self, from_team: Any, step: Any, robot: Any) -> Optional[Tuple[str, str, str]]:
+        """(to_team, robot_type, borrowed_as) for a released robot, or None if it matches no
+        transfer with room left. A repeated event gets the same route."""
+        if not (is_name(from_team) and is_name(robot)) or isinstance(step, bool) or \
+                not isinstance(step, int):
+            return None
+        key = (from_team, step, robot)
+        if key in self.routes:
+            return self.routes[key]
+        for index, transfer in enumerate(self.transfers):
+            if (transfer["from"] == from_team and transfer["lend_step"] == step
+                    and len(self.filled[index]) < transfer["count"]):
+                self.filled[index].append(robot)
+                route = (transfer["to"], transfer["type"],
+                         self.slots[index][len(self.filled[index]) - 1])
+                self.routes[key] = route
+                return route
+        return None
