@@ -17,7 +17,9 @@ CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=$(PYTHON) \
               -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
               -DCATKIN_ENABLE_TESTING=ON
 
-.PHONY: all setup apt venv build demo test bench lint format clean
+FUZZ_COUNT ?= 1000000
+
+.PHONY: all setup apt venv build demo test bench fuzz lint format clean
 
 all: build
 
@@ -56,6 +58,13 @@ test: build
 bench: build
 	@mkdir -p $(OUT)
 	source $(WS)/devel/setup.bash && rosrun factory_planning cogfactory bench all --json $(OUT)/bench.json
+
+# Every fuzz harness (src/factory_planning/test/fuzzers.py) with FUZZ_COUNT inputs each (10^6 by
+# default; `make test` runs 10^4): a table of tried / accepted / refused / crashed / wrong / hung.
+fuzz: build
+	@mkdir -p $(OUT)
+	source $(WS)/devel/setup.bash && $(PYTHON) src/factory_planning/test/fuzz_main.py \
+	  --count $(FUZZ_COUNT) --json $(OUT)/fuzz.json
 
 # catkin_lint (offline rosdep database from tests/lint/), ruff (if ruff.toml is there) and
 # clang-format --dry-run; ends naming each linter that failed.

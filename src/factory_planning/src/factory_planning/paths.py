@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import List
+from typing import Iterator, List
 
 ENV_VAR = "FACTORY_ENCODINGS"
 
@@ -19,29 +19,31 @@ class EncodingsNotFound(Exception):
     """No directory with the requested encoding was found; the message says where we looked."""
 
 
-def _candidates() -> List[Path]:
-    found: List[Path] = []
+def _candidates() -> Iterator[Path]:
+    """Candidate directories in order; the rospkg look-up (tens of milliseconds: it walks
+    ROS_PACKAGE_PATH) only runs when the earlier ones do not hold the file."""
     if os.environ.get(ENV_VAR):
-        found.append(Path(os.environ[ENV_VAR]))
+        yield Path(os.environ[ENV_VAR])
     # src/factory_planning/src/factory_planning/paths.py -> repository root is parents[4]
     here = Path(__file__).resolve()
     if len(here.parents) > 4:
-        found.append(here.parents[4] / "encodings")
+        yield here.parents[4] / "encodings"
     try:
         import rospkg  # optional: only present in a ROS environment
-        found.append(Path(rospkg.RosPack().get_path("factory_encodings")))
+        path = Path(rospkg.RosPack().get_path("factory_encodings"))
     except Exception:  # noqa: BLE001 - rospkg missing or package not on the path
-        pass
-    return found
+        return
+    yield path
 
 
 def encoding(relative: str) -> Path:
     """Path of encodings/<relative> (e.g. 'team/team.lp', 'mediator/collaboration.lp')."""
-    candidates = _candidates()
-    for candidate in candidates:
+    tried: List[Path] = []
+    for candidate in _candidates():
         if (candidate / relative).is_file():
             return candidate / relative
-    where = ", ".join(str(c) for c in candidates) or "nowhere"
+        tried.append(candidate)
+    where = ", ".join(str(c) for c in tried) or "nowhere"
     raise EncodingsNotFound(f"encoding {relative} not found (looked in {where}); "
                             f"set {ENV_VAR} to the encodings/ directory")
 

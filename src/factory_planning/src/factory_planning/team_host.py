@@ -330,13 +330,11 @@ class TeamPlannerHost:
             if toy not in toys or stage not in team.stages:
                 raise RequestError(f"done {describe(item)} is not <toy>:<stage> of "
                                    f"{team.name}")
-        if len(extra_obstacles) > ws.width * ws.height:
-            raise RequestError(f"{len(extra_obstacles)} extra obstacles on a "
+        # Cells outside the grid are allowed (a move the driver could not finish may name one)
+        # and ignored with a warning, as perceived ones are (_with_obstacles).
+        if len(set(extra_obstacles)) > ws.width * ws.height:
+            raise RequestError(f"{len(set(extra_obstacles))} extra obstacles on a "
                                f"{ws.width}x{ws.height} grid")
-        for cell in extra_obstacles:
-            if not ws.inside(cell):
-                raise RequestError(f"extra obstacle {describe(list(cell))} is outside the "
-                                   f"{ws.width}x{ws.height} grid")
         return TeamState(robots=states, done=self.done_counts(done))
 
     # -- lifetime -------------------------------------------------------------------------------
