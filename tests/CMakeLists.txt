@@ -21,6 +21,7 @@ if(CATKIN_ENABLE_TESTING)
     test/mediator_unreachable_check
     test/obstacle_detection_check
     test/obstacle_detector_tf_check
+    test/privacy_check
     test/team_planner_check
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -36,6 +37,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/mediator_unreachable.test)
   add_rostest(test/obstacle_detection.test)
   add_rostest(test/obstacle_detector_tf.test)
+  add_rostest(test/privacy.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/workspace_publisher.test)
 endif()

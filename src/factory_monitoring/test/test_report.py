@@ -319,3 +319,51 @@ def test_obstacle_changes_and_the_replans_after_them(tmp_path):
     assert "team2: +(4,1); no replan after it" in text
     assert "team1: -(2,2); no replan after it" in text
     assert "team1: perceived obstacles +(2,2)" in text
+
+
+# -- bags of the privacy-preserving mediator: /mediator/plan is a factory_msgs/GlobalPlan -----
+
+def solo_plan_msg(stamp_s, actions=SOLO_ACTIONS, makespan=3):
+    from factory_msgs.msg import Cell
+    msg = Plan(scenario="solo_factory", team="solo", makespan=makespan,
+               cost_names=["actions"], cost_values=[float(len(actions))])
+    msg.header.stamp = genpy.Time.from_sec(stamp_s)
+    for a in actions:
+        item = TimedAction(t=a["t"], robot=a["robot"], action=a["action"])
+        if a["action"] == "move":
+            item.to = Cell(x=a["to"][0], y=a["to"][1])
+        item.tool, item.toy, item.stage = a.get("tool", ""), a.get("toy", ""), a.get("stage", "")
+        msg.actions.append(item)
+    return msg
+
+
+def global_plan_msg(stamp_s):
+    from factory_msgs.msg import GlobalPlan, TeamOutcome
+    msg = GlobalPlan(scenario="solo_factory", makespan=3, makespan_optimal=True, queries=2,
+                     teams=[TeamOutcome(team="solo", makespan=3, own_makespan=3,
+                                        optimal=True)])
+    msg.header.stamp = genpy.Time.from_sec(stamp_s)
+    return msg
+
+
+def test_typed_global_plan_is_assembled_from_the_plan_each_team_published_for_it(tmp_path):
+    replan = SOLO_ACTIONS[1:]                         # a later replan must not be taken
+    bag = write_bag(str(tmp_path / "f.bag"), [
+        (1.0, "/solo/plan", solo_plan_msg(T0 + 1.0)),
+        (2.0, "/mediator/plan", global_plan_msg(T0 + 2.0)),
+        (2.1, "/mediator/status", String(data="done: global makespan 3, 0 transfer(s)")),
+        (5.0, "/solo/plan", solo_plan_msg(T0 + 5.0, replan, makespan=3))])
+    report = read_bag(bag)
+    assert report.global_summary["teams"] == {"solo": {"makespan": 3, "own_makespan": 3,
+                                                       "optimal": True}}
+    plan = require_plan(report)
+    assert plan["teams"]["solo"]["actions"] == SOLO_ACTIONS
+    assert plan["teams"]["solo"]["optimal"] is True and plan["transfers"] == []
+    assert validate_plan(parse_scenario_text(SCENARIO, "solo.yaml"), plan) == []
+    assert "solo_factory: global makespan 3, 0 transfer(s)" in summary(report, plan)
+
+
+def test_typed_global_plan_without_the_teams_plan_is_named(tmp_path):
+    bag = write_bag(str(tmp_path / "f.bag"), [(2.0, "/mediator/plan", global_plan_msg(T0))])
+    with pytest.raises(ReportError, match=r"no plan of team solo on /solo/plan"):
+        require_plan(read_bag(bag))
