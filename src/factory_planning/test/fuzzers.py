@@ -28,7 +28,6 @@ import copy
 import io
 import json
 import math
-import os
 import random
 import signal
 import tempfile
