@@ -15,9 +15,9 @@ from typing import Callable
 from factory_planning import limits
 from factory_planning.protocol import BORROW, LEND, Commitment
 
-_UINT = re.compile(r"[0-9]{1,9}")
+_UINT = re.compile(r"[0-9]{1,12}")
 _NUMBER = re.compile(r"[0-9]{1,9}(\.[0-9]{1,9})?")
-_COMMITMENT = re.compile(r"([a-z][a-z0-9_]*):([0-9]{1,9}):([0-9]{1,9})")
+_COMMITMENT = re.compile(r"([a-z][a-z0-9_]*):([0-9]{1,12}):([0-9]{1,12})")
 
 
 def bounded_int(lowest: int, highest: int, what: str) -> Callable[[str], int]:
