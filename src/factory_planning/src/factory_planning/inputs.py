@@ -151,6 +151,7 @@ def _scan_yaml(text: str, source: str, error: Callable[[str], Exception]) -> Non
             if isinstance(event, yaml.AliasEvent):
                 fail(event, f"YAML alias *{one_line(event.anchor, 40)}",
                      "write the value out instead of referring to an anchor")
+            tag = None
             if isinstance(event, yaml.ScalarEvent):
                 tag = event.tag if event.tag not in (None, "!") else _RESOLVER.resolve(
                     yaml.ScalarNode, event.value, event.implicit)
@@ -160,7 +161,7 @@ def _scan_yaml(text: str, source: str, error: Callable[[str], Exception]) -> Non
             if frames and frames[-1][0]:
                 frame = frames[-1]
                 if frame[1] and isinstance(event, yaml.ScalarEvent):
-                    key = (event.value, event.style is None)
+                    key = (tag, event.value)         # `a` and 'a' are one key, 1 and '1' two
                     if key in frame[2]:
                         fail(event, f"key {one_line(repr(event.value), 60)} appears twice in "
                              "one mapping", "keep one of them")
