@@ -9,7 +9,11 @@ catkin_package()
 # non-executable so rosrun finds exactly one program of each name.
 catkin_install_python(PROGRAMS
   scripts/factory_report
+  scripts/factory_recorder
+  scripts/rviz_config
+  scripts/rviz_snapshot
   nodes/plan_markers
+  nodes/transfer_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

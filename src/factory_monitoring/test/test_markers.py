@@ -1,8 +1,13 @@
-"""factory_monitoring.markers: geometry of one team's workspace markers."""
+"""factory_monitoring.markers: one team's workspace, robots and planned paths, and the
+transfers between pit stops."""
 import pytest
+from geometry_msgs.msg import Point
 from visualization_msgs.msg import Marker
 
-from factory_monitoring.markers import workspace_markers
+from factory_monitoring.markers import (ARRIVED, IN_FLIGHT, START_ALPHA, TransferState,
+                                        path_markers, pit_stop_in_map, planned_paths,
+                                        robot_markers, team_markers, transfer_markers,
+                                        workspace_markers)
 from factory_planning.scenario import parse_scenario_text
 
 SCENARIO = """
@@ -71,3 +76,66 @@ def test_robots_are_drawn_at_their_start_cells_with_their_names(team):
     assert labels["w1"] == (0.25, 0.75) and labels["c1"] == (2.25, 0.25)
     assert labels["t1"] == (0.75, 1.575) and labels["t2"] == (1.75, 1.575)
     assert bodies[0].color != bodies[1].color      # one colour per robot type
+
+
+def test_robots_move_with_their_own_frames(team):
+    markers = robot_markers(team)
+    assert {m.header.frame_id for m in markers} == {"w1/base_link", "c1/base_link"}
+    assert {m.ns for m in markers} == {"team1/robots"}
+    assert all(m.frame_locked and m.header.stamp.is_zero() for m in markers)
+    assert sorted(m.text for m in markers if m.type == Marker.TEXT_VIEW_FACING) == ["c1", "w1"]
+
+
+def test_start_discs_are_pale_and_flat(team):
+    discs = [m for m in workspace_markers(team).markers if m.type == Marker.CYLINDER]
+    assert all(m.color.a == pytest.approx(START_ALPHA) and m.scale.z < 0.05 for m in discs)
+
+
+def test_planned_paths_run_from_the_start_cell_through_every_move(team):
+    actions = [{"t": 2, "robot": "w1", "action": "move", "to": [2, 3]},
+               {"t": 0, "robot": "w1", "action": "move", "to": [2, 2]},
+               {"t": 1, "robot": "w1", "action": "process", "toy": "t1", "stage": "cut"},
+               {"t": 3, "robot": "borrowed:wet_worker:1", "action": "move", "to": [2, 1]}]
+    assert planned_paths(team, actions) == {"w1": [(1, 2), (2, 2), (2, 3)],
+                                            "borrowed:wet_worker:1": [(1, 1), (2, 1)]}
+    markers = path_markers(team, actions)
+    lines = [m for m in markers if m.type == Marker.LINE_STRIP]
+    assert {m.ns for m in markers} == {"team1/paths"}
+    assert [xy(p) for p in lines[1].points] == [(0.25, 0.75), (0.75, 0.75), (0.75, 1.25)]
+
+
+def test_a_robot_that_no_longer_moves_gets_its_path_deleted(team):
+    markers = path_markers(team, [], known=["w1"])
+    assert [m.action for m in markers] == [Marker.DELETE, Marker.DELETE]
+
+
+def test_team_markers_put_everything_in_one_array(team):
+    array = team_markers(team, actions=[{"t": 0, "robot": "w1", "action": "move",
+                                         "to": [2, 2]}])
+    assert {m.ns for m in array.markers} == {"team1", "team1/robots", "team1/paths"}
+    ids = [(m.ns, m.id) for m in array.markers]
+    assert len(ids) == len(set(ids))
+
+
+def test_pit_stops_in_map_and_bad_floor_entries():
+    point = pit_stop_in_map({"pit_stop": [2, 1], "cell_size": 0.5, "origin": [1.0, 0.0, 0.0]},
+                            "~teams/a")
+    assert (round(point.x, 3), round(point.y, 3)) == (1.75, 0.25)
+    with pytest.raises(ValueError, match=r"~teams/b: needs pit_stop"):
+        pit_stop_in_map({"cell_size": 0.5}, "~teams/b")
+    with pytest.raises(ValueError, match=r"cell_size: m > 0"):
+        pit_stop_in_map({"pit_stop": [1, 1], "cell_size": 0}, "~teams/c")
+
+
+def test_transfers_are_arrows_between_pit_stops_orange_until_they_arrive():
+    stops = {"a": Point(0.25, 0.25, 0.0), "b": Point(3.25, 0.25, 0.0)}
+    flying = transfer_markers([TransferState("w2", "a", "b", "in_transit", 4)], stops).markers
+    arrow, label = flying
+    assert arrow.type == Marker.ARROW and arrow.header.frame_id == "map"
+    assert [(p.x, p.y) for p in arrow.points] == [(0.25, 0.25), (3.25, 0.25)]
+    assert arrow.color.r == IN_FLIGHT.r and "in transit" in label.text
+    done = transfer_markers([TransferState("w2", "a", "b", "robot_arrived", 4),
+                             TransferState("w3", "a", "x", "in_transit", 4)], stops).markers
+    assert len(done) == 2                       # the transfer to an unknown pit stop is left out
+    assert done[0].color.r == ARRIVED.r and done[1].text == "w2: a -> b (arrived)"
+    assert done[0].scale.x < arrow.scale.x

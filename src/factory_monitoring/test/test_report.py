@@ -158,12 +158,14 @@ def test_team_without_recorded_plan_is_named(tmp_path):
     assert "no plan recorded on /team1/plan" in summary(report, require_plan(report))
 
 
-def test_write_report_draws_the_gantt_chart_and_keeps_the_plan(tmp_path):
+def test_write_report_draws_the_gantt_charts_and_keeps_the_plan(tmp_path):
     report = read_bag(factory_bag(str(tmp_path / "run.bag")))
     text, files = write_report(report, str(tmp_path / "out"))
-    assert files["gantt"] == str(tmp_path / "out" / "run_gantt.png")
-    with open(files["gantt"], "rb") as stream:
-        assert stream.read(8) == b"\x89PNG\r\n\x1a\n"
+    assert files["gantt"] == str(tmp_path / "out" / "gantt.png")
+    for kind in ("gantt", "plan_gantt"):
+        with open(files[kind], "rb") as stream:
+            assert stream.read(8) == b"\x89PNG\r\n\x1a\n"
+    assert not any(k.startswith("topdown_") for k in files)     # no workspace frame recorded
     with open(files["plan"], encoding="utf-8") as stream:
         assert json.load(stream) == TWO_TEAMS_PLAN
     with open(files["summary"], encoding="utf-8") as stream:
@@ -255,8 +257,16 @@ def test_cli_writes_report_and_validates(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "solo_factory: global makespan 3, 0 transfer(s)" in result.stdout
     assert "validation: the global plan satisfies every rule" in result.stdout
-    assert f"gantt: {tmp_path / 'out' / 'solo_gantt.png'}" in result.stdout
-    assert os.path.getsize(tmp_path / "out" / "solo_gantt.png") > 0
+    assert f"gantt: {tmp_path / 'out' / 'gantt.png'}" in result.stdout
+    assert f"page: {tmp_path / 'out' / 'index.html'}" in result.stdout
+    assert os.path.getsize(tmp_path / "out" / "gantt.png") > 0
+
+
+def test_cli_default_folder_is_beside_the_bag(tmp_path):
+    bag = factory_bag(str(tmp_path / "solo.bag"), plan=SOLO_PLAN)
+    result = run_cli(bag)
+    assert result.returncode == 0, result.stderr
+    assert os.path.isfile(tmp_path / "solo_report" / "index.html")
 
 
 def test_cli_exits_1_when_the_recorded_plan_breaks_a_rule(tmp_path):

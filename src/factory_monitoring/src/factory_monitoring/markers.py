@@ -1,11 +1,14 @@
 """rviz markers of one team's workspace (DESIGN §3 geometry): the cell grid, the pit stop,
-static and perceived obstacles, the line slots with their toys, and each robot's start cell.
-All in the `<team>/workspace` frame, where cell (x, y) spans [(x-1)·s, x·s) × [(y-1)·s, y·s)
-for cell size s (the same layout as the team's OccupancyGrid; the conversions are
-`scenario.Workspace`'s). Uses message types only, no rospy, so it is tested without a roscore."""
+static and perceived obstacles, the line slots with their toys, and each robot's start cell;
+the team's robots where tf has them and its planned paths; and the factory's transfers between
+pit stops. The workspace markers are in the `<team>/workspace` frame, where cell (x, y) spans
+[(x-1)·s, x·s) × [(y-1)·s, y·s) for cell size s (the same layout as the team's OccupancyGrid;
+the conversions are `scenario.Workspace`'s). Uses message types only, no rospy, so it is
+tested without a roscore."""
 from __future__ import annotations
 
-from typing import FrozenSet, Iterable
+from dataclasses import dataclass
+from typing import Dict, FrozenSet, Iterable, List, Sequence
 
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
@@ -19,6 +22,8 @@ STATIC = ColorRGBA(0.25, 0.25, 0.25, 1.0)
 PERCEIVED = ColorRGBA(0.9, 0.4, 0.1, 1.0)
 LINE = ColorRGBA(0.13, 0.62, 0.74, 0.8)
 TEXT = ColorRGBA(1.0, 1.0, 1.0, 1.0)
+START_ALPHA = 0.35       # start-cell discs are pale; the moving robots are not
+PIT_STOP_ID = 1          # marker id of a team's pit stop in its namespace (the report reads it)
 ROBOT_COLOURS = (ColorRGBA(0.2, 0.4, 0.9, 0.9), ColorRGBA(0.2, 0.7, 0.3, 0.9),
                  ColorRGBA(0.8, 0.2, 0.6, 0.9), ColorRGBA(0.6, 0.5, 0.2, 0.9))
 
@@ -68,7 +73,7 @@ def workspace_markers(team: Team, perceived: FrozenSet[Cell] = frozenset()) -> M
         grid.points += [Point(0.0, y * size, 0.0), Point(ws.width * size, y * size, 0.0)]
     markers.append(grid)
 
-    markers.append(_cubes(team, 1, [ws.pit_stop], PIT_STOP, 0.01))
+    markers.append(_cubes(team, PIT_STOP_ID, [ws.pit_stop], PIT_STOP, 0.01))
     markers.append(_cubes(team, 2, ws.obstacles, STATIC, 0.3))
     markers.append(_cubes(team, 3, perceived - ws.obstacles, PERCEIVED, 0.3))
 
@@ -89,15 +94,162 @@ def workspace_markers(team: Team, perceived: FrozenSet[Cell] = frozenset()) -> M
 
     types = sorted({r.type for r in team.robots})
     for robot in team.robots:
+        # a pale disc on the start cell; the robot itself is drawn where tf has it
+        colour = ROBOT_COLOURS[types.index(robot.type) % len(ROBOT_COLOURS)]
         body = _marker(team, ident, Marker.CYLINDER,
-                       ROBOT_COLOURS[types.index(robot.type) % len(ROBOT_COLOURS)])
+                       ColorRGBA(colour.r, colour.g, colour.b, START_ALPHA))
         body.scale.x = body.scale.y = 0.6 * size
-        body.scale.z = 0.1
-        body.pose.position = cell_centre(ws, robot.start, 0.05)
+        body.scale.z = 0.02
+        body.pose.position = cell_centre(ws, robot.start, 0.01)
         label = _marker(team, ident + 1, Marker.TEXT_VIEW_FACING, TEXT)
         label.scale.z = 0.2 * size
         label.pose.position = cell_centre(ws, robot.start, 0.25)
         label.text = robot.name
         markers += [body, label]
         ident += 2
+    return MarkerArray(markers=markers)
+
+
+# -- moving robots, planned paths, transfers ------------------------------------------------
+
+def _type_colour(team: Team, robot_type: str) -> ColorRGBA:
+    types = sorted({r.type for r in team.robots} | {robot_type})
+    return ROBOT_COLOURS[types.index(robot_type) % len(ROBOT_COLOURS)]
+
+
+def robot_markers(team: Team) -> List[Marker]:
+    """Each own robot as a body and a name in its own frame `<robot>/base_link` (frame-locked,
+    so it moves with localisation, into another team's workspace too); namespace
+    `<team>/robots`. The stamp stays zero (the latest tf), also in a replay. A robot whose
+    frame is not in tf is not drawn (its start-cell disc is)."""
+    size = team.workspace.cell_size
+    markers = []
+    for index, robot in enumerate(team.robots):
+        frame = f"{robot.name}/base_link"
+        body = _marker(team, 2 * index, Marker.CYLINDER, _type_colour(team, robot.type))
+        body.ns, body.header.frame_id = f"{team.name}/robots", frame
+        body.scale.x = body.scale.y = 0.5 * size
+        body.scale.z = 0.2
+        body.pose.position = Point(0.0, 0.0, 0.1)
+        label = _marker(team, 2 * index + 1, Marker.TEXT_VIEW_FACING, TEXT)
+        label.ns, label.header.frame_id = f"{team.name}/robots", frame
+        label.scale.z = 0.22 * size
+        label.pose.position = Point(0.0, 0.0, 0.35)
+        label.text = robot.name
+        markers += [body, label]
+    return markers
+
+
+def planned_paths(team: Team, actions: Sequence[Dict]) -> Dict[str, List[Cell]]:
+    """Each robot's planned cells in order: its start cell (a borrowed robot's: the pit stop,
+    where it arrives), then the target of every move (DESIGN section 5 actions)."""
+    starts = {r.name: r.start for r in team.robots}
+    paths: Dict[str, List[Cell]] = {}
+    for action in sorted(actions, key=lambda a: (a["t"], a["robot"])):
+        if action["action"] != "move":
+            continue
+        robot = action["robot"]
+        path = paths.setdefault(robot, [starts.get(robot, team.workspace.pit_stop)])
+        path.append((int(action["to"][0]), int(action["to"][1])))
+    return paths
+
+
+def path_markers(team: Team, actions: Sequence[Dict], known: Sequence[str] = ()) -> List[Marker]:
+    """The planned path of every robot that moves, as a line through its cells' centres with a
+    dot on each, in namespace `<team>/paths`; robots in `known` without moves any more get a
+    DELETE, so a replan's shorter plan leaves no stale path."""
+    paths = planned_paths(team, actions)
+    types = {r.name: r.type for r in team.robots}
+    names = sorted(set(paths) | set(known))
+    markers = []
+    for index, robot in enumerate(names):
+        colour = _type_colour(team, types.get(robot, robot.split(":")[1] if ":" in robot
+                                               else robot))
+        line = _marker(team, 2 * index, Marker.LINE_STRIP, colour)
+        dots = _marker(team, 2 * index + 1, Marker.SPHERE_LIST, colour)
+        line.ns = dots.ns = f"{team.name}/paths"
+        if robot not in paths:
+            line.action = dots.action = Marker.DELETE
+        else:
+            line.scale.x = 0.03                                  # [m] line width
+            dots.scale.x = dots.scale.y = dots.scale.z = 0.08    # [m]
+            line.points = [cell_centre(team.workspace, c, 0.03) for c in paths[robot]]
+            dots.points = list(line.points)
+        markers += [line, dots]
+    return markers
+
+
+def team_markers(team: Team, perceived: FrozenSet[Cell] = frozenset(),
+                 actions: Sequence[Dict] = (), known_paths: Sequence[str] = ()) -> MarkerArray:
+    """Everything one team's plan_markers latches on /factory/markers, in one array (a latched
+    topic keeps one message per publisher): workspace, moving robots, planned paths."""
+    array = workspace_markers(team, perceived)
+    array.markers += robot_markers(team) + path_markers(team, actions, known_paths)
+    return array
+
+
+@dataclass
+class TransferState:
+    """A robot transfer as its events told it."""
+    robot: str
+    from_team: str
+    to_team: str
+    state: str              # transfer_out | in_transit | robot_arrived
+    step: int
+
+
+IN_FLIGHT = ColorRGBA(1.0, 0.45, 0.0, 0.95)
+ARRIVED = ColorRGBA(0.7, 0.7, 0.7, 0.6)
+
+
+def pit_stop_in_map(entry: Dict, where: str) -> Point:
+    """The centre of a team's pit stop in map from a floor entry {pit_stop, cell_size, origin}
+    (the transport's); raises ValueError naming `where`."""
+    try:
+        x, y = (int(v) for v in entry["pit_stop"])
+        origin = tuple(float(v) for v in entry.get("origin", (0.0, 0.0, 0.0)))
+        size = float(entry.get("cell_size", 0.5))
+        if len(origin) != 3 or size <= 0:
+            raise ValueError
+    except (KeyError, TypeError, ValueError):
+        raise ValueError(f"{where}: needs pit_stop: [x, y], cell_size: m > 0, "
+                         "origin: [x, y, yaw]") from None
+    # the conversions do not use the grid size, which the floor file does not give
+    workspace = Workspace(width=x, height=y, pit_stop=(x, y), obstacles=frozenset(),
+                          cell_size=size, origin=origin)
+    px, py, _ = workspace.cell_pose((x, y))
+    return Point(px, py, 0.0)
+
+
+def transfer_markers(transfers: Sequence[TransferState], pit_stops: Dict[str, Point]
+                     ) -> MarkerArray:
+    """Every transfer so far as an arrow from the lender's pit stop to the borrower's, in map,
+    namespace `transfers`: orange and labelled while the robot is on its way, thin and grey
+    once it arrived. Transfers between unknown pit stops are left out."""
+    markers = []
+    for index, transfer in enumerate(transfers):
+        start, end = pit_stops.get(transfer.from_team), pit_stops.get(transfer.to_team)
+        if start is None or end is None:
+            continue
+        arrived = transfer.state == "robot_arrived"
+        arrow = Marker(type=Marker.ARROW, action=Marker.ADD, id=2 * index, ns="transfers",
+                       color=ARRIVED if arrived else IN_FLIGHT)
+        arrow.header.frame_id = "map"
+        arrow.pose.orientation.w = 1.0
+        lift = 0.3 if arrived else 0.4                          # [m] above the floor
+        arrow.points = [Point(start.x, start.y, lift), Point(end.x, end.y, lift)]
+        arrow.scale.x = 0.03 if arrived else 0.06               # [m] shaft diameter
+        arrow.scale.y = 0.08 if arrived else 0.14               # [m] head diameter
+        arrow.scale.z = 0.1 if arrived else 0.18                # [m] head length
+        label = Marker(type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, id=2 * index + 1,
+                       ns="transfers", color=TEXT)
+        label.header.frame_id = "map"
+        label.pose.orientation.w = 1.0
+        label.pose.position = Point((start.x + end.x) / 2, (start.y + end.y) / 2, lift + 0.15)
+        label.scale.z = 0.08 if arrived else 0.12               # [m] text height
+        label.pose.position.y += 0.12
+        label.text = (f"{transfer.robot}: {transfer.from_team} -> {transfer.to_team}"
+                      + (" (arrived)" if arrived else
+                         f" (lent at step {transfer.step}, in transit)"))
+        markers += [arrow, label]
     return MarkerArray(markers=markers)

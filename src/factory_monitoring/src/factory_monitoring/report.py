@@ -1,261 +1,98 @@
-"""Report of a factory bag (recorded by factory_bringup's record.launch): the global plan, each
-team's latest Plan, the status timeline, the perceived obstacles as they changed
-(/<team>/obstacles) with the replans that followed, a summary text and the Gantt chart (drawn
-by factory_planning.gantt, the same chart `cogfactory plan --gantt` draws).
+"""Report of a factory bag: a folder with the summary text, the recorded plan, the Gantt chart
+of planned against executed actions per robot, a top-down picture per team with the robots'
+trajectories, the plan's own Gantt chart, and an HTML page tying them together.
 
-The mediator publishes only makespans and transfers (/mediator/plan, factory_msgs/GlobalPlan);
-the full plan of DESIGN §5 is assembled from it and the plan each team published for it (the
-last one stamped no later than the GlobalPlan: later ones are replans), as the operator's
-`assemble_plan` does (`factory_planning.assembly`). Bags of older versions, whose
-/mediator/plan is the whole plan as JSON (std_msgs/String), are read as before.
-
-Needs no roscore: the bag is read with the rosbag Python API, and messages are decoded from
-the definitions stored in the bag, so a report can be made on a machine without factory_msgs.
+The bag is read by factory_monitoring.bag, planned and executed are lined up by
+factory_monitoring.execution, pictures drawn by factory_monitoring.charts. A bag of an aborted
+run gives a report of what happened until it ended. ROS-free (no roscore).
 """
 from __future__ import annotations
 
+import html
 import json
 import os
-import time
-from dataclasses import dataclass, field
+from collections import Counter
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
-import rosbag
+from factory_monitoring.bag import (LOG_ERROR, BagReport, ReportError, ThrottledProgress,
+                                    read_bag, require_plan)
+from factory_monitoring.execution import (TeamExecution, TransferOutcome, bindings,
+                                          planned_actions, team_executions, transfer_outcomes)
 
-from factory_planning.assembly import (AssemblyError, assemble, summary_from_fields,
-                                       team_entry_from_fields)
+__all__ = ["ReportError", "ThrottledProgress", "read_bag", "require_plan", "summary",
+           "write_report", "full_plan"]
 
-MEDIATOR_PLAN = "/mediator/plan"
-MEDIATOR_STATUS = "/mediator/status"
-GLOBAL_PLAN_TYPE = "factory_msgs/GlobalPlan"
-PLAN_TYPE = "factory_msgs/Plan"
-EXECUTION_TYPE = "factory_msgs/ExecutionStatus"
-OBSTACLES_TYPE = "factory_msgs/ObstacleGrid"
-STRING_TYPE = "std_msgs/String"
-
-Progress = Callable[[int, int], None]      # (messages read, messages to read)
+Validate = Callable[[Dict[str, Any]], List[str]]
+MAX_LOG_LINES = 12          # distinct warning/error lines listed in the summary
 
 
-class ReportError(Exception):
-    """A bag that cannot be reported on (one line for the operator)."""
+def full_plan(report: BagReport, executions: Dict[str, TeamExecution]) -> Dict[str, Any]:
+    """The global plan with every team's actions (DESIGN section 5): as recorded when the
+    mediator's plan holds them, else put together from each team's own plan (borrowed robots
+    bound as the transfers bound them)."""
+    plan = require_plan(report)
+    if all(entry.get("actions") for entry in plan["teams"].values()):
+        return plan
+    bound = bindings(report)
+    teams = {}
+    for team, entry in plan["teams"].items():
+        execution = executions.get(team)
+        makespan, actions = planned_actions(report, team,
+                                            execution.started_s if execution else None)
+        binding = bound.get(team, {})
+        teams[team] = {"makespan": entry.get("makespan") or makespan,
+                       "cost": entry.get("cost") or {},
+                       "actions": [dict(a, robot=binding.get(a["robot"], a["robot"]))
+                                   for a in actions]}
+    return dict(plan, teams=teams)
 
 
-@dataclass
-class Event:
-    """One line of the status timeline."""
-    time_s: float          # [s] since the start of the bag
-    source: str            # mediator, a team name
-    text: str
+def _step_text(step: Optional[int]) -> str:
+    return "?" if step is None else str(step)
 
 
-@dataclass
-class TeamPlanRecord:
-    """A team's plan as it was published on /<team>/plan (the latest of `updates`)."""
-    team: str
-    makespan: int
-    actions: int
-    cost: Dict[str, float]
-    updates: int           # how many plans the team published (replans add more)
+def _transfer_line(t: TransferOutcome) -> str:
+    planned = (f"lend step {_step_text(t.planned_lend)}, arrival step "
+               f"{_step_text(t.planned_arrival)}") if t.planned_lend is not None else "not planned"
+    if t.lent_s is None:
+        actual = "not lent (no transfer_out recorded)"
+    else:
+        actual = f"lent at step {_step_text(t.lent_step)} ({t.lent_s:.1f} s)"
+        if t.arrived_s is None:
+            actual += ", not arrived"
+        else:
+            where = (f"during {t.to_team}'s step {t.arrival_step}" if t.arrival_step is not None
+                     else f"before {t.to_team} started")
+            actual += f", arrived at {t.arrived_s:.1f} s ({where})"
+    return (f"  {t.robot or '?'}: {t.from_team} -> {t.to_team} ({t.robot_type}): planned "
+            f"{planned}; actual: {actual}")
 
 
-@dataclass
-class ExecutionRecord:
-    """A team's execution as /<team>/execution/status told it."""
-    team: str
-    state: str             # the last state
-    step: int              # the last step reported
-    makespan: int
-    detail: str            # the last detail
-    started_s: Optional[float] = None   # [s] since the bag start: first `running`
-    ended_s: Optional[float] = None     # [s] since the bag start: `done` or `failed`
+def obstacle_changes(report: BagReport) -> List[Tuple[float, str, List, List]]:
+    """(time, team, cells added, cells removed) each time a team's perceived obstacles
+    changed after its first grid."""
+    changes = []
+    for team, grids in report.obstacles.items():
+        for before, after in zip(grids, grids[1:]):
+            added = sorted(after.perceived - before.perceived)
+            removed = sorted(before.perceived - after.perceived)
+            if added or removed:
+                changes.append((after.time_s, team, added, removed))
+    return sorted(changes)
 
 
-@dataclass
-class ObstacleChange:
-    """The perceived cells of a team changed (/<team>/obstacles)."""
-    time_s: float          # [s] since the start of the bag
-    team: str
-    added: List[Tuple[int, int]]
-    removed: List[Tuple[int, int]]
-    replans: List[str] = field(default_factory=list)   # details of the replans that followed
+def _cells(cells) -> str:
+    return " ".join(f"({x},{y})" for x, y in cells)
 
 
-@dataclass
-class BagReport:
-    path: str
-    duration_s: float
-    messages: int
-    global_plan: Optional[Dict[str, Any]] = None     # the full plan (assembled, or old JSON)
-    global_summary: Optional[Dict[str, Any]] = None  # the mediator's GlobalPlan
-    global_stamp_s: float = 0.0                      # [s] its header stamp
-    team_plans: Dict[str, TeamPlanRecord] = field(default_factory=dict)
-    # every Plan a team published: (header stamp [s], `teams.<name>` entry)
-    plan_entries: Dict[str, List[Tuple[float, Dict[str, Any]]]] = field(default_factory=dict)
-    events: List[Event] = field(default_factory=list)
-    executions: Dict[str, ExecutionRecord] = field(default_factory=dict)
-    obstacle_changes: List[ObstacleChange] = field(default_factory=list)
-    perceived: Dict[str, frozenset] = field(default_factory=dict)   # team -> its last cells
-
-    @property
-    def last_mediator_status(self) -> str:
-        statuses = [e.text for e in self.events if e.source == "mediator"]
-        return statuses[-1] if statuses else ""
-
-
-def _open(path: str) -> rosbag.Bag:
-    if not os.path.exists(path):
-        if os.path.exists(path + ".active"):
-            raise ReportError(f"{path}: not found, but {path}.active is: the recording was not "
-                              f"stopped cleanly; run `rosbag reindex {path}.active` and rename it")
-        raise ReportError(f"{path}: no such bag file; check the path")
-    try:
-        return rosbag.Bag(path, "r")
-    except rosbag.ROSBagUnindexedException:
-        raise ReportError(f"{path}: the bag is not indexed (recording interrupted?); run "
-                          f"`rosbag reindex {path}` first") from None
-    except (rosbag.ROSBagException, rosbag.ROSBagFormatException, OSError, ValueError) as err:
-        raise ReportError(f"{path}: not a readable bag ({_one_line(err)}); was it written by "
-                          "rosbag record?") from None
-    except Exception as err:      # a corrupt file can fail anywhere in rosbag's parser
-        raise ReportError(f"{path}: corrupt bag ({type(err).__name__}: {_one_line(err)})") \
-            from None
-
-
-def _one_line(err: BaseException) -> str:
-    text = str(err).strip()
-    return text.splitlines()[0] if text else type(err).__name__
-
-
-def _team_of(topic: str, msg_team: str) -> str:
-    """The team a per-team topic belongs to: the message's own field, else the namespace."""
-    return msg_team or topic.strip("/").split("/")[0]
-
-
-def read_bag(path: str, progress: Optional[Progress] = None) -> BagReport:
-    """Everything the report needs from a bag; raises ReportError for a missing or corrupt bag.
-    A bag without a global plan is read fine (see `require_plan`)."""
-    bag = _open(path)
-    try:
-        info = bag.get_type_and_topic_info()
-        wanted = [topic for topic, t in info.topics.items()
-                  if t.msg_type in (PLAN_TYPE, EXECUTION_TYPE, OBSTACLES_TYPE)
-                  or (t.msg_type == GLOBAL_PLAN_TYPE and topic == MEDIATOR_PLAN)
-                  or (t.msg_type == STRING_TYPE and topic in (MEDIATOR_PLAN, MEDIATOR_STATUS))]
-        total = sum(info.topics[t].message_count for t in wanted)
-        start = bag.get_start_time() if bag.get_message_count() else 0.0
-        end = bag.get_end_time() if bag.get_message_count() else 0.0
-        report = BagReport(path=path, duration_s=end - start, messages=bag.get_message_count())
-        read = 0
-        for topic, msg, stamp in bag.read_messages(topics=wanted):
-            _take(report, topic, msg, round(stamp.to_sec() - start, 3))   # [s], ms is plenty
-            read += 1
-            if progress:
-                progress(read, total)
-    except ReportError:
-        raise
-    except Exception as err:      # decoding errors of a damaged bag come in many types
-        raise ReportError(f"{path}: cannot read the bag ({type(err).__name__}: "
-                          f"{_one_line(err)})") from None
-    finally:
-        bag.close()
-    return report
-
-
-def _take(report: BagReport, topic: str, msg: Any, time_s: float) -> None:
-    msg_type = msg._type
-    if topic == MEDIATOR_PLAN and msg_type == GLOBAL_PLAN_TYPE:
-        report.global_summary = summary_from_fields(msg)
-        report.global_stamp_s = msg.header.stamp.to_sec()
-        report.global_plan = None             # assembled from the team plans when asked for
-        report.events.append(Event(time_s, "mediator", "global plan published"))
-    elif topic == MEDIATOR_PLAN and msg_type == STRING_TYPE:
-        try:
-            plan = json.loads(msg.data)
-        except ValueError as err:
-            raise ReportError(f"{report.path}: {MEDIATOR_PLAN} at {time_s:.1f} s is not a JSON "
-                              f"plan ({_one_line(err)})") from None
-        if not isinstance(plan, dict) or not isinstance(plan.get("teams"), dict) \
-                or not isinstance(plan.get("makespan"), int):
-            raise ReportError(f"{report.path}: {MEDIATOR_PLAN} at {time_s:.1f} s is not a plan "
-                              "document (DESIGN section 5: makespan, transfers, teams)")
-        report.global_plan = plan
-        report.events.append(Event(time_s, "mediator", "global plan published"))
-    elif topic == MEDIATOR_STATUS and msg_type == STRING_TYPE:
-        report.events.append(Event(time_s, "mediator", msg.data))
-    elif msg_type == PLAN_TYPE:
-        team = _team_of(topic, msg.team)
-        previous = report.team_plans.get(team)
-        report.team_plans[team] = TeamPlanRecord(
-            team=team, makespan=msg.makespan, actions=len(msg.actions),
-            cost=dict(zip(msg.cost_names, msg.cost_values)),
-            updates=(previous.updates if previous else 0) + 1)
-        report.plan_entries.setdefault(team, []).append(
-            (msg.header.stamp.to_sec(), team_entry_from_fields(msg)))
-        report.events.append(Event(time_s, team, f"plan published, makespan {msg.makespan}"))
-    elif msg_type == OBSTACLES_TYPE:
-        team = _team_of(topic, msg.team)
-        cells = frozenset((c.x, c.y) for c in msg.perceived_cells)
-        before = report.perceived.get(team, frozenset())
-        report.perceived[team] = cells
-        if cells != before:
-            change = ObstacleChange(time_s, team, sorted(cells - before), sorted(before - cells))
-            report.obstacle_changes.append(change)
-            report.events.append(Event(time_s, team, f"perceived obstacles {_change_text(change)}"))
-    elif msg_type == EXECUTION_TYPE:
-        team = _team_of(topic, msg.team)
-        if msg.state == "replanning":       # goes with the team's latest obstacle change
-            last = next((c for c in reversed(report.obstacle_changes) if c.team == team), None)
-            if last is not None:
-                last.replans.append(msg.detail or "replanning")
-        detail = f" ({msg.detail})" if msg.detail else ""
-        report.events.append(Event(time_s, team, f"execution {msg.state}, step {msg.step}/"
-                                                 f"{msg.makespan}{detail}"))
-        record = report.executions.setdefault(team, ExecutionRecord(team, "", 0, 0, ""))
-        record.state, record.step, record.makespan, record.detail = \
-            msg.state, msg.step, msg.makespan, msg.detail
-        if msg.state == "running" and record.started_s is None:
-            record.started_s = time_s
-        if msg.state in ("done", "failed"):
-            record.ended_s = time_s
-
-
-def _change_text(change: ObstacleChange) -> str:
-    parts = [f"+({x},{y})" for x, y in change.added] + [f"-({x},{y})" for x, y in change.removed]
-    return " ".join(parts)
-
-
-def require_plan(report: BagReport) -> Dict[str, Any]:
-    """The global plan, or a ReportError saying why there is none."""
-    if report.global_plan is not None:
-        return report.global_plan
-    if report.global_summary is not None:
-        report.global_plan = _assembled(report)
-        return report.global_plan
-    status = report.last_mediator_status
-    hint = f"last mediator status: {status}" if status else \
-        f"nothing on {MEDIATOR_STATUS} either; was the mediator running and recorded?"
-    raise ReportError(f"{report.path}: no global plan on {MEDIATOR_PLAN} ({hint})")
-
-
-def _assembled(report: BagReport) -> Dict[str, Any]:
-    """The full plan from the GlobalPlan and, per team, the plan published for it."""
-    chosen: Dict[str, Dict[str, Any]] = {}
-    for team in report.global_summary["teams"]:
-        entries = report.plan_entries.get(team)
-        if not entries:
-            raise ReportError(f"{report.path}: no plan of team {team} on /{team}/plan; the "
-                              "global plan cannot be assembled (was it recorded?)")
-        before = [entry for stamp, entry in entries if stamp <= report.global_stamp_s]
-        chosen[team] = before[-1] if before else entries[0][1]
-    try:
-        return assemble(report.global_summary, chosen)
-    except AssemblyError as err:
-        raise ReportError(f"{report.path}: the recorded plans do not fit together ({err})") \
-            from None
-
-
-def summary(report: BagReport, plan: Dict[str, Any]) -> str:
-    """The human summary: global makespan, transfers, per-team makespans, status timeline."""
+def summary(report: BagReport, plan: Dict[str, Any],
+            executions: Optional[Dict[str, TeamExecution]] = None,
+            step_s: Optional[float] = None) -> str:
+    """The human summary: global makespan, transfers, per-team makespans, then (when the bag
+    has execution) planned against executed, replans and their causes, faults, obstacle
+    changes, transfers planned against actual, and the status timeline."""
+    if executions is None:
+        executions, step_s = team_executions(report)
     lines = [f"factory report: {report.path} ({report.duration_s:.1f} s, "
              f"{report.messages} messages)",
              f"{plan.get('scenario', '?')}: global makespan {plan['makespan']}, "
@@ -265,16 +102,18 @@ def summary(report: BagReport, plan: Dict[str, Any]) -> str:
         lines.append(f"  transfer: {t['from']} lends {t['count']} {t['type']}{robots} at step "
                      f"{t['lend_step']}, arriving at {t['to']} at step {t['arrive_step']}")
     for team, entry in plan["teams"].items():
-        costs = ", ".join(f"{k} {v:g}" for k, v in entry.get("cost", {}).items())
-        line = f"  {team}: makespan {entry['makespan']}, {len(entry['actions'])} actions" + \
+        costs = ", ".join(f"{k} {v:g}" for k, v in (entry.get("cost") or {}).items())
+        actions = f", {len(entry['actions'])} actions" if entry.get("actions") else ""
+        line = f"  {team}: makespan {entry.get('makespan', '?')}{actions}" + \
             (f", {costs}" if costs else "")
         published = report.team_plans.get(team)
         if published is None:
             line += f"; no plan recorded on /{team}/plan"
-        elif published.makespan != entry["makespan"] or published.updates > 1:
+        elif published.makespan != entry.get("makespan") or published.updates > 1:
             line += (f"; /{team}/plan: makespan {published.makespan}, "
                      f"{published.updates} plan(s) published")
         lines.append(line)
+    executed = {t: e for t, e in executions.items() if e.final_state}
     if report.executions:
         lines.append("execution:")
         for team in plan["teams"]:
@@ -289,61 +128,168 @@ def summary(report: BagReport, plan: Dict[str, Any]) -> str:
             if record.state not in ("done",) and record.detail:
                 line += f": {record.detail}"
             lines.append(line)
-    if report.obstacle_changes:
-        lines.append("perceived obstacles (changes, and the replans until the team's next change):")
-        for c in report.obstacle_changes:
-            replans = (f"; {len(c.replans)} replan(s) after it: {'; '.join(c.replans)}"
-                       if c.replans else "; no replan after it")
-            lines.append(f"  {c.time_s:7.1f}  {c.team}: {_change_text(c)}{replans}")
+        unfinished = [t for t in plan["teams"] if t in report.executions
+                      and report.executions[t].state not in ("done", "failed")]
+        if unfinished:
+            lines.append(f"  the run was interrupted: the bag ends while {', '.join(unfinished)} "
+                         f"{'was' if len(unfinished) == 1 else 'were'} still executing")
+    if executed:
+        lines.append(f"planned vs executed (planned step: {step_s:g} s):")
+        for team, e in executed.items():
+            planned = (f"planned makespan {e.planned_makespan} "
+                       f"({e.planned_makespan * step_s:.1f} s)"
+                       if e.planned_makespan is not None else "no plan")
+            wall = (e.ended_s if e.ended_s is not None else report.duration_s) - \
+                (e.started_s if e.started_s is not None else 0.0)
+            final = (f", final plan makespan {e.final_makespan}"
+                     if e.final_makespan != e.planned_makespan else "")
+            lines.append(f"  {team}: {planned}; executed {e.steps_done} step(s) in {wall:.1f} s"
+                         f"{final}, {e.final_state}; {len(e.replans)} replan(s)")
+        replans = [(r.time_s, t, r) for t, e in executed.items() for r in e.replans]
+        lines.append("replans:" if replans else "replans: none")
+        for time_s, team, r in sorted(replans, key=lambda x: x[0]):
+            cause = r.cause or "(no cause given)"
+            lines.append(f"  {team} at {time_s:.1f} s, step {r.step}: {cause}")
+    faults = [(time_s, team, step, detail) for team, e in executions.items()
+              for time_s, step, detail in e.failures]
+    errors = [p for p in report.problems if p.level >= LOG_ERROR]
+    warnings = Counter(p.node for p in report.problems if p.level < LOG_ERROR)
+    if faults or report.problems:
+        lines.append("faults:")
+        for time_s, team, step, detail in sorted(faults):
+            lines.append(f"  {team} failed at {time_s:.1f} s, step {step}: {detail}")
+        seen = Counter((p.level_name, p.node, p.text) for p in errors)
+        for (level, node, text), count in list(seen.items())[:MAX_LOG_LINES]:
+            lines.append(f"  {level} {node}{f' (x{count})' if count > 1 else ''}: {text}")
+        if len(seen) > MAX_LOG_LINES:
+            lines.append(f"  ... {len(seen) - MAX_LOG_LINES} more distinct error line(s)")
+        if warnings:
+            lines.append("  warnings: " + ", ".join(f"{n} {c}" for n, c in warnings.most_common()))
+    elif executed:
+        lines.append("faults: none")
+    changes = obstacle_changes(report)
+    if report.obstacles:
+        lines.append("obstacle changes:" if changes else "obstacle changes: none")
+        for time_s, team, added, removed in changes:
+            parts = ([f"+{_cells(added)}"] if added else []) + \
+                ([f"-{_cells(removed)}"] if removed else [])
+            lines.append(f"  {team} at {time_s:.1f} s: {' '.join(parts)}")
+    outcomes = transfer_outcomes(report, executions)
+    if outcomes and (report.transfers or executed):
+        lines.append("transfers (planned; actual):")
+        lines.extend(_transfer_line(t) for t in outcomes)
     lines.append("status timeline [s since the bag start]:")
     lines.extend(f"  {e.time_s:7.1f}  {e.source}: {e.text}" for e in report.events)
     return "\n".join(lines)
 
 
-def write_report(report: BagReport, out_dir: str,
-                 validate: Optional[Callable[[Dict[str, Any]], List[str]]] = None
+def write_report(report: BagReport, out_dir: str, validate: Optional[Validate] = None,
+                 progress: Optional[Callable[[str], None]] = None
                  ) -> Tuple[str, Dict[str, str]]:
-    """Writes <bag>_report.txt, <bag>_plan.json and <bag>_gantt.png into out_dir; returns the
-    summary and the files by kind. `validate` (plan -> violations) adds a validation line."""
+    """Writes the report folder `out_dir`: summary.txt, plan.json, gantt.png (planned against
+    executed), plan_gantt.png (the plan alone), topdown_<team>.png and index.html. Returns
+    the summary and the files by kind. `validate` (plan -> violations) adds a validation
+    line."""
+    from factory_monitoring.charts import draw_execution_gantt, draw_topdown, robot_colours
     from factory_planning.gantt import draw_gantt     # matplotlib only when a chart is drawn
-    plan = require_plan(report)
+    say = progress or (lambda _: None)
+    require_plan(report)
+    executions, step_s = team_executions(report)
+    plan = full_plan(report, executions)
     try:
         os.makedirs(out_dir, exist_ok=True)
     except OSError as err:
-        raise ReportError(f"{out_dir}: cannot create the output directory "
+        raise ReportError(f"{out_dir}: cannot create the report folder "
                           f"({err.strerror})") from None
-    stem = os.path.join(out_dir, os.path.splitext(os.path.basename(report.path))[0])
-    files = {"summary": f"{stem}_report.txt", "plan": f"{stem}_plan.json",
-             "gantt": f"{stem}_gantt.png"}
-    text = summary(report, plan)
+    files = {"page": os.path.join(out_dir, "index.html"),
+             "summary": os.path.join(out_dir, "summary.txt"),
+             "plan": os.path.join(out_dir, "plan.json"),
+             "gantt": os.path.join(out_dir, "gantt.png"),
+             "plan_gantt": os.path.join(out_dir, "plan_gantt.png")}
+    text = summary(report, plan, executions, step_s)
     if validate is not None:
         violations = validate(plan)
         text += "\nvalidation: " + (f"FAILED: {violations[0]}" if violations else
                                     "the global plan satisfies every rule of DESIGN section 4")
+    transfers = transfer_outcomes(report, executions)
     try:
         with open(files["summary"], "w", encoding="utf-8") as stream:
             stream.write(text + "\n")
         with open(files["plan"], "w", encoding="utf-8") as stream:
             json.dump(plan, stream, indent=2)
             stream.write("\n")
-        draw_gantt(plan, files["gantt"])
+        say("drawing the Gantt charts")
+        draw_execution_gantt(executions, transfers, files["gantt"],
+                             f"{plan.get('scenario', '')}: planned against executed", step_s)
+        draw_gantt(plan, files["plan_gantt"])
+        colours = robot_colours(list(report.trajectories))
+        for team, execution in executions.items():
+            path = os.path.join(out_dir, f"topdown_{team}.png")
+            if team in report.workspaces and team in report.obstacles:
+                say(f"drawing {team}'s workspace")
+            if draw_topdown(report, execution, path, colours):
+                files[f"topdown_{team}"] = path
+        with open(files["page"], "w", encoding="utf-8") as stream:
+            stream.write(page(report, plan, executions, transfers, text, files))
     except OSError as err:
         raise ReportError(f"{out_dir}: cannot write the report ({err.strerror})") from None
     return text, files
 
 
-class ThrottledProgress:
-    """Progress on long bags: one line at most every `period_s`, and only past `minimum`
-    messages, so short bags stay quiet."""
+def _rel(path: str, files: Dict[str, str]) -> str:
+    return html.escape(os.path.relpath(path, os.path.dirname(files["page"])))
 
-    def __init__(self, emit: Callable[[str], None], period_s: float = 2.0, minimum: int = 2000):
-        self.emit = emit
-        self.period_s = period_s
-        self.minimum = minimum
-        self.last = time.monotonic()
 
-    def __call__(self, done: int, total: int) -> None:
-        now = time.monotonic()
-        if total >= self.minimum and (now - self.last >= self.period_s or done == total):
-            self.emit(f"reading bag: {done}/{total} messages ({100.0 * done / total:.0f} %)")
-            self.last = now
+def page(report: BagReport, plan: Dict[str, Any], executions: Dict[str, TeamExecution],
+         transfers: List[TransferOutcome], text: str, files: Dict[str, str]) -> str:
+    """The HTML page of the report: per-team table, the pictures, transfers, the summary."""
+    esc = html.escape
+    rows = []
+    for team, e in executions.items():
+        record = report.executions.get(team)
+        wall = (f"{record.ended_s - record.started_s:.1f} s" if record and record.started_s
+                is not None and record.ended_s is not None else "")
+        rows.append(f"<tr><td>{esc(team)}</td><td>{_step_text(e.planned_makespan)}</td>"
+                    f"<td>{e.steps_done}</td><td>{_step_text(e.final_makespan)}</td>"
+                    f"<td>{esc(e.final_state or 'not executed')}</td><td>{wall}</td>"
+                    f"<td>{len(e.replans)}</td><td>{len(e.failures)}</td></tr>")
+    transfer_rows = [
+        f"<tr><td>{esc(t.robot)}</td><td>{esc(t.from_team)} &rarr; {esc(t.to_team)}</td>"
+        f"<td>{_step_text(t.planned_lend)} / {_step_text(t.planned_arrival)}</td>"
+        f"<td>{_step_text(t.lent_step)} / {_step_text(t.arrival_step)}</td></tr>"
+        for t in transfers]
+    pictures = [("Planned against executed", files["gantt"])] + [
+        (f"{team}: workspace and trajectories", files[f"topdown_{team}"])
+        for team in executions if f"topdown_{team}" in files] + [
+        ("The plan (plan steps)", files["plan_gantt"])]
+    figures = "\n".join(f'<figure><img src="{_rel(p, files)}" alt="{esc(c)}">'
+                        f"<figcaption>{esc(c)}</figcaption></figure>" for c, p in pictures)
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>Factory report: {esc(plan.get('scenario', ''))}</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em; max-width: 1400px; }}
+table {{ border-collapse: collapse; margin: 1em 0; }}
+td, th {{ border: 1px solid #ccc; padding: 0.3em 0.7em; text-align: left; }}
+figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; border: 1px solid #eee; }}
+pre {{ background: #f6f6f6; padding: 1em; overflow-x: auto; font-size: 0.85em; }}
+</style></head><body>
+<h1>Factory report: {esc(plan.get('scenario', ''))}</h1>
+<p>Bag <code>{esc(report.path)}</code>, {report.duration_s:.1f} s, {report.messages} messages.
+Global makespan {plan['makespan']}, {len(plan.get('transfers', []))} transfer(s).
+Files: <a href="{_rel(files['summary'], files)}">summary.txt</a>,
+<a href="{_rel(files['plan'], files)}">plan.json</a>.</p>
+<h2>Teams</h2>
+<table><tr><th>team</th><th>planned makespan</th><th>steps executed</th>
+<th>final plan makespan</th><th>state</th><th>wall time</th><th>replans</th><th>failures</th></tr>
+{''.join(rows)}</table>
+<h2>Transfers</h2>
+<table><tr><th>robot</th><th>from &rarr; to</th><th>planned lend / arrival step</th>
+<th>actual lend / arrival step</th></tr>
+{''.join(transfer_rows) or '<tr><td colspan="4">none</td></tr>'}</table>
+<h2>Pictures</h2>
+{figures}
+<h2>Summary</h2>
+<pre>{esc(text)}</pre>
+</body></html>
+"""

@@ -1,0 +1,396 @@
+"""Reading a factory bag (recorded by factory_bringup's record.launch) into plain records: the
+global plan, every plan each team published, execution statuses, transfer events, obstacle
+grids, workspace frames (tf_static), robot trajectories (tf map -> <robot>/base_link) and the
+warnings and errors of /rosout_agg. Times are seconds since the start of the bag.
+
+Needs no roscore: messages are decoded from the definitions stored in the bag, and fields are
+read by name, so bags of older and newer message versions read alike.
+A bag of an aborted run reads like any other; what is missing is simply absent.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, List, Optional, Tuple
+
+import rosbag
+from visualization_msgs.msg import Marker
+
+from factory_monitoring import topics
+from factory_monitoring.markers import PIT_STOP_ID
+from factory_planning.ros.convert import plan_from_msg      # reads fields by name
+
+PLAN_TYPE = "factory_msgs/Plan"
+EXECUTION_TYPE = "factory_msgs/ExecutionStatus"
+OBSTACLES_TYPE = "factory_msgs/ObstacleGrid"
+TRANSFER_TYPE = "factory_msgs/TransferEvent"
+STRING_TYPE = "std_msgs/String"
+TF_TYPE = "tf2_msgs/TFMessage"
+LOG_TYPE = "rosgraph_msgs/Log"
+MARKERS_TYPE = "visualization_msgs/MarkerArray"
+LOG_WARN, LOG_ERROR, LOG_FATAL = 4, 8, 16
+LEVEL_NAMES = {LOG_WARN: "WARN", LOG_ERROR: "ERROR", LOG_FATAL: "FATAL"}
+
+TRAJECTORY_STEP_M = 0.01       # [m] a trajectory keeps a pose that moved this far ...
+TRAJECTORY_STEP_S = 1.0        # [s] ... or came this long after the last kept one
+
+Progress = Callable[[int, int], None]      # (messages read, messages to read)
+
+
+class ReportError(Exception):
+    """A bag that cannot be reported on (one line for the operator)."""
+
+
+@dataclass
+class Event:
+    """One line of the status timeline."""
+    time_s: float          # [s] since the start of the bag
+    source: str            # mediator, a team name
+    text: str
+
+
+@dataclass
+class PlanVersion:
+    """One plan a team published on /<team>/plan (the first is the assigned one; replans
+    publish more)."""
+    time_s: float
+    team: str
+    makespan: int
+    actions: List[Dict[str, Any]]        # DESIGN section 5 actions, in the team's names
+    cost: Dict[str, float]
+
+
+@dataclass
+class TeamPlanRecord:
+    """A team's plan as it was published on /<team>/plan (the latest of `updates`)."""
+    team: str
+    makespan: int
+    actions: int
+    cost: Dict[str, float]
+    updates: int           # how many plans the team published (replans add more)
+
+
+@dataclass
+class StatusRecord:
+    time_s: float
+    state: str
+    step: int
+    makespan: int
+    busy: List[str]
+    detail: str
+
+
+@dataclass
+class ExecutionRecord:
+    """A team's execution as /<team>/execution/status told it."""
+    team: str
+    state: str             # the last state
+    step: int              # the last step reported
+    makespan: int
+    detail: str            # the last detail
+    started_s: Optional[float] = None   # [s] since the bag start: first `running`
+    ended_s: Optional[float] = None     # [s] since the bag start: `done` or `failed`
+
+
+@dataclass
+class TransferRecord:
+    """One event on /transfer_events."""
+    time_s: float
+    event: str             # transfer_out | in_transit | robot_arrived
+    robot: str
+    robot_type: str
+    from_team: str
+    to_team: str           # empty on a lender's own transfer_out
+    borrowed_as: str
+    step: int
+
+
+@dataclass
+class ObstacleRecord:
+    time_s: float
+    width: int
+    height: int
+    cell_size: float                     # [m]
+    static: frozenset
+    perceived: frozenset
+
+
+@dataclass
+class LogRecord:
+    time_s: float
+    level: int
+    node: str
+    text: str
+
+    @property
+    def level_name(self) -> str:
+        return LEVEL_NAMES.get(self.level, str(self.level))
+
+
+Pose2D = Tuple[float, float, float]       # [m, m, rad]
+
+
+@dataclass
+class BagReport:
+    path: str
+    duration_s: float
+    messages: int
+    start_time: float = 0.0                               # [s] bag time of its first message
+    global_plan: Optional[Dict[str, Any]] = None         # as /mediator/plan gave it
+    team_plans: Dict[str, TeamPlanRecord] = field(default_factory=dict)
+    plans: Dict[str, List[PlanVersion]] = field(default_factory=dict)
+    events: List[Event] = field(default_factory=list)
+    executions: Dict[str, ExecutionRecord] = field(default_factory=dict)
+    statuses: Dict[str, List[StatusRecord]] = field(default_factory=dict)
+    transfers: List[TransferRecord] = field(default_factory=list)
+    obstacles: Dict[str, List[ObstacleRecord]] = field(default_factory=dict)
+    workspaces: Dict[str, Pose2D] = field(default_factory=dict)     # map -> <team>/workspace
+    trajectories: Dict[str, List[Tuple[float, float, float]]] = field(default_factory=dict)
+    # each team's pit stop centre [m] in its workspace frame, from its workspace markers
+    pit_stops: Dict[str, Tuple[float, float]] = field(default_factory=dict)
+    problems: List[LogRecord] = field(default_factory=list)         # WARN and worse
+    step_duration_s: Optional[float] = None              # the scenario's, when given
+
+    @property
+    def last_mediator_status(self) -> str:
+        statuses = [e.text for e in self.events if e.source == "mediator"]
+        return statuses[-1] if statuses else ""
+
+    @property
+    def teams(self) -> List[str]:
+        """Every team the bag knows of: the global plan's first, then the others seen."""
+        names = list(self.global_plan["teams"]) if self.global_plan else []
+        for source in (self.plans, self.statuses, self.obstacles, self.workspaces):
+            names += [t for t in source if t not in names]
+        return names
+
+
+def _open(path: str) -> rosbag.Bag:
+    if not os.path.exists(path):
+        if os.path.exists(path + ".active"):
+            raise ReportError(f"{path}: not found, but {path}.active is: the recording was not "
+                              f"stopped cleanly; run `rosbag reindex {path}.active` and rename it")
+        raise ReportError(f"{path}: no such bag file; check the path")
+    try:
+        return rosbag.Bag(path, "r")
+    except rosbag.ROSBagUnindexedException:
+        raise ReportError(f"{path}: the bag is not indexed (recording interrupted?); run "
+                          f"`rosbag reindex {path}` first") from None
+    except (rosbag.ROSBagException, rosbag.ROSBagFormatException, OSError, ValueError) as err:
+        raise ReportError(f"{path}: not a readable bag ({_one_line(err)}); was it written by "
+                          "rosbag record?") from None
+    except Exception as err:      # a corrupt file can fail anywhere in rosbag's parser
+        raise ReportError(f"{path}: corrupt bag ({type(err).__name__}: {_one_line(err)})") \
+            from None
+
+
+def _one_line(err: BaseException) -> str:
+    text = str(err).strip()
+    return text.splitlines()[0] if text else type(err).__name__
+
+
+def _team_of(topic: str, msg_team: str) -> str:
+    """The team a per-team topic belongs to: the message's own field, else the namespace."""
+    return msg_team or topics.team_of(topic)
+
+
+def _wanted(topic: str, msg_type: str) -> bool:
+    if topic in (topics.MEDIATOR_PLAN, topics.MEDIATOR_STATUS):
+        return True
+    if msg_type in (PLAN_TYPE, EXECUTION_TYPE, OBSTACLES_TYPE, TRANSFER_TYPE):
+        return True
+    return (topic in (topics.TF, topics.TF_STATIC) and msg_type == TF_TYPE) or \
+        (topic == topics.ROSOUT and msg_type == LOG_TYPE) or \
+        (topic == topics.FACTORY_MARKERS and msg_type == MARKERS_TYPE)
+
+
+def read_bag(path: str, progress: Optional[Progress] = None,
+             only: Optional[Callable[[str, str], bool]] = None) -> BagReport:
+    """Everything the report needs from a bag (only the topics `only(topic, type)` accepts, if
+    given); raises ReportError for a missing or corrupt bag. A bag without a global plan is
+    read fine (see `require_plan`)."""
+    bag = _open(path)
+    try:
+        info = bag.get_type_and_topic_info()
+        wanted = [topic for topic, t in info.topics.items() if _wanted(topic, t.msg_type)
+                  and (only is None or only(topic, t.msg_type))]
+        total = sum(info.topics[t].message_count for t in wanted)
+        start = bag.get_start_time() if bag.get_message_count() else 0.0
+        end = bag.get_end_time() if bag.get_message_count() else 0.0
+        report = BagReport(path=path, duration_s=end - start, messages=bag.get_message_count(),
+                           start_time=start)
+        reader = _Reader(report)
+        read = 0
+        for topic, msg, stamp in bag.read_messages(topics=wanted):
+            reader.take(topic, msg, round(stamp.to_sec() - start, 3))   # [s], ms is plenty
+            read += 1
+            if progress:
+                progress(read, total)
+    except ReportError:
+        raise
+    except Exception as err:      # decoding errors of a damaged bag come in many types
+        raise ReportError(f"{path}: cannot read the bag ({type(err).__name__}: "
+                          f"{_one_line(err)})") from None
+    finally:
+        bag.close()
+    return report
+
+
+def _yaw(q: Any) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+class _Reader:
+    def __init__(self, report: BagReport) -> None:
+        self.report = report
+
+    def take(self, topic: str, msg: Any, time_s: float) -> None:
+        msg_type = msg._type
+        if topic == topics.MEDIATOR_PLAN:
+            self.global_plan(msg, time_s)
+        elif topic == topics.MEDIATOR_STATUS and msg_type == STRING_TYPE:
+            self.report.events.append(Event(time_s, "mediator", msg.data))
+        elif msg_type == PLAN_TYPE:
+            self.plan(topic, msg, time_s)
+        elif msg_type == EXECUTION_TYPE:
+            self.status(topic, msg, time_s)
+        elif msg_type == TRANSFER_TYPE:
+            self.report.transfers.append(TransferRecord(
+                time_s, msg.event, msg.robot, msg.robot_type, msg.from_team, msg.to_team,
+                msg.borrowed_as, msg.step))
+        elif msg_type == OBSTACLES_TYPE:
+            team = _team_of(topic, msg.team)
+            self.report.obstacles.setdefault(team, []).append(ObstacleRecord(
+                time_s, msg.width, msg.height, msg.cell_size,
+                frozenset((c.x, c.y) for c in msg.static_cells),
+                frozenset((c.x, c.y) for c in msg.perceived_cells)))
+        elif msg_type == TF_TYPE:
+            self.transforms(msg, time_s)
+        elif msg_type == MARKERS_TYPE:
+            for marker in msg.markers:
+                if marker.id == PIT_STOP_ID and marker.type == Marker.CUBE_LIST \
+                        and marker.ns and "/" not in marker.ns and marker.points:
+                    self.report.pit_stops[marker.ns] = (marker.points[0].x, marker.points[0].y)
+        elif msg_type == LOG_TYPE and msg.level >= LOG_WARN:
+            self.report.problems.append(LogRecord(time_s, msg.level, msg.name,
+                                                  msg.msg.strip()))
+
+    def global_plan(self, msg: Any, time_s: float) -> None:
+        path = self.report.path
+        if msg._type != STRING_TYPE:
+            plan = _typed_global_plan(msg)
+        else:
+            try:
+                plan = json.loads(msg.data)
+            except ValueError as err:
+                raise ReportError(f"{path}: {topics.MEDIATOR_PLAN} at {time_s:.1f} s is not a "
+                                  f"JSON plan ({_one_line(err)})") from None
+        if not isinstance(plan, dict) or not isinstance(plan.get("teams"), dict) \
+                or not isinstance(plan.get("makespan"), int):
+            raise ReportError(f"{path}: {topics.MEDIATOR_PLAN} at {time_s:.1f} s is not a plan "
+                              "document (DESIGN section 5: makespan, transfers, teams)")
+        self.report.global_plan = plan
+        self.report.events.append(Event(time_s, "mediator", "global plan published"))
+
+    def plan(self, topic: str, msg: Any, time_s: float) -> None:
+        team = _team_of(topic, msg.team)
+        cost = dict(zip(msg.cost_names, msg.cost_values))
+        self.report.plans.setdefault(team, []).append(
+            PlanVersion(time_s, team, msg.makespan, plan_from_msg(msg)["actions"], cost))
+        previous = self.report.team_plans.get(team)
+        self.report.team_plans[team] = TeamPlanRecord(
+            team=team, makespan=msg.makespan, actions=len(msg.actions), cost=cost,
+            updates=(previous.updates if previous else 0) + 1)
+        self.report.events.append(Event(time_s, team, f"plan published, makespan {msg.makespan}"))
+
+    def status(self, topic: str, msg: Any, time_s: float) -> None:
+        team = _team_of(topic, msg.team)
+        detail = f" ({msg.detail})" if msg.detail else ""
+        self.report.events.append(Event(time_s, team, f"execution {msg.state}, step {msg.step}/"
+                                                      f"{msg.makespan}{detail}"))
+        self.report.statuses.setdefault(team, []).append(StatusRecord(
+            time_s, msg.state, msg.step, msg.makespan, list(msg.busy_robots), msg.detail))
+        record = self.report.executions.setdefault(team, ExecutionRecord(team, "", 0, 0, ""))
+        record.state, record.step, record.makespan, record.detail = \
+            msg.state, msg.step, msg.makespan, msg.detail
+        if msg.state == "running" and record.started_s is None:
+            record.started_s = time_s
+        if msg.state in ("done", "failed"):
+            record.ended_s = time_s
+
+    def transforms(self, msg: Any, time_s: float) -> None:
+        for transform in msg.transforms:
+            parent = transform.header.frame_id.lstrip("/")
+            child = transform.child_frame_id.lstrip("/")
+            if parent != "map":
+                continue
+            t = transform.transform.translation
+            if child.endswith("/workspace"):
+                self.report.workspaces[child[:-len("/workspace")]] = \
+                    (t.x, t.y, _yaw(transform.transform.rotation))
+            elif child.endswith("/base_link"):
+                self._pose(child[:-len("/base_link")], time_s, t.x, t.y)
+
+    def _pose(self, robot: str, time_s: float, x: float, y: float) -> None:
+        trajectory = self.report.trajectories.setdefault(robot, [])
+        if trajectory:
+            last_t, last_x, last_y = trajectory[-1]
+            if math.hypot(x - last_x, y - last_y) < TRAJECTORY_STEP_M \
+                    and time_s - last_t < TRAJECTORY_STEP_S:
+                return
+        trajectory.append((time_s, x, y))
+
+
+def _typed_global_plan(msg: Any) -> Dict[str, Any]:
+    """A typed /mediator/plan (transfers and makespans, no team's actions) in the DESIGN
+    section 5 shape with empty action lists: fields are read by name (makespan, scenario,
+    transfers[] as factory_msgs/Transfer, teams[] with team_makespans[])."""
+    transfers = []
+    for t in getattr(msg, "transfers", []):
+        transfers.append({"from": t.from_team, "to": t.to_team, "type": t.robot_type,
+                          "count": t.count, "lend_step": t.lend_step,
+                          "arrive_step": t.arrive_step,
+                          **({"robots": list(t.robots)} if getattr(t, "robots", None) else {})})
+    names = list(getattr(msg, "teams", []))
+    makespans = list(getattr(msg, "team_makespans", [])) or [None] * len(names)
+    return {"scenario": getattr(msg, "scenario", ""), "makespan": int(msg.makespan),
+            "transfers": transfers,
+            "teams": {n: {"makespan": m, "actions": [], "cost": {}}
+                      for n, m in zip(names, makespans)},
+            "typed": msg._type}
+
+
+def require_plan(report: BagReport) -> Dict[str, Any]:
+    """The global plan, or a ReportError saying why there is none."""
+    if report.global_plan is not None:
+        return report.global_plan
+    status = report.last_mediator_status
+    hint = f"last mediator status: {status}" if status else \
+        f"nothing on {topics.MEDIATOR_STATUS} either; was the mediator running and recorded?"
+    raise ReportError(f"{report.path}: no global plan on {topics.MEDIATOR_PLAN} ({hint})")
+
+
+def read_layout(path: str) -> BagReport:
+    """Only what places the workspaces: the static tf and the obstacle grids."""
+    return read_bag(path, only=lambda topic, msg_type: topic == topics.TF_STATIC
+                    or msg_type == OBSTACLES_TYPE)
+
+
+class ThrottledProgress:
+    """Progress on long bags: one line at most every `period_s`, and only past `minimum`
+    messages, so short bags stay quiet."""
+
+    def __init__(self, emit: Callable[[str], None], period_s: float = 2.0, minimum: int = 2000):
+        self.emit = emit
+        self.period_s = period_s
+        self.minimum = minimum
+        self.last = time.monotonic()
+
+    def __call__(self, done: int, total: int) -> None:
+        now = time.monotonic()
+        if total >= self.minimum and (now - self.last >= self.period_s or done == total):
+            self.emit(f"reading bag: {done}/{total} messages ({100.0 * done / total:.0f} %)")
+            self.last = now
