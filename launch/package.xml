@@ -2,12 +2,11 @@
 <package format="2">
   <name>factory_bringup</name>
   <version>0.1.0</version>
-  <description>Launch files of the cognitive factory: one include per team, the whole factory, recording, replay; team_launcher and the demo script.</description>
+  <description>Launch files of the cognitive factory: the whole factory (its launch file generated from the scenario, teams placed on their computers by a machines file), one include per node group, recording, replay; generate_launch, wait_for_factory and the demo script.</description>
   <maintainer email="dev@cogfactory.example">Cognitive Factory developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>roslaunch</exec_depend>
-  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosgraph</exec_depend>
   <exec_depend>rosbag</exec_depend>
@@ -22,4 +21,5 @@
   <exec_depend>factory_perception</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rviz</exec_depend>  <!-- optional at run time: rviz:=true -->
+  <test_depend>python3-pytest</test_depend>
 </package>

@@ -1,42 +1,56 @@
 <launch>
-  <!-- The whole factory: every team of the scenario (team_launcher starts includes/team.launch
-       once per team), the mediator, optionally a bag and rviz. Headless and on mock hardware by
-       default:
-         roslaunch factory_bringup factory.launch scenario:=FILE hardware:=mock|real
-                   rviz:=true|false record:=true|false bag:=FILE.bag execute:=true|false
-                   perception:=true|false -->
+  <!-- The whole factory of a scenario, headless and on mock hardware by default:
+         roslaunch factory_bringup factory.launch scenario:=FILE [machines:=FILE]
+                   hardware:=mock|real rviz:=true|false record:=true|false bag:=FILE.bag
+                   execute:=true|false perception:=true|false respawn:=true|false
+                   output:=screen|log launch_prefix:=...
+       roslaunch has no loops, so while it parses this file `generate_launch` writes the
+       scenario's own launch file (every team's nodes, every robot's driver and mock, the
+       transport, the mediator; each on its computer when machines:=FILE says so) into
+       launch_dir, named after the scenario and machines files, and it is included below with
+       the options as its args. roslaunch's own listings of nodes and parameters and
+       roslaunch-check therefore see every node. A bad scenario, machines file or option stops
+       roslaunch with one line before anything starts. -->
   <arg name="scenario" default="$(find factory_config)/scenarios/toy_factory.yaml"/>
+  <arg name="machines" default=""/>       <!-- YAML: team or mediator -> {host, user, env-loader}; empty: all local -->
   <arg name="hardware" default="mock"/>   <!-- mock | real: robot backends -->
-  <arg name="rviz" default="false"/>      <!-- open rviz with config/rviz/factory.rviz -->
-  <arg name="record" default="true"/>     <!-- write a bag of plans, statuses, tf, obstacles -->
+  <arg name="rviz" default="false"/>      <!-- open rviz with the scenario's layout (config/rviz/factory.rviz for the toy factory) -->
+  <arg name="record" default="true"/>     <!-- write a bag of everything the report and a replay need -->
   <arg name="bag" default=""/>            <!-- bag file; default ~/.ros/factory_<date>.bag -->
   <arg name="jobs" default="1"/>          <!-- planner worker processes per team -->
   <arg name="wait_for_teams" default="60.0"/>  <!-- [s] the mediator waits for every team -->
   <arg name="execute" default="true"/>    <!-- run the plan on the robots (false: plan only) -->
   <arg name="transport_delay" default="1.0"/>  <!-- [s] mock transport, pit stop to pit stop -->
   <arg name="perception" default="false"/>  <!-- Kinect obstacle detection per team (docs/perception.md) -->
+  <arg name="respawn" default="false"/>   <!-- restart team, driver and mediator nodes that die -->
+  <arg name="output" default=""/>         <!-- screen | log for every node; empty: each node's own -->
+  <arg name="launch_prefix" default=""/>  <!-- prefixed to every factory node, e.g. "nice -n 5" -->
+  <!-- Where the generated launch file goes: in this package, so roslaunch-check finds it
+       (launch/generated is ignored by git); a directory per scenario and machines file. -->
+  <arg name="launch_dir" default="$(find factory_bringup)/launch/generated"/>
+  <arg name="generated_name" value="$(eval 'factory' + (scenario + ('@' + machines if machines else '')).replace('/', '_').replace('.', '_')[-110:])"/>
+  <arg name="generated" value="$(arg launch_dir)/$(arg generated_name)"/>
 
-  <!-- Record first, so the latched plans and statuses are all in the bag. -->
+  <!-- Record first, so early statuses are in the bag as well as the latched plans. -->
   <include if="$(arg record)" file="$(find factory_bringup)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>
   </include>
 
-  <!-- The scenario path is a command-line argument, not a parameter: no parameter holds the
-       path of the full scenario (docs/security.md). -->
-  <node name="team_launcher" clear_params="true" pkg="factory_bringup" type="team_launcher"
-        output="screen" required="true" args="$(arg scenario)">
-    <param name="hardware" value="$(arg hardware)"/>
-    <param name="jobs" value="$(arg jobs)"/>
-    <param name="execute" value="$(arg execute)"/>
-    <param name="transport_delay" value="$(arg transport_delay)"/>
-    <param name="perception" value="$(arg perception)"/>
-  </node>
-
-  <include file="$(find factory_bringup)/launch/includes/mediator.launch">
-    <arg name="scenario" value="$(arg scenario)"/>
+  <param name="factory/launch_file"
+         command="rosrun factory_bringup generate_launch '$(arg scenario)' --out '$(arg generated)'
+                  --machines '$(arg machines)' --prune"/>
+  <include file="$(arg generated)/generated.launch">
+    <arg name="hardware" value="$(arg hardware)"/>
+    <arg name="jobs" value="$(arg jobs)"/>
+    <arg name="execute" value="$(arg execute)"/>
+    <arg name="transport_delay" value="$(arg transport_delay)"/>
+    <arg name="perception" value="$(arg perception)"/>
     <arg name="wait_for_teams" value="$(arg wait_for_teams)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="output" value="$(arg output)"/>
+    <arg name="launch_prefix" value="$(arg launch_prefix)"/>
   </include>
 
   <node if="$(arg rviz)" name="rviz" clear_params="true" pkg="rviz" type="rviz"
-        args="-d $(find factory_config)/rviz/factory.rviz"/>
+        args="-d $(arg generated)/factory.rviz"/>
 </launch>

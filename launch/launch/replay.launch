@@ -1,21 +1,32 @@
 <launch>
-  <!-- Replays a factory bag for the operator:
-         roslaunch factory_bringup replay.launch bag:=FILE.bag [rviz:=false] [rate:=2.0]
-       With rviz (package rviz) the replay runs once and rviz stays open; headless (rviz:=false)
-       the launch ends when the bag is played. Latched plans, statuses and static tf come back
-       latched, so late subscribers see them. -->
-  <arg name="bag"/>                     <!-- bag file recorded by record.launch -->
-  <arg name="rviz" default="true"/>     <!-- false: play only, e.g. for `rostopic echo` -->
-  <arg name="rate" default="1.0"/>      <!-- playback speed factor -->
-  <arg name="loop" default="false"/>    <!-- play the bag again and again -->
-  <arg name="loop_flag" value="$(eval '--loop' if arg('loop') else '')"/>
-  <arg name="play_args" value="--clock --rate=$(arg rate) $(arg loop_flag) $(arg bag)"/>
+  <!-- Replays a factory bag for the operator, with the bag's clock (/use_sim_time):
+         roslaunch factory_bringup replay.launch bag:=FILE.bag [rate:=2.0] [start:=30] [rviz:=false]
+       rviz opens with the layout of the bag's teams (generated from its workspace frames, as
+       config/rviz/factory.rviz is for the toy factory) and stays open after the bag ends.
+       Headless-safe: without a display (no DISPLAY) rviz is off by default, and the launch ends
+       when the bag is played, which suits checks such as `rostopic echo /mediator/plan`.
+       Latched plans, statuses, markers and static tf come back latched. A missing or corrupt
+       bag stops the launch with one line before anything starts. -->
+  <arg name="bag"/>                      <!-- bag file recorded by record.launch -->
+  <arg name="rate" default="1.0"/>       <!-- playback speed factor -->
+  <arg name="start" default="0.0"/>      <!-- [s] into the bag -->
+  <arg name="loop" default="false"/>     <!-- play the bag again and again -->
+  <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')"/>  <!-- open rviz (default: if there is a display) -->
+  <arg name="config" default=""/>        <!-- rviz config; empty: generated for the bag's teams -->
+  <arg name="launch_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/cogfactory')"/>
+  <arg name="generated" default="$(arg launch_dir)/$(anon replay).rviz"/>
+  <arg name="layout" value="$(eval config or generated)"/>
+  <arg name="loop_flag" value="$(eval '--loop' if loop else '')"/>
+  <arg name="play_args" value="--clock --rate=$(arg rate) --start=$(arg start) $(arg loop_flag) '$(arg bag)'"/>
 
   <param name="use_sim_time" value="true"/>
+  <!-- checks the bag and writes the rviz layout of its teams (kept a day) -->
+  <param name="factory/rviz_config"
+         command="rosrun factory_monitoring rviz_config --bag '$(arg bag)' --out '$(arg generated)' --prune"/>
   <node if="$(arg rviz)" name="factory_player" clear_params="true" pkg="rosbag" type="play" output="screen"
         args="$(arg play_args)"/>
   <node unless="$(arg rviz)" name="factory_player" clear_params="true" pkg="rosbag" type="play" output="screen"
         required="true" args="$(arg play_args)"/>
   <node if="$(arg rviz)" name="rviz" clear_params="true" pkg="rviz" type="rviz"
-        args="-d $(find factory_config)/rviz/factory.rviz"/>
+        args="-d '$(arg layout)'"/>
 </launch>

@@ -3,8 +3,13 @@
   <arg name="scenario"/>                 <!-- scenario YAML file -->
   <arg name="required" default="true"/>  <!-- stop the whole launch when the mediator ends -->
   <arg name="wait_for_teams" default="30.0"/>  <!-- [s] wait for every team's services -->
-  <node name="mediator" clear_params="true" pkg="factory_planning" type="mediator" output="screen"
-        required="$(arg required)">
+  <arg name="machine" default=""/>       <!-- roslaunch <machine> of the mediator; empty: local -->
+  <arg name="respawn" default="false"/>  <!-- restart it when it dies (then not required) -->
+  <arg name="output" default=""/>        <!-- screen | log; empty: screen -->
+  <arg name="launch_prefix" default=""/>
+  <node name="mediator" clear_params="true" pkg="factory_planning" type="mediator"
+        machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
+        required="$(eval required and not respawn)" respawn="$(arg respawn)">
     <param name="public_yaml"
            command="rosrun factory_planning cogfactory view $(arg scenario) --public"/>
     <rosparam command="load" file="$(find factory_config)/planning/mediator.yaml"/>

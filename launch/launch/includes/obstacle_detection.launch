@@ -15,11 +15,14 @@
   <arg name="robot_pose_source" default="tf"/>           <!-- tf | robot_poses | ground_truth | none -->
   <arg name="rate" default="10.0"/>                      <!-- [Hz] mock Kinect frames -->
   <arg name="seed" default="1"/>                         <!-- mock Kinect noise seed -->
+  <arg name="machine" default=""/>        <!-- roslaunch <machine> of the team; empty: local -->
+  <arg name="respawn" default="false"/>   <!-- restart the detector and kinect_node when they die (the mock stands for hardware: never) -->
+  <arg name="output" default=""/>         <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/>
 
   <group ns="$(arg team)">
     <node if="$(eval hardware == 'mock')" name="mock_kinect" pkg="factory_hardware_mocks" type="mock_kinect"
-          clear_params="true" output="log">
+          clear_params="true" machine="$(arg machine)" output="$(eval output or 'log')">
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_kinect.yaml"/>
       <rosparam command="load" file="$(arg camera_info)" ns="camera_info"/>
       <rosparam if="$(eval kinect_pose != '')" command="load" file="$(arg kinect_pose)"/>
@@ -33,11 +36,15 @@
     <arg name="team" value="$(arg team)"/>
     <arg name="kinect_pose" value="$(arg kinect_pose)"/>
     <arg name="camera_info" value="$(arg camera_info)"/>
+    <arg name="machine" value="$(arg machine)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="output" value="$(arg output)"/>
   </include>
 
   <group ns="$(arg team)">
     <node name="obstacle_detector" pkg="factory_perception" type="obstacle_detector" clear_params="true"
-          output="screen" launch-prefix="$(arg launch_prefix)">
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
+          respawn="$(arg respawn)">
       <rosparam command="load" file="$(find factory_perception)/config/obstacle_detector.yaml"/>
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>

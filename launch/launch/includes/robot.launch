@@ -1,6 +1,7 @@
 <launch>
   <!-- One robot of a team: its driver (<robot>/driver serving <robot>/execute) and, on mock
-       hardware, the mock it drives. team_launcher starts this once per robot of the scenario.
+       hardware, the mock it drives. The generated factory launch file includes this once per
+       robot of the scenario, on its team's machine.
          kind:     the robot's `hardware:` in the scenario: youbot | nxt | mock
          hardware: mock (hardware mocks: mock_youbot for youbot and mock robots, mock_nxt_brick
                    on a pty for nxt robots; the real driver code talks to them) | real
@@ -12,14 +13,17 @@
   <arg name="initial_pose"/>                 <!-- [x, y, yaw] in map: the centre of its start cell -->
   <arg name="workspaces"/>                   <!-- generated workspaces.yaml (every team's geometry) -->
   <arg name="link" default="/tmp/cogfactory_$(arg robot)_nxt"/>  <!-- mock NXT: pty symlink -->
-  <arg name="launch_prefix" default=""/>
+  <arg name="machine" default=""/>           <!-- roslaunch <machine> of the team; empty: local -->
+  <arg name="respawn" default="false"/>      <!-- restart the driver when it dies (mocks stand for hardware: never) -->
+  <arg name="output" default=""/>            <!-- screen | log for every node; empty: log -->
+  <arg name="launch_prefix" default=""/>     <!-- prefixed to the driver -->
 
   <!-- driver backend: on mock hardware youbot or nxt (a mock robot drives a mock youBot) -->
   <arg name="backend" value="$(eval (('youbot' if kind in ('youbot', 'mock') else 'nxt') if hardware == 'mock' else kind))"/>
 
   <group ns="$(arg robot)">
     <node if="$(eval hardware == 'mock' and backend == 'youbot')" pkg="factory_hardware_mocks" type="mock_youbot"
-          name="mock_youbot" clear_params="true" output="log">
+          name="mock_youbot" clear_params="true" machine="$(arg machine)" output="$(eval output or 'log')">
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_youbot.yaml"/>
       <param name="publish_tf" value="true"/>   <!-- ground truth stands in for localisation -->
       <param name="rate" value="25.0"/>
@@ -27,15 +31,16 @@
       <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
     </node>
     <node if="$(eval hardware == 'mock' and backend == 'nxt')" pkg="factory_hardware_mocks" type="mock_nxt_brick"
-          name="mock_nxt_brick" clear_params="true" output="log">
+          name="mock_nxt_brick" clear_params="true" machine="$(arg machine)" output="$(eval output or 'log')">
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_nxt_brick.yaml"/>
       <param name="link" value="$(arg link)"/>
       <param name="publish_tf" value="true"/>
       <param name="rate" value="25.0"/>
       <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
     </node>
-    <node pkg="factory_drivers" type="driver_node" name="driver" clear_params="true" output="log"
-          launch-prefix="$(arg launch_prefix)">
+    <node pkg="factory_drivers" type="driver_node" name="driver" clear_params="true"
+          machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
+          respawn="$(arg respawn)">
       <rosparam command="load" file="$(find factory_drivers)/config/driver_common.yaml"/>
       <rosparam command="load" file="$(arg workspaces)"/>
       <rosparam command="load" file="$(find factory_drivers)/config/$(arg backend).yaml"/>

@@ -1,33 +1,46 @@
 <launch>
-  <!-- One team: its workspace (static tf, static obstacles), its planner and (execute:=true)
-       its executor, in namespace /<team>. Every node gets only the team's share of the
-       scenario. The robots' drivers and mocks are started per robot by team_launcher
-       (includes/robot.launch), since roslaunch has no loops. -->
+  <!-- One team: its workspace (static tf, static obstacles), its planner, its rviz markers,
+       (execute:=true) its executor and (perception:=true) its Kinect obstacle detection, in
+       namespace /<team>. Every node gets only the team's share
+       of the scenario. The generated factory launch file includes this once per team and
+       includes/robot.launch once per robot of the team, on the team's machine. -->
   <arg name="scenario"/>                 <!-- scenario YAML file -->
   <arg name="team"/>                     <!-- team name, also the namespace -->
   <arg name="jobs" default="1"/>         <!-- planner worker processes for query batches -->
-  <arg name="launch_prefix" default=""/> <!-- e.g. "gdb -ex run -args" or "nice" -->
   <arg name="markers" default="true"/>   <!-- rviz markers of the workspace on /factory/markers -->
   <arg name="hardware" default="mock"/>  <!-- mock | real: robot backends (robot.launch) -->
   <arg name="execute" default="true"/>   <!-- run the executor (false: plan only) -->
   <arg name="step_duration" default="2.0"/>  <!-- [s] scenario factory.step_duration -->
   <arg name="workspaces" default=""/>    <!-- generated workspaces.yaml; empty: no deviation checks -->
+  <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
+  <arg name="respawn" default="false"/>  <!-- restart team nodes that die (then not required) -->
+  <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
+  <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" or "valgrind" -->
   <arg name="perception" default="false"/>  <!-- Kinect obstacle detection (includes/obstacle_detection.launch) -->
 
   <include file="$(find factory_bringup)/launch/includes/workspace.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="perception" value="$(arg perception)"/>
+    <arg name="machine" value="$(arg machine)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="output" value="$(arg output)"/>
+    <arg name="launch_prefix" value="$(arg launch_prefix)"/>
   </include>
   <include if="$(arg perception)" file="$(find factory_bringup)/launch/includes/obstacle_detection.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="hardware" value="$(arg hardware)"/>
+    <arg name="machine" value="$(arg machine)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="output" value="$(arg output)"/>
+    <arg name="launch_prefix" value="$(arg launch_prefix)"/>
   </include>
 
   <group ns="$(arg team)">
-    <node name="team_planner" clear_params="true" pkg="factory_planning" type="team_planner" output="screen"
-          required="true" launch-prefix="$(arg launch_prefix)">
+    <node name="team_planner" clear_params="true" pkg="factory_planning" type="team_planner"
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
+          required="$(eval not respawn)" respawn="$(arg respawn)">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <param name="jobs" value="$(arg jobs)"/>
@@ -35,13 +48,15 @@
     </node>
     <!-- One latched topic for every team's markers, so rviz needs one display. -->
     <node if="$(arg markers)" name="plan_markers" clear_params="true" pkg="factory_monitoring" type="plan_markers"
-          output="log">
+          machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
+          respawn="$(arg respawn)">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <remap from="markers" to="/factory/markers"/>
     </node>
     <node if="$(arg execute)" name="executor" clear_params="true" pkg="factory_execution" type="executor"
-          output="screen" launch-prefix="$(arg launch_prefix)">
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
+          respawn="$(arg respawn)">
       <rosparam command="load" file="$(find factory_execution)/config/executor.yaml"/>
       <rosparam if="$(eval workspaces != '')" command="load" file="$(arg workspaces)"/>
       <param name="step_duration" value="$(arg step_duration)"/>

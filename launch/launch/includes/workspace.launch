@@ -6,9 +6,14 @@
   <!-- with perception the obstacle detector publishes `obstacles` (scenario + perceived cells):
        the static ones move aside so the topic has one latched publisher -->
   <arg name="perception" default="false"/>
+  <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
+  <arg name="respawn" default="false"/>  <!-- restart the node when it dies (then not required) -->
+  <arg name="output" default=""/>        <!-- screen | log; empty: screen -->
+  <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" -->
   <group ns="$(arg team)">
     <node name="workspace_publisher" clear_params="true" pkg="factory_planning" type="workspace_publisher"
-          output="screen" required="true">
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
+          required="$(eval not respawn)" respawn="$(arg respawn)">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <remap if="$(arg perception)" from="obstacles" to="static_obstacles"/>

@@ -11,8 +11,12 @@
   <arg name="camera_info" default="$(find factory_config)/perception/kinect_depth.yaml"/>
   <arg name="device" default="0"/>                     <!-- libfreenect device index -->
   <arg name="rate" default="30.0"/>                    <!-- [Hz] publish at most this often -->
+  <arg name="machine" default=""/>                     <!-- roslaunch <machine>; empty: local -->
+  <arg name="respawn" default="false"/>                <!-- restart kinect_node when it dies -->
+  <arg name="output" default=""/>                      <!-- screen | log; empty: screen -->
   <group ns="$(arg team)">
-    <node name="kinect_node" pkg="factory_perception" type="kinect_node" clear_params="true" output="screen">
+    <node name="kinect_node" pkg="factory_perception" type="kinect_node" clear_params="true"
+          machine="$(arg machine)" output="$(eval output or 'screen')" respawn="$(arg respawn)">
       <param name="team" value="$(arg team)"/>
       <param name="device" value="$(arg device)"/>
       <param name="rate" value="$(arg rate)"/>

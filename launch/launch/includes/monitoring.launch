@@ -1,0 +1,17 @@
+<launch>
+  <!-- Factory-wide rviz markers: /transfer_markers draws each robot transfer between the teams'
+       pit stops on /factory/markers (namespace `transfers`) while it is under way, from the
+       events on /transfer_events. Each team's own markers come from its plan_markers
+       (team.launch). -->
+  <arg name="floor"/>                    <!-- generated YAML: teams: {<team>: {pit_stop, cell_size, origin}} -->
+  <arg name="machine" default=""/>       <!-- roslaunch <machine>; empty: local -->
+  <arg name="respawn" default="false"/>
+  <arg name="output" default=""/>        <!-- screen | log; empty: log -->
+  <arg name="launch_prefix" default=""/>
+  <node name="transfer_markers" clear_params="true" pkg="factory_monitoring" type="transfer_markers"
+        machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
+        respawn="$(arg respawn)">
+    <rosparam command="load" file="$(arg floor)"/>
+    <remap from="markers" to="/factory/markers"/>
+  </node>
+</launch>

@@ -1,0 +1,1 @@
+"""factory_bringup: the factory launch file generated from a scenario, machines files."""

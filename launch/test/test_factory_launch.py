@@ -1,0 +1,251 @@
+"""The generated factory launch file (factory_bringup.factory_launch) as roslaunch's own loader
+and tools read it: every node of every team, each on the machine the machines file gives, each
+team node given only its own team's share, node options from the top; factory.launch refuses
+a bad machines file with one line. No roscore: roslaunch only parses here."""
+import os
+import subprocess
+import time
+
+import pytest
+import roslaunch.config
+import roslaunch.xmlloader
+import yaml
+
+from factory_bringup.factory_launch import (LaunchError, LaunchSettings, prune, write_launch)
+from factory_bringup.machines import parse_machines
+from factory_planning.scenario import load_scenario
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.join(HERE, "..", "..")
+TINY = os.path.abspath(os.path.join(ROOT, "tests", "scenarios", "tiny_two_teams.yaml"))
+MACHINES = """
+busy:     {host: 192.168.10.1, user: lab, env-loader: /opt/cogfactory/env.sh}
+idle:     {host: 192.168.10.2, user: lab, env-loader: /opt/cogfactory/env.sh, ssh-port: 2222}
+mediator: {host: 192.168.10.3, user: ops, env-loader: /opt/cogfactory/env.sh}
+"""
+TEAM_NODES = ("workspace_publisher", "team_planner", "plan_markers", "executor")
+ROBOTS = {"busy": ["bw1"], "idle": ["iw1", "iw2"]}
+FLOOR = {"/mock_transport", "/transfer_markers"}
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return load_scenario(TINY)
+
+
+def generate(tmp_path, scenario, machines_text=""):
+    machines = parse_machines(machines_text, scenario.team_names, "machines.yaml")
+    return write_launch(str(tmp_path), TINY, scenario, machines)
+
+
+def load(path, *args):
+    """The launch file as roslaunch itself loads it with these `name:=value` args (parameter
+    commands run, machines assigned)."""
+    config = roslaunch.config.ROSLaunchConfig()
+    roslaunch.xmlloader.XmlLoader().load(path, config, argv=["roslaunch", *args],
+                                         verbose=False)
+    config.assign_machines()
+    return config
+
+
+# Loading runs every node's `cogfactory view` command: each configuration is loaded once.
+@pytest.fixture(scope="module")
+def default_launch(scenario, tmp_path_factory):
+    directory = tmp_path_factory.mktemp("default")
+    return directory, load(generate(directory, scenario))
+
+
+@pytest.fixture(scope="module")
+def placed_launch(scenario, tmp_path_factory):
+    return load(generate(tmp_path_factory.mktemp("placed"), scenario, MACHINES))
+
+
+@pytest.fixture(scope="module")
+def optioned_launch(default_launch):
+    directory, _ = default_launch
+    return load(os.path.join(directory, "generated.launch"), "respawn:=true", "output:=log",
+                "launch_prefix:=gdb -ex run --args")
+
+
+def by_name(config):
+    return {f"{n.namespace.rstrip('/')}/{n.name}": n for n in config.nodes}
+
+
+def names(config):
+    return {f"{n.namespace.rstrip('/')}/{n.name}" for n in config.nodes}
+
+
+def expected_nodes(execute=True):
+    nodes = {"/mediator"} | {"/transfer_markers"}
+    for team, robots in ROBOTS.items():
+        nodes |= {f"/{team}/{n}" for n in TEAM_NODES if execute or n != "executor"}
+        if execute:
+            nodes |= {f"/{r}/{n}" for r in robots for n in ("driver", "mock_youbot")}
+    return nodes | ({"/mock_transport"} if execute else set())
+
+
+def test_every_node_of_the_factory_is_declared(default_launch):
+    directory, config = default_launch
+    assert names(config) == expected_nodes()
+    assert all(not n.machine_name for n in config.nodes)     # no machines file: all local
+    assert {os.path.basename(f) for f in os.listdir(directory)} == {
+        "generated.launch", "workspaces.yaml", "workspace_busy.yaml", "workspace_idle.yaml",
+        "transport.yaml"}
+
+
+def test_the_machines_file_places_each_teams_nodes_and_the_mediator(placed_launch):
+    config = placed_launch
+    placed = {name: node.machine_name or "" for name, node in by_name(config).items()}
+    for team, robots in ROBOTS.items():
+        for node in TEAM_NODES:
+            assert placed[f"/{team}/{node}"] == team
+        for robot in robots:
+            assert placed[f"/{robot}/driver"] == placed[f"/{robot}/mock_youbot"] == team
+    assert placed["/mediator"] == "mediator"
+    assert {placed[n] for n in FLOOR} == {""}          # the floor runs where roslaunch runs
+    machines = config.machines
+    assert (machines["busy"].address, machines["busy"].user, machines["busy"].env_loader) == \
+        ("192.168.10.1", "lab", "/opt/cogfactory/env.sh")
+    assert (machines["idle"].address, machines["idle"].ssh_port) == ("192.168.10.2", 2222)
+    assert (machines["mediator"].address, machines["mediator"].user) == ("192.168.10.3", "ops")
+
+
+def under(config, prefix):
+    """The parameter keys under a namespace, relative to it (roslaunch keeps leaves)."""
+    return {key[len(prefix):] for key in config.params if key.startswith(prefix)}
+
+
+def test_each_team_node_is_given_only_its_own_team(default_launch):
+    _, config = default_launch
+    for team in ROBOTS:
+        for node in ("workspace_publisher", "team_planner", "plan_markers"):
+            share = yaml.safe_load(config.params[f"/{team}/{node}/scenario_yaml"].value)
+            assert [t["name"] for t in share["teams"]] == [team], node
+        assert {k.split("/")[0] for k in under(config, f"/{team}/executor/workspaces/")} == {team}
+    public = yaml.safe_load(config.params["/mediator/public_yaml"].value)
+    assert set(public) == {"factory", "teams"} and public["teams"] == list(ROBOTS)
+    # the floor knows every workspace's geometry, no team's robots, toys or obstacles
+    floor = under(config, "/bw1/driver/workspaces/")
+    assert {k.split("/")[0] for k in floor} == set(ROBOTS)
+    assert {k.split("/")[1] for k in floor} == {"cell_size", "origin", "size"}
+
+
+def test_respawn_output_and_launch_prefix_are_set_from_the_top(optioned_launch,
+                                                               default_launch):
+    nodes = by_name(optioned_launch)
+    for name in ("/busy/team_planner", "/busy/workspace_publisher", "/busy/executor",
+                 "/bw1/driver", "/mediator"):
+        assert nodes[name].respawn and not nodes[name].required, name
+        # "--" in the prefix: the generated file's comments stay valid XML
+        assert nodes[name].launch_prefix == "gdb -ex run --args", name
+    assert not nodes["/bw1/mock_youbot"].respawn          # a mock stands for hardware
+    assert {n.output for n in optioned_launch.nodes} == {"log"}
+    defaults = by_name(default_launch[1])
+    assert defaults["/busy/team_planner"].required and not defaults["/busy/team_planner"].respawn
+    assert defaults["/busy/team_planner"].output == "screen"
+    assert defaults["/bw1/driver"].output == "log" and not defaults["/bw1/driver"].launch_prefix
+
+
+def test_plan_only_starts_no_robots(default_launch):
+    directory, _ = default_launch
+    assert names(load(os.path.join(directory, "generated.launch"), "execute:=false")) == \
+        expected_nodes(execute=False)
+
+
+def test_the_file_depends_only_on_the_scenario_and_the_machines_file(tmp_path, scenario):
+    first = open(generate(tmp_path / "a", scenario, MACHINES), encoding="utf-8").read()
+    again = open(generate(tmp_path / "a", scenario, MACHINES), encoding="utf-8").read()
+    assert first == again and "192.168.10.1" in first
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"hardware": "sim"}, "hardware:=sim: use one of mock, real"),
+    ({"jobs": 0}, "jobs:=0: use a whole number >= 1"),
+    ({"output": "file"}, "output:=file: use screen, log or nothing"),
+    ({"transport_delay": -1.0}, "transport_delay:=-1: use a number of seconds >= 0"),
+])
+def test_bad_options_are_refused(options, message):
+    with pytest.raises(LaunchError, match=message):
+        LaunchSettings(**options).check()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["hardware:=sim"], "generate_launch: hardware:=sim: use one of mock, real"),
+    (["jobs:=two"], "generate_launch: jobs:=two: use a whole number"),
+    (["respawn:=maybe"], "generate_launch: respawn:=maybe: use true or false"),
+])
+def test_the_generated_file_refuses_a_bad_option_with_one_line(default_launch, tmp_path, args,
+                                                               message):
+    directory, _ = default_launch
+    result = run_roslaunch(tmp_path, "--nodes", os.path.join(directory, "generated.launch"), *args)
+    assert result.returncode != 0
+    ours = [line for line in result.stderr.splitlines() if line.startswith("generate_launch:")]
+    assert ours == [message] or (len(ours) == 1 and ours[0].startswith(message))
+    assert "Traceback" not in result.stderr
+
+
+def test_old_generated_directories_are_pruned(tmp_path):
+    for name in ("old", "new", "keep"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "generated.launch").write_text("<launch/>")
+    (tmp_path / "other").mkdir()
+    day_ago = time.time() - 2 * 24 * 3600
+    os.utime(tmp_path / "old" / "generated.launch", (day_ago, day_ago))
+    os.utime(tmp_path / "keep" / "generated.launch", (day_ago, day_ago))
+    removed = prune(str(tmp_path), keep=str(tmp_path / "keep"))
+    assert removed == [str(tmp_path / "old")]
+    assert sorted(os.listdir(tmp_path)) == ["keep", "new", "other"]
+
+
+# -- roslaunch's own tools on factory.launch ----------------------------------------------
+
+def run_roslaunch(tmp_path, *args):
+    """roslaunch with factory.launch's generated files in tmp_path/generated."""
+    if len(args) > 2 and args[1:3] == ("factory_bringup", "factory.launch"):
+        args = args + (f"launch_dir:={tmp_path / 'generated'}",)
+    env = dict(os.environ, ROS_HOME=str(tmp_path / "ros_home"))
+    return subprocess.run(["roslaunch", *args], capture_output=True, text=True, env=env,
+                          timeout=300, check=False)
+
+
+def test_roslaunch_lists_every_node_and_parameter_of_factory_launch(tmp_path):
+    machines = tmp_path / "machines.yaml"
+    machines.write_text(MACHINES)
+    result = run_roslaunch(tmp_path, "--nodes", "factory_bringup", "factory.launch",
+                       f"scenario:={TINY}", f"machines:={machines}")
+    assert result.returncode == 0, result.stderr
+    assert set(result.stdout.split()) == expected_nodes() | {"/factory_recorder"}
+    result = run_roslaunch(tmp_path, "--dump-params", "factory_bringup", "factory.launch",
+                       f"scenario:={TINY}", f"machines:={machines}")
+    assert result.returncode == 0, result.stderr
+    params = yaml.safe_load(result.stdout)
+    assert {"/busy/team_planner/scenario_yaml", "/idle/executor/workspaces/idle/cell_size",
+            "/mediator/public_yaml", "/factory/launch_file"} <= set(params)
+    generated = params["/factory/launch_file"]
+    assert os.path.basename(os.path.dirname(generated)).startswith("factory")
+    # roslaunch-check on factory.launch (it takes no args: the default scenario, the toy
+    # factory): the generated file is included, so every node's package and program is checked
+    env = dict(os.environ, ROS_HOME=str(tmp_path / "ros_home"))
+    check = subprocess.run(["rosrun", "roslaunch", "roslaunch-check", "-o",
+                            str(tmp_path / "check.xml"), os.path.join(
+                                HERE, "..", "launch", "factory.launch")],
+                           capture_output=True, text=True, env=env, timeout=300, check=False)
+    assert check.returncode == 0, check.stdout + check.stderr
+    assert 'failures="0"' in (tmp_path / "check.xml").read_text()
+
+
+@pytest.mark.parametrize("text, message", [
+    ("team9: {host: 192.168.10.9, env-loader: /e}", ": team9: unknown team; the scenario's "
+                                                    "teams are busy, idle (or mediator"),
+    ("busy: {user: lab, env-loader: /e}", ": busy: no host; give host: ADDRESS"),
+])
+def test_factory_launch_refuses_a_bad_machines_file_with_one_line(tmp_path, text, message):
+    machines = tmp_path / "machines.yaml"
+    machines.write_text(text)
+    result = run_roslaunch(tmp_path, "--nodes", "factory_bringup", "factory.launch",
+                       f"scenario:={TINY}", f"machines:={machines}")
+    assert result.returncode != 0
+    ours = [line for line in result.stderr.splitlines() if line.startswith("generate_launch:")]
+    assert len(ours) == 1 and ours[0].startswith(f"generate_launch: {machines}{message}")
+    assert "Traceback" not in result.stderr
+    assert not os.path.exists(tmp_path / "generated")          # nothing was written
