@@ -17,6 +17,7 @@ if(CATKIN_ENABLE_TESTING)
     test/execution_replan_check
     test/execution_robot_poses_check
     test/factory_launch_check
+    test/factory_record_check
     test/mediator_check
     test/mediator_unreachable_check
     test/obstacle_detection_check
@@ -33,6 +34,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/execution_replan.test)
   add_rostest(test/execution_robot_poses.test)
   add_rostest(test/factory_launch.test)
+  add_rostest(test/factory_record.test)
   add_rostest(test/mediator.test)
   add_rostest(test/mediator_unreachable.test)
   add_rostest(test/obstacle_detection.test)

@@ -24,4 +24,9 @@
   <test_depend>rosgraph</test_depend>
   <test_depend>std_msgs</test_depend>
   <test_depend>visualization_msgs</test_depend>
+  <test_depend>rosbag</test_depend>
+  <test_depend>python3-yaml</test_depend>
+  <test_depend>python3-pil</test_depend>
+  <test_depend>xvfb</test_depend>
+  <test_depend>rviz</test_depend>
 </package>

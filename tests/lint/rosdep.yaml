@@ -26,6 +26,8 @@ python3-matplotlib:
   debian: [python3-matplotlib]
 python3-numpy:
   debian: [python3-numpy]
+python3-pil:
+  debian: [python3-pil]
 python3-pytest:
   debian: [python3-pytest]
 python3-rospkg:
@@ -36,3 +38,5 @@ python3-yaml:
   debian: [python3-yaml]
 yaml-cpp:
   debian: [libyaml-cpp-dev]
+xvfb:
+  debian: [xvfb]
