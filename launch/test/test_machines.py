@@ -1,9 +1,12 @@
 """factory_bringup.machines: machines files (team or mediator -> computer), each refusal one
 line naming the file, the key and a fix (no roscore)."""
+import os
+
 import pytest
 
 from factory_bringup.machines import Machine, MachinesError, is_local_host, load_machines, \
     parse_machines
+from factory_planning.scenario import load_scenario
 
 TEAMS = ["team1", "team2"]
 GOOD = """
@@ -64,3 +67,11 @@ def test_a_missing_file_names_the_argument(tmp_path):
                                          ("cell-1", False)])
 def test_local_hosts(host, local):
     assert is_local_host(host) is local
+
+
+def test_the_shipped_example_fits_the_toy_factory():
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config")
+    teams = load_scenario(os.path.join(root, "scenarios", "toy_factory.yaml")).team_names
+    machines = load_machines(os.path.join(root, "machines", "example.yaml"), teams)
+    assert set(machines) == set(teams) | {"mediator"}
+    assert all(m.env_loader.endswith("env_loader.sh") for m in machines.values())

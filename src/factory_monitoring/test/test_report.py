@@ -109,13 +109,16 @@ def test_report_reads_global_plan_team_plans_and_timeline(tmp_path):
 def test_summary_gives_makespans_transfers_and_status_times(tmp_path):
     report = read_bag(factory_bag(str(tmp_path / "f.bag")))
     lines = summary(report, require_plan(report)).splitlines()
-    assert lines[1] == "toy_factory: global makespan 12, 1 transfer(s)"
-    assert lines[2] == ("  transfer: team1 lends 1 wet_worker (w2) at step 4, arriving at "
+    assert lines[1] == ("recorded: global plan (1), team plans (2); not in the bag: execution "
+                        "statuses, transfer events, robot poses, obstacle grids, workspace "
+                        "frames, workspace markers")
+    assert lines[2] == "toy_factory: global makespan 12, 1 transfer(s)"
+    assert lines[3] == ("  transfer: team1 lends 1 wet_worker (w2) at step 4, arriving at "
                         "team2 at step 6")
-    assert lines[3] == "  team1: makespan 11, 2 actions, actions 2"
-    assert lines[4] == "  team2: makespan 12, 2 actions, early 9"
-    assert lines[5].startswith("status timeline")
-    assert lines[6].split() == ["0.0", "mediator:", "coordinating"]
+    assert lines[4] == "  team1: makespan 11, 2 actions, actions 2"
+    assert lines[5] == "  team2: makespan 12, 2 actions, early 9"
+    assert lines[6].startswith("status timeline")
+    assert lines[7].split() == ["0.0", "mediator:", "coordinating"]
     assert lines[-1].split()[:3] == ["3.1", "mediator:", "done:"]
 
 

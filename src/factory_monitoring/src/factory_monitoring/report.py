@@ -81,6 +81,25 @@ def obstacle_changes(report: BagReport) -> List[Tuple[float, str, List, List]]:
     return sorted(changes)
 
 
+def recorded_line(report: BagReport) -> str:
+    """What the bag holds of what the report and a replay use, and what it lacks."""
+    kinds = [("global plan", 1 if report.global_plan else 0),
+             ("team plans", sum(len(v) for v in report.plans.values())),
+             ("execution statuses", sum(len(v) for v in report.statuses.values())),
+             ("transfer events", len(report.transfers)),
+             ("robot poses", len(report.trajectories)),
+             ("obstacle grids", sum(len(v) for v in report.obstacles.values())),
+             ("workspace frames", len(report.workspaces)),
+             ("workspace markers", len(report.pit_stops))]
+    units = {"robot poses": "robot(s)", "workspace frames": "team(s)",
+             "workspace markers": "team(s)"}
+    held = [f"{name} ({count}{' ' + units[name] if name in units else ''})"
+            for name, count in kinds if count]
+    missing = [name for name, count in kinds if not count]
+    return "recorded: " + (", ".join(held) or "nothing the report reads") + \
+        (f"; not in the bag: {', '.join(missing)}" if missing else "")
+
+
 def _cells(cells) -> str:
     return " ".join(f"({x},{y})" for x, y in cells)
 
@@ -94,7 +113,7 @@ def summary(report: BagReport, plan: Dict[str, Any],
     if executions is None:
         executions, step_s = team_executions(report)
     lines = [f"factory report: {report.path} ({report.duration_s:.1f} s, "
-             f"{report.messages} messages)",
+             f"{report.messages} messages)", recorded_line(report),
              f"{plan.get('scenario', '?')}: global makespan {plan['makespan']}, "
              f"{len(plan.get('transfers', []))} transfer(s)"]
     for t in plan.get("transfers", []):
