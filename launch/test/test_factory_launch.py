@@ -249,3 +249,18 @@ def test_factory_launch_refuses_a_bad_machines_file_with_one_line(tmp_path, text
     assert len(ours) == 1 and ours[0].startswith(f"generate_launch: {machines}{message}")
     assert "Traceback" not in result.stderr
     assert not os.path.exists(tmp_path / "generated")          # nothing was written
+
+
+def test_generate_launch_prints_where_each_node_runs(tmp_path):
+    machines = tmp_path / "machines.yaml"
+    machines.write_text(MACHINES)
+    result = subprocess.run(["rosrun", "factory_bringup", "generate_launch", TINY, "--out",
+                             str(tmp_path / "out"), "--machines", str(machines), "--placement"],
+                            capture_output=True, text=True, timeout=300, check=False)
+    assert result.returncode == 0, result.stderr
+    rows = dict(line.split(None, 1) for line in result.stdout.splitlines()[1:])
+    assert rows["/busy/team_planner"] == "busy (lab@192.168.10.1)"
+    assert rows["/iw2/driver"] == "idle (lab@192.168.10.2)"
+    assert rows["/mediator"] == "mediator (ops@192.168.10.3)"
+    assert rows["/mock_transport"] == rows["/transfer_markers"] == "local"
+    assert set(rows) == expected_nodes()
