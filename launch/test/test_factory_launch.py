@@ -7,6 +7,7 @@ import subprocess
 import time
 
 import pytest
+import rospkg
 import roslaunch.config
 import roslaunch.xmlloader
 import yaml
@@ -15,9 +16,8 @@ from factory_bringup.factory_launch import (LaunchError, LaunchSettings, prune, 
 from factory_bringup.machines import parse_machines
 from factory_planning.scenario import load_scenario
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.join(HERE, "..", "..")
-TINY = os.path.abspath(os.path.join(ROOT, "tests", "scenarios", "tiny_two_teams.yaml"))
+PACKAGES = rospkg.RosPack()
+TINY = os.path.join(PACKAGES.get_path("factory_tests"), "scenarios", "tiny_two_teams.yaml")
 MACHINES = """
 busy:     {host: 192.168.10.1, user: lab, env-loader: /opt/cogfactory/env.sh}
 idle:     {host: 192.168.10.2, user: lab, env-loader: /opt/cogfactory/env.sh, ssh-port: 2222}
@@ -228,7 +228,7 @@ def test_roslaunch_lists_every_node_and_parameter_of_factory_launch(tmp_path):
     env = dict(os.environ, ROS_HOME=str(tmp_path / "ros_home"))
     check = subprocess.run(["rosrun", "roslaunch", "roslaunch-check", "-o",
                             str(tmp_path / "check.xml"), os.path.join(
-                                HERE, "..", "launch", "factory.launch")],
+                                PACKAGES.get_path("factory_bringup"), "launch", "factory.launch")],
                            capture_output=True, text=True, env=env, timeout=300, check=False)
     assert check.returncode == 0, check.stdout + check.stderr
     assert 'failures="0"' in (tmp_path / "check.xml").read_text()

@@ -3,6 +3,7 @@ line naming the file, the key and a fix (no roscore)."""
 import os
 
 import pytest
+import rospkg
 
 from factory_bringup.machines import Machine, MachinesError, is_local_host, load_machines, \
     parse_machines
@@ -70,7 +71,7 @@ def test_local_hosts(host, local):
 
 
 def test_the_shipped_example_fits_the_toy_factory():
-    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config")
+    root = rospkg.RosPack().get_path("factory_config")
     teams = load_scenario(os.path.join(root, "scenarios", "toy_factory.yaml")).team_names
     machines = load_machines(os.path.join(root, "machines", "example.yaml"), teams)
     assert set(machines) == set(teams) | {"mediator"}

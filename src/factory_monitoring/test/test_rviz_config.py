@@ -6,6 +6,7 @@ import re
 import struct
 
 import pytest
+import rospkg
 import yaml
 
 from factory_monitoring import topics
@@ -15,11 +16,10 @@ from factory_monitoring.rviz_config import (AR_VIEW_NAME, bag_layouts, display_t
                                             team_layouts)
 from factory_planning.scenario import load_scenario
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.join(HERE, "..", "..", "..")
-SHIPPED = os.path.join(ROOT, "config", "rviz", "factory.rviz")
-TOY = os.path.join(ROOT, "config", "scenarios", "toy_factory.yaml")
-FOUR = os.path.join(ROOT, "config", "scenarios", "four_teams.yaml")
+CONFIG = rospkg.RosPack().get_path("factory_config")
+SHIPPED = os.path.join(CONFIG, "rviz", "factory.rviz")
+TOY = os.path.join(CONFIG, "scenarios", "toy_factory.yaml")
+FOUR = os.path.join(CONFIG, "scenarios", "four_teams.yaml")
 
 
 def test_the_shipped_config_is_the_toy_factorys_layout():

@@ -101,12 +101,14 @@ def draw_execution_gantt(executions: Dict[str, TeamExecution],
         lender, borrower = (transfer.from_team, transfer.robot), (transfer.to_team, transfer.robot)
         if lender not in index or borrower not in index:
             continue
-        planned = [e for e in executions.values() if e.team == transfer.from_team]
-        if transfer.planned_lend is not None and planned and planned[0].started_s is not None:
-            base = planned[0].started_s - t0
-            axes.annotate("", xy=(base + transfer.planned_arrival * step_s, index[borrower] - 0.19),
-                          xytext=(base + (transfer.planned_lend + 1) * step_s,
-                                  index[lender] - 0.19),
+        lent_from, lent_to = executions.get(transfer.from_team), executions.get(transfer.to_team)
+        if transfer.planned_lend is not None and lent_from and lent_to and \
+                lent_from.started_s is not None and lent_to.started_s is not None:
+            # planned times: each team's own steps from its own start
+            axes.annotate("", xy=(lent_to.started_s - t0 + transfer.planned_arrival * step_s,
+                                  index[borrower] - 0.19),
+                          xytext=(lent_from.started_s - t0
+                                  + (transfer.planned_lend + 1) * step_s, index[lender] - 0.19),
                           arrowprops={"arrowstyle": "->", "color": TRANSFER, "lw": 1.0,
                                       "linestyle": "--", "alpha": 0.6})
         if transfer.lent_s is not None and transfer.arrived_s is not None:
