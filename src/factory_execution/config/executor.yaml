@@ -1,6 +1,6 @@
 # executor params (load into <team>/executor). Units in brackets; the default follows.
 # step_duration is set by team.launch from the scenario's factory.step_duration, and
-# workspaces/<team> ({cell_size, origin, size}) by team_launcher from the scenario.
+# workspaces/<team> ({cell_size, origin, size}) by the generated factory launch file.
 start:                     mediator  # mediator: start on /mediator/status "done…"; plan: on the first plan; default mediator
 settle:                    1.0       # [s] wait after the start signal so the assigned plan is the one taken; default 1.0
 start_timeout:             1800.0    # [s] no plan or start signal by then: failed; default 1800

@@ -261,8 +261,11 @@ def test_the_summary_says_what_the_bag_holds(tmp_path):
 def test_obstacle_changes_and_faults_are_summarised(tmp_path):
     report = read_bag(write(str(tmp_path / "two.bag"), two_team_entries()))
     text = summary(report, report.global_plan).splitlines()
-    at = text.index("obstacle changes:")
-    assert text[at + 1:at + 3] == ["  borrower at 0.2 s: +(2,1)", "  borrower at 9.0 s: -(2,1)"]
+    at = text.index("perceived obstacles (changes, and the replans until the team's next "
+                    "change):")
+    assert [line.split() for line in text[at + 1:at + 3]] == [
+        ["0.2", "borrower:", "+(2,1);", "no", "replan", "after", "it"],
+        ["9.0", "borrower:", "-(2,1);", "no", "replan", "after", "it"]]
     at = text.index("faults:")
     assert text[at + 1] == "  ERROR /w2/driver (x2): lost odometry"
     assert text[at + 2] == "  warnings: /borrower/executor 1"

@@ -1,6 +1,7 @@
 """Reading a factory bag (recorded by factory_bringup's record.launch) into plain records: the
 global plan, every plan each team published, execution statuses, transfer events, obstacle
-grids, workspace frames (tf_static), robot trajectories (tf map -> <robot>/base_link) and the
+grids and the perceived obstacles as they changed (with the replans that followed), workspace
+frames (tf_static), robot trajectories (tf map -> <robot>/base_link) and the
 warnings and errors of /rosout_agg. Times are seconds since the start of the bag.
 
 Needs no roscore: messages are decoded from the definitions stored in the bag, and fields are
@@ -119,6 +120,21 @@ class ObstacleRecord:
 
 
 @dataclass
+class ObstacleChange:
+    """The perceived cells of a team changed (/<team>/obstacles)."""
+    time_s: float          # [s] since the start of the bag
+    team: str
+    added: List[Tuple[int, int]]
+    removed: List[Tuple[int, int]]
+    replans: List[str] = field(default_factory=list)   # details of the replans that followed
+
+
+def change_text(change: ObstacleChange) -> str:
+    parts = [f"+({x},{y})" for x, y in change.added] + [f"-({x},{y})" for x, y in change.removed]
+    return " ".join(parts)
+
+
+@dataclass
 class LogRecord:
     time_s: float
     level: int
@@ -147,6 +163,8 @@ class BagReport:
     statuses: Dict[str, List[StatusRecord]] = field(default_factory=dict)
     transfers: List[TransferRecord] = field(default_factory=list)
     obstacles: Dict[str, List[ObstacleRecord]] = field(default_factory=dict)
+    obstacle_changes: List[ObstacleChange] = field(default_factory=list)
+    perceived: Dict[str, frozenset] = field(default_factory=dict)   # team -> its last cells
     workspaces: Dict[str, Pose2D] = field(default_factory=dict)     # map -> <team>/workspace
     trajectories: Dict[str, List[Tuple[float, float, float]]] = field(default_factory=dict)
     # each team's pit stop centre [m] in its workspace frame, from its workspace markers
@@ -262,11 +280,7 @@ class _Reader:
                 time_s, msg.event, msg.robot, msg.robot_type, msg.from_team, msg.to_team,
                 msg.borrowed_as, msg.step))
         elif msg_type == OBSTACLES_TYPE:
-            team = _team_of(topic, msg.team)
-            self.report.obstacles.setdefault(team, []).append(ObstacleRecord(
-                time_s, msg.width, msg.height, msg.cell_size,
-                frozenset((c.x, c.y) for c in msg.static_cells),
-                frozenset((c.x, c.y) for c in msg.perceived_cells)))
+            self.obstacles(topic, msg, time_s)
         elif msg_type == TF_TYPE:
             self.transforms(msg, time_s)
         elif msg_type == MARKERS_TYPE:
@@ -306,8 +320,27 @@ class _Reader:
             updates=(previous.updates if previous else 0) + 1)
         self.report.events.append(Event(time_s, team, f"plan published, makespan {msg.makespan}"))
 
+    def obstacles(self, topic: str, msg: Any, time_s: float) -> None:
+        team = _team_of(topic, msg.team)
+        cells = frozenset((c.x, c.y) for c in msg.perceived_cells)
+        self.report.obstacles.setdefault(team, []).append(ObstacleRecord(
+            time_s, msg.width, msg.height, msg.cell_size,
+            frozenset((c.x, c.y) for c in msg.static_cells), cells))
+        before = self.report.perceived.get(team, frozenset())
+        self.report.perceived[team] = cells
+        if cells != before:
+            change = ObstacleChange(time_s, team, sorted(cells - before), sorted(before - cells))
+            self.report.obstacle_changes.append(change)
+            self.report.events.append(Event(time_s, team,
+                                            f"perceived obstacles {change_text(change)}"))
+
     def status(self, topic: str, msg: Any, time_s: float) -> None:
         team = _team_of(topic, msg.team)
+        if msg.state == "replanning":       # goes with the team's latest obstacle change
+            last = next((c for c in reversed(self.report.obstacle_changes) if c.team == team),
+                        None)
+            if last is not None:
+                last.replans.append(msg.detail or "replanning")
         detail = f" ({msg.detail})" if msg.detail else ""
         self.report.events.append(Event(time_s, team, f"execution {msg.state}, step {msg.step}/"
                                                       f"{msg.makespan}{detail}"))

@@ -15,7 +15,7 @@ from collections import Counter
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
 from factory_monitoring.bag import (LOG_ERROR, BagReport, ReportError, ThrottledProgress,
-                                    read_bag, require_plan)
+                                    change_text, read_bag, require_plan)
 from factory_monitoring.execution import (TeamExecution, TransferOutcome, bindings,
                                           planned_actions, team_executions, transfer_outcomes)
 
@@ -68,19 +68,6 @@ def _transfer_line(t: TransferOutcome) -> str:
             f"{planned}; actual: {actual}")
 
 
-def obstacle_changes(report: BagReport) -> List[Tuple[float, str, List, List]]:
-    """(time, team, cells added, cells removed) each time a team's perceived obstacles
-    changed after its first grid."""
-    changes = []
-    for team, grids in report.obstacles.items():
-        for before, after in zip(grids, grids[1:]):
-            added = sorted(after.perceived - before.perceived)
-            removed = sorted(before.perceived - after.perceived)
-            if added or removed:
-                changes.append((after.time_s, team, added, removed))
-    return sorted(changes)
-
-
 def recorded_line(report: BagReport) -> str:
     """What the bag holds of what the report and a replay use, and what it lacks."""
     kinds = [("global plan", 1 if report.global_plan else 0),
@@ -100,16 +87,13 @@ def recorded_line(report: BagReport) -> str:
         (f"; not in the bag: {', '.join(missing)}" if missing else "")
 
 
-def _cells(cells) -> str:
-    return " ".join(f"({x},{y})" for x, y in cells)
-
-
 def summary(report: BagReport, plan: Dict[str, Any],
             executions: Optional[Dict[str, TeamExecution]] = None,
             step_s: Optional[float] = None) -> str:
-    """The human summary: global makespan, transfers, per-team makespans, then (when the bag
-    has execution) planned against executed, replans and their causes, faults, obstacle
-    changes, transfers planned against actual, and the status timeline."""
+    """The human summary: what the bag holds, global makespan, transfers, per-team makespans,
+    then (when the bag has execution) planned against executed, replans and their causes,
+    faults, perceived obstacle changes with the replans after them, transfers planned against
+    actual, and the status timeline."""
     if executions is None:
         executions, step_s = team_executions(report)
     lines = [f"factory report: {report.path} ({report.duration_s:.1f} s, "
@@ -186,13 +170,15 @@ def summary(report: BagReport, plan: Dict[str, Any],
             lines.append("  warnings: " + ", ".join(f"{n} {c}" for n, c in warnings.most_common()))
     elif executed:
         lines.append("faults: none")
-    changes = obstacle_changes(report)
-    if report.obstacles:
-        lines.append("obstacle changes:" if changes else "obstacle changes: none")
-        for time_s, team, added, removed in changes:
-            parts = ([f"+{_cells(added)}"] if added else []) + \
-                ([f"-{_cells(removed)}"] if removed else [])
-            lines.append(f"  {team} at {time_s:.1f} s: {' '.join(parts)}")
+    if report.obstacle_changes:
+        lines.append("perceived obstacles (changes, and the replans until the team's next "
+                     "change):")
+        for c in report.obstacle_changes:
+            replans = (f"; {len(c.replans)} replan(s) after it: {'; '.join(c.replans)}"
+                       if c.replans else "; no replan after it")
+            lines.append(f"  {c.time_s:7.1f}  {c.team}: {change_text(c)}{replans}")
+    elif report.obstacles:
+        lines.append("perceived obstacles: no change")
     outcomes = transfer_outcomes(report, executions)
     if outcomes and (report.transfers or executed):
         lines.append("transfers (planned; actual):")
