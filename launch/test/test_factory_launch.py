@@ -57,7 +57,8 @@ def default_launch(scenario, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def placed_launch(scenario, tmp_path_factory):
-    return load(generate(tmp_path_factory.mktemp("placed"), scenario, MACHINES))
+    return load(generate(tmp_path_factory.mktemp("placed"), scenario, MACHINES),
+                "perception:=true")
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +98,7 @@ def test_the_machines_file_places_each_teams_nodes_and_the_mediator(placed_launc
     config = placed_launch
     placed = {name: node.machine_name or "" for name, node in by_name(config).items()}
     for team, robots in ROBOTS.items():
-        for node in TEAM_NODES:
+        for node in TEAM_NODES + ("obstacle_detector", "mock_kinect"):      # perception too
             assert placed[f"/{team}/{node}"] == team
         for robot in robots:
             assert placed[f"/{robot}/driver"] == placed[f"/{robot}/mock_youbot"] == team
