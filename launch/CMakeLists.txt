@@ -10,7 +10,8 @@ catkin_install_python(PROGRAMS
   scripts/generate_launch
   scripts/wait_for_factory
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+        PATTERN "generated" EXCLUDE)     # written by factory.launch at run time
 install(PROGRAMS scripts/demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
