@@ -10,7 +10,7 @@
   <arg name="launch_prefix" default=""/>
   <node name="transfer_markers" clear_params="true" pkg="factory_monitoring" type="transfer_markers"
         machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
-        respawn="$(arg respawn)">
+        respawn="$(arg respawn)" respawn_delay="2.0">
     <rosparam command="load" file="$(arg floor)"/>
     <remap from="markers" to="/factory/markers"/>
   </node>

@@ -16,7 +16,9 @@
   <arg name="rate" default="10.0"/>                      <!-- [Hz] mock Kinect frames -->
   <arg name="seed" default="1"/>                         <!-- mock Kinect noise seed -->
   <arg name="machine" default=""/>        <!-- roslaunch <machine> of the team; empty: local -->
-  <arg name="respawn" default="false"/>   <!-- restart the detector and kinect_node when they die (the mock stands for hardware: never) -->
+  <!-- restart kinect_node when it dies; the detector deletes its share of the scenario once
+       read and the mock stands for hardware, so neither is restarted -->
+  <arg name="respawn" default="false"/>
   <arg name="output" default=""/>         <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/>
 
@@ -43,8 +45,7 @@
 
   <group ns="$(arg team)">
     <node name="obstacle_detector" pkg="factory_perception" type="obstacle_detector" clear_params="true"
-          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
-          respawn="$(arg respawn)">
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)">
       <rosparam command="load" file="$(find factory_perception)/config/obstacle_detector.yaml"/>
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>

@@ -40,7 +40,7 @@
     </node>
     <node pkg="factory_drivers" type="driver_node" name="driver" clear_params="true"
           machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
-          respawn="$(arg respawn)">
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <rosparam command="load" file="$(find factory_drivers)/config/driver_common.yaml"/>
       <rosparam command="load" file="$(arg workspaces)"/>
       <rosparam command="load" file="$(find factory_drivers)/config/$(arg backend).yaml"/>

@@ -13,7 +13,9 @@
   <arg name="step_duration" default="2.0"/>  <!-- [s] scenario factory.step_duration -->
   <arg name="workspaces" default=""/>    <!-- generated workspaces.yaml; empty: no deviation checks -->
   <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <arg name="respawn" default="false"/>  <!-- restart team nodes that die (then not required) -->
+  <!-- restart the executor when it dies; the planner and the markers delete their share of the
+       scenario once read, so they are not restarted (the planner stays required) -->
+  <arg name="respawn" default="false"/>
   <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" or "valgrind" -->
   <arg name="perception" default="false"/>  <!-- Kinect obstacle detection (includes/obstacle_detection.launch) -->
@@ -40,7 +42,7 @@
   <group ns="$(arg team)">
     <node name="team_planner" clear_params="true" pkg="factory_planning" type="team_planner"
           machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
-          required="$(eval not respawn)" respawn="$(arg respawn)">
+          required="true">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <param name="jobs" value="$(arg jobs)"/>
@@ -48,15 +50,14 @@
     </node>
     <!-- One latched topic for every team's markers, so rviz needs one display. -->
     <node if="$(arg markers)" name="plan_markers" clear_params="true" pkg="factory_monitoring" type="plan_markers"
-          machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
-          respawn="$(arg respawn)">
+          machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <remap from="markers" to="/factory/markers"/>
     </node>
     <node if="$(arg execute)" name="executor" clear_params="true" pkg="factory_execution" type="executor"
           machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
-          respawn="$(arg respawn)">
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <rosparam command="load" file="$(find factory_execution)/config/executor.yaml"/>
       <rosparam if="$(eval workspaces != '')" command="load" file="$(arg workspaces)"/>
       <param name="step_duration" value="$(arg step_duration)"/>

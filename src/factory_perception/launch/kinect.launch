@@ -16,7 +16,8 @@
   <arg name="output" default=""/>                      <!-- screen | log; empty: screen -->
   <group ns="$(arg team)">
     <node name="kinect_node" pkg="factory_perception" type="kinect_node" clear_params="true"
-          machine="$(arg machine)" output="$(eval output or 'screen')" respawn="$(arg respawn)">
+          machine="$(arg machine)" output="$(eval output or 'screen')" respawn="$(arg respawn)"
+          respawn_delay="2.0">
       <param name="team" value="$(arg team)"/>
       <param name="device" value="$(arg device)"/>
       <param name="rate" value="$(arg rate)"/>
