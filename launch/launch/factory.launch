@@ -22,7 +22,7 @@
   <arg name="execute" default="true"/>    <!-- run the plan on the robots (false: plan only) -->
   <arg name="transport_delay" default="1.0"/>  <!-- [s] mock transport, pit stop to pit stop -->
   <arg name="perception" default="false"/>  <!-- Kinect obstacle detection per team (docs/perception.md) -->
-  <arg name="respawn" default="false"/>   <!-- restart executors, drivers, transfer markers, kinect_node that die -->
+  <arg name="respawn" default="false"/>   <!-- restart the drivers, transfer markers, kinect_node when they die -->
   <arg name="output" default=""/>         <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/>  <!-- prefixed to every factory node, e.g. "nice -n 5" -->
   <!-- Where the generated launch file goes: in this package, so roslaunch-check finds it

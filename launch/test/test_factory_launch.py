@@ -134,13 +134,14 @@ def test_each_team_node_is_given_only_its_own_team(default_launch):
 def test_respawn_output_and_launch_prefix_are_set_from_the_top(optioned_launch,
                                                                default_launch):
     nodes = by_name(optioned_launch)
-    for name in ("/busy/executor", "/bw1/driver", "/transfer_markers"):
+    for name in ("/bw1/driver", "/iw2/driver", "/transfer_markers"):
         assert nodes[name].respawn and nodes[name].respawn_delay == 2.0, name
     # they delete their share of the scenario once read (a restart would have none), and a
     # restarted mediator would coordinate again: required, never respawned
     for name in ("/busy/team_planner", "/busy/workspace_publisher", "/mediator"):
         assert nodes[name].required and not nodes[name].respawn, name
-    assert not nodes["/busy/plan_markers"].respawn
+    # a restarted executor would run its plan from step 0 again
+    assert not nodes["/busy/plan_markers"].respawn and not nodes["/busy/executor"].respawn
     assert not nodes["/bw1/mock_youbot"].respawn          # a mock stands for hardware
     for name in ("/busy/team_planner", "/busy/executor", "/bw1/driver", "/mediator"):
         # "--" in the prefix: the generated file's comments stay valid XML

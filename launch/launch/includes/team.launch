@@ -13,8 +13,9 @@
   <arg name="step_duration" default="2.0"/>  <!-- [s] scenario factory.step_duration -->
   <arg name="workspaces" default=""/>    <!-- generated workspaces.yaml; empty: no deviation checks -->
   <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- restart the executor when it dies; the planner and the markers delete their share of the
-       scenario once read, so they are not restarted (the planner stays required) -->
+  <!-- taken like every include's, unused here: the planner and the markers delete their share
+       of the scenario once read (a restart would have none; the planner stays required), and a
+       restarted executor would run its plan from step 0 again -->
   <arg name="respawn" default="false"/>
   <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" or "valgrind" -->
@@ -56,8 +57,7 @@
       <remap from="markers" to="/factory/markers"/>
     </node>
     <node if="$(arg execute)" name="executor" clear_params="true" pkg="factory_execution" type="executor"
-          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
-          respawn="$(arg respawn)" respawn_delay="2.0">
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)">
       <rosparam command="load" file="$(find factory_execution)/config/executor.yaml"/>
       <rosparam if="$(eval workspaces != '')" command="load" file="$(arg workspaces)"/>
       <param name="step_duration" value="$(arg step_duration)"/>
