@@ -36,7 +36,8 @@
     <arg name="bag" value="$(arg bag)"/>
   </include>
 
-  <param name="factory/launch_file"
+  <!-- the value is the factory's name and teams; the scenario's path is in the command only -->
+  <param name="factory/generated"
          command="rosrun factory_bringup generate_launch '$(arg scenario)' --out '$(arg generated)'
                   --machines '$(arg machines)' --prune"/>
   <include file="$(arg generated)/generated.launch">

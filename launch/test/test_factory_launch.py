@@ -90,8 +90,7 @@ def test_every_node_of_the_factory_is_declared(default_launch):
     assert names(config) == expected_nodes()
     assert all(not n.machine_name for n in config.nodes)     # no machines file: all local
     assert {os.path.basename(f) for f in os.listdir(directory)} == {
-        "generated.launch", "workspaces.yaml", "workspace_busy.yaml", "workspace_idle.yaml",
-        "transport.yaml"}
+        "generated.launch", "workspaces.yaml", "workspace_busy.yaml", "workspace_idle.yaml"}
 
 
 def test_the_machines_file_places_each_teams_nodes_and_the_mediator(placed_launch):
@@ -227,9 +226,13 @@ def test_roslaunch_lists_every_node_and_parameter_of_factory_launch(tmp_path):
     assert result.returncode == 0, result.stderr
     params = yaml.safe_load(result.stdout)
     assert {"/busy/team_planner/scenario_yaml", "/idle/executor/workspaces/idle/cell_size",
-            "/mediator/public_yaml", "/factory/launch_file"} <= set(params)
-    generated = params["/factory/launch_file"]
-    assert os.path.basename(os.path.dirname(generated)).startswith("factory")
+            "/mediator/public_yaml"} <= set(params)
+    assert params["/factory/generated"] == "tiny_two_teams: busy, idle"
+    # no parameter holds the scenario's path (docs/security.md)
+    assert not [k for k, v in params.items() if TINY in str(v)]
+    (generated,) = os.listdir(tmp_path / "generated")
+    assert generated.startswith("factory")
+    assert os.path.isfile(tmp_path / "generated" / generated / "generated.launch")
     # roslaunch-check on factory.launch (it takes no args: the default scenario, the toy
     # factory): the generated file is included, so every node's package and program is checked
     env = dict(os.environ, ROS_HOME=str(tmp_path / "ros_home"))

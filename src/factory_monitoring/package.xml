@@ -13,6 +13,7 @@
   <exec_depend>roslib</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>          <!-- transfer_markers: the teams' pit stop frames -->
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>factory_msgs</exec_depend>
   <exec_depend>factory_planning</exec_depend>

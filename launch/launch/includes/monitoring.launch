@@ -1,9 +1,8 @@
 <launch>
   <!-- Factory-wide rviz markers: /transfer_markers draws each robot transfer between the teams'
        pit stops on /factory/markers (namespace `transfers`) while it is under way, from the
-       events on /transfer_events. Each team's own markers come from its plan_markers
-       (team.launch). -->
-  <arg name="floor"/>                    <!-- generated YAML: teams: {<team>: {pit_stop, cell_size, origin}} -->
+       events on /transfer_events. It is given no team's data: the pit stops are the tf frames
+       <team>/pit_stop. Each team's own markers come from its plan_markers (team.launch). -->
   <arg name="machine" default=""/>       <!-- roslaunch <machine>; empty: local -->
   <arg name="respawn" default="false"/>
   <arg name="output" default=""/>        <!-- screen | log; empty: log -->
@@ -11,7 +10,6 @@
   <node name="transfer_markers" clear_params="true" pkg="factory_monitoring" type="transfer_markers"
         machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
         respawn="$(arg respawn)" respawn_delay="2.0">
-    <rosparam command="load" file="$(arg floor)"/>
     <remap from="markers" to="/factory/markers"/>
   </node>
 </launch>

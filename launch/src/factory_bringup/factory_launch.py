@@ -8,14 +8,15 @@ respawn, output, launch_prefix, ...) are the file's args, checked when roslaunch
 `rosrun factory_bringup generate_launch SCENARIO --out DIR [--machines FILE]` writes it;
 `factory.launch` does the same while roslaunch parses it and includes the result. Beside
 `generated.launch` the directory holds the floor files (every workspace's geometry for the
-drivers, each team's own for its executor, the pit stops for the transport) and
-`factory.rviz`. roslaunch reads the launch and YAML files when it parses, rviz reads its
-config when it starts.
+drivers, each team's own for its executor) and `factory.rviz`. roslaunch reads the launch and
+YAML files when it parses, rviz reads its config when it starts.
 
-Privacy: the generated file names the scenario; each team node is still given only its own
+Privacy (docs/security.md): the generated file names the scenario, but no parameter holds its
+path (it is in the `cogfactory view` commands only); each team node is given only its own
 team's share (`cogfactory view SCENARIO --team TEAM` in team.launch), the mediator the public
-part. Only floor nodes (drivers, transport, markers) get workspace geometry of other teams:
-cell size, origin and grid size, which the static tf and obstacle grids publish anyway.
+part. Only the robots' drivers get workspace geometry of other teams (cell size, origin and
+grid size: a lent robot works in the borrower's cells); the transport and the transfer
+markers find pit stops from the teams' tf frames `<team>/pit_stop`.
 
 ROS-free: tested without a roscore.
 """
@@ -84,7 +85,6 @@ class LaunchSettings:
 class FloorFiles:
     """Paths of the floor files written beside the launch file."""
     workspaces: str                                   # every workspace (drivers)
-    transport: str                                    # pit stops (transport, markers)
     team_workspaces: Dict[str, str] = field(default_factory=dict)   # a team's own (executor)
 
 
@@ -98,10 +98,6 @@ def floor_documents(scenario: Scenario) -> Dict[str, Dict]:
     """The floor files' contents by file name."""
     documents = {
         "workspaces.yaml": {"workspaces": {t.name: workspace_geometry(t) for t in scenario.teams}},
-        "transport.yaml": {"teams": {t.name: {"pit_stop": list(t.workspace.pit_stop),
-                                              "cell_size": float(t.workspace.cell_size),
-                                              "origin": [float(v) for v in t.workspace.origin]}
-                                     for t in scenario.teams}},
     }
     for team in scenario.teams:
         documents[f"workspace_{team.name}.yaml"] = {
@@ -112,7 +108,6 @@ def floor_documents(scenario: Scenario) -> Dict[str, Dict]:
 def floor_files(directory: str, scenario: Scenario) -> FloorFiles:
     return FloorFiles(
         workspaces=os.path.join(directory, "workspaces.yaml"),
-        transport=os.path.join(directory, "transport.yaml"),
         team_workspaces={t.name: os.path.join(directory, f"workspace_{t.name}.yaml")
                          for t in scenario.teams})
 
@@ -238,11 +233,10 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
                 condition="$(arg execute)")
     launch.comment("the floor (where roslaunch runs): the mock transport of lent robots, the "
                    "transfer markers")
-    launch.include("transport.launch", [("teams", files.transport),
-                                        ("delay", "$(arg transport_delay)")] + placed(""),
+    # both find the pit stops from the teams' tf frames <team>/pit_stop (no team's data)
+    launch.include("transport.launch", [("delay", "$(arg transport_delay)")] + placed(""),
                    condition="$(eval execute and hardware == 'mock')")
-    launch.include("monitoring.launch", [("floor", files.transport)] + placed(""),
-                   condition="$(arg markers)")
+    launch.include("monitoring.launch", placed(""), condition="$(arg markers)")
     where = f"on {machines[MEDIATOR].host}" if MEDIATOR in machines else "local"
     launch.comment(f"the mediator ({where}): the public part of the scenario only")
     launch.include("mediator.launch", [("scenario", scenario_file),

@@ -9,16 +9,15 @@ import os
 import genpy
 import pytest
 import rosbag
-from geometry_msgs.msg import Point, TransformStamped
+from geometry_msgs.msg import TransformStamped
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
-from visualization_msgs.msg import Marker, MarkerArray
 
-from factory_msgs.msg import Cell, ExecutionStatus, ObstacleGrid, Plan, TimedAction, TransferEvent
+from factory_msgs.msg import (Cell, ExecutionStatus, GlobalPlan, ObstacleGrid, Plan, TeamOutcome,
+                              TimedAction, Transfer, TransferEvent)
 from factory_monitoring.bag import read_bag
 from factory_monitoring.execution import team_executions, transfer_outcomes
-from factory_monitoring.markers import PIT_STOP_ID
 from factory_monitoring.report import full_plan, summary, write_report
 
 T0 = 50.0        # [s] bag time of the first message
@@ -66,12 +65,6 @@ def grid(team, width, height, perceived=()):
                         perceived_cells=[Cell(x=x, y=y) for x, y in perceived])
 
 
-def pit_marker(team, cell):
-    marker = Marker(ns=team, id=PIT_STOP_ID, type=Marker.CUBE_LIST)
-    marker.points = [Point((cell[0] - 0.5) * CELL, (cell[1] - 0.5) * CELL, 0.0)]
-    return MarkerArray(markers=[marker])
-
-
 def centre(origin_x, cell):
     return origin_x + (cell[0] - 0.5) * CELL, (cell[1] - 0.5) * CELL
 
@@ -88,7 +81,7 @@ def solo_entries(done=True):
     entries = [
         (0.0, "/tf_static", tf("map", "solo/workspace", 1.0, 0.0)),
         (0.1, "/solo/obstacles", grid("solo", 3, 1)),
-        (0.2, "/factory/markers", pit_marker("solo", (1, 1))),
+        (0.2, "/tf_static", tf("solo/workspace", "solo/pit_stop", 0.25, 0.25)),
         (5.0, "/solo/plan", plan_msg("solo", 3, SOLO["teams"]["solo"]["actions"])),
         (6.0, "/mediator/plan", String(data=json.dumps(SOLO))),
         (10.0, "/solo/execution/status", status("solo", "running", 0, busy=["w1"])),
@@ -271,18 +264,30 @@ def test_obstacle_changes_and_faults_are_summarised(tmp_path):
     assert text[at + 2] == "  warnings: /borrower/executor 1"
 
 
-def test_the_plan_is_put_together_from_team_plans_when_the_mediator_gives_no_actions(tmp_path):
-    public = {"scenario": "two", "makespan": 4, "transfers": [
-        dict(TWO["transfers"][0])], "teams": {"lender": {"makespan": 2, "actions": []},
-                                               "borrower": {"makespan": 4, "actions": []}}}
+def global_plan(stamp_s):
+    """The mediator's GlobalPlan of TWO: makespans and the transfer, no actions or robots."""
+    msg = GlobalPlan(scenario="two", makespan=4, makespan_optimal=True,
+                     teams=[TeamOutcome(team="lender", makespan=2, own_makespan=2, optimal=True),
+                            TeamOutcome(team="borrower", makespan=4, own_makespan=6,
+                                        optimal=True)],
+                     transfers=[Transfer(from_team="lender", to_team="borrower",
+                                         robot_type="wet_worker", count=1, lend_step=1,
+                                         arrive_step=2)])
+    msg.header.stamp = genpy.Time.from_sec(stamp_s)
+    return msg
+
+
+def test_a_typed_global_plan_is_assembled_and_the_executed_robots_bound(tmp_path):
     entries = [e for e in two_team_entries() if e[1] != "/mediator/plan"]
-    entries.append((1.5, "/mediator/plan", String(data=json.dumps(public))))
+    entries.append((1.5, "/mediator/plan", global_plan(T0 + 1.5)))
     report = read_bag(write(str(tmp_path / "p.bag"), entries))
-    executions, _ = team_executions(report)
-    plan = full_plan(report, executions)
+    plan = full_plan(report)
+    assert plan["transfers"][0]["robots"] == ["w2"]
     assert plan["teams"]["borrower"]["actions"] == [
         {"t": 2, "robot": "w2", "action": "move", "to": [2, 1]}]
-    assert plan["teams"]["lender"]["actions"][0]["action"] == "lend"
+    executions, _ = team_executions(report)
+    assert {b.robot for b in executions["borrower"].executed} == {"w2"}
+    assert "recorded: global plan (1)" in summary(report, plan)
 
 
 def test_report_folder_has_the_pictures_and_a_page_tying_them(tmp_path):
@@ -321,7 +326,7 @@ def test_trajectories_are_cut_where_a_robot_leaves_the_workspace(tmp_path):
     assert report.pit_stops == {}
 
 
-def test_pit_stops_come_from_the_workspace_markers(tmp_path):
+def test_pit_stops_come_from_the_teams_pit_stop_frames(tmp_path):
     report = read_bag(write(str(tmp_path / "solo.bag"), solo_entries()))
     assert report.pit_stops == {"solo": (0.25, 0.25)}
     assert os.path.basename(report.path) == "solo.bag"

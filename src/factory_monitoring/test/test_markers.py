@@ -5,9 +5,8 @@ from geometry_msgs.msg import Point
 from visualization_msgs.msg import Marker
 
 from factory_monitoring.markers import (ARRIVED, IN_FLIGHT, START_ALPHA, TransferState,
-                                        path_markers, pit_stop_in_map, planned_paths,
-                                        robot_markers, team_markers, transfer_markers,
-                                        workspace_markers)
+                                        path_markers, planned_paths, robot_markers,
+                                        team_markers, transfer_markers, workspace_markers)
 from factory_planning.scenario import parse_scenario_text
 
 SCENARIO = """
@@ -115,16 +114,6 @@ def test_team_markers_put_everything_in_one_array(team):
     assert {m.ns for m in array.markers} == {"team1", "team1/robots", "team1/paths"}
     ids = [(m.ns, m.id) for m in array.markers]
     assert len(ids) == len(set(ids))
-
-
-def test_pit_stops_in_map_and_bad_floor_entries():
-    point = pit_stop_in_map({"pit_stop": [2, 1], "cell_size": 0.5, "origin": [1.0, 0.0, 0.0]},
-                            "~teams/a")
-    assert (round(point.x, 3), round(point.y, 3)) == (1.75, 0.25)
-    with pytest.raises(ValueError, match=r"~teams/b: needs pit_stop"):
-        pit_stop_in_map({"cell_size": 0.5}, "~teams/b")
-    with pytest.raises(ValueError, match=r"cell_size: m > 0"):
-        pit_stop_in_map({"pit_stop": [1, 1], "cell_size": 0}, "~teams/c")
 
 
 def test_transfers_are_arrows_between_pit_stops_orange_until_they_arrive():

@@ -1,8 +1,10 @@
 """Reading a factory bag (recorded by factory_bringup's record.launch) into plain records: the
-global plan, every plan each team published, execution statuses, transfer events, obstacle
-grids and the perceived obstacles as they changed (with the replans that followed), workspace
-frames (tf_static), robot trajectories (tf map -> <robot>/base_link) and the
-warnings and errors of /rosout_agg. Times are seconds since the start of the bag.
+global plan (the mediator's GlobalPlan with the teams' own plans assembled into DESIGN section
+5, or the JSON plan of older bags), every plan each team published, execution statuses,
+transfer events, obstacle grids and the perceived obstacles as they changed (with the replans
+that followed), workspace and pit stop frames (tf_static), robot trajectories (tf map ->
+<robot>/base_link) and the warnings and errors of /rosout_agg. Times are seconds since the
+start of the bag.
 
 Needs no roscore: messages are decoded from the definitions stored in the bag, and fields are
 read by name, so bags of older and newer message versions read alike.
@@ -18,12 +20,12 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import rosbag
-from visualization_msgs.msg import Marker
 
 from factory_monitoring import topics
-from factory_monitoring.markers import PIT_STOP_ID
-from factory_planning.ros.convert import plan_from_msg      # reads fields by name
+from factory_planning.assembly import (AssemblyError, assemble, summary_from_fields,
+                                       team_entry_from_fields)
 
+GLOBAL_PLAN_TYPE = "factory_msgs/GlobalPlan"
 PLAN_TYPE = "factory_msgs/Plan"
 EXECUTION_TYPE = "factory_msgs/ExecutionStatus"
 OBSTACLES_TYPE = "factory_msgs/ObstacleGrid"
@@ -31,7 +33,6 @@ TRANSFER_TYPE = "factory_msgs/TransferEvent"
 STRING_TYPE = "std_msgs/String"
 TF_TYPE = "tf2_msgs/TFMessage"
 LOG_TYPE = "rosgraph_msgs/Log"
-MARKERS_TYPE = "visualization_msgs/MarkerArray"
 LOG_WARN, LOG_ERROR, LOG_FATAL = 4, 8, 16
 LEVEL_NAMES = {LOG_WARN: "WARN", LOG_ERROR: "ERROR", LOG_FATAL: "FATAL"}
 
@@ -62,6 +63,8 @@ class PlanVersion:
     makespan: int
     actions: List[Dict[str, Any]]        # DESIGN section 5 actions, in the team's names
     cost: Dict[str, float]
+    stamp_s: float = 0.0                 # [s] its header stamp (when it was computed)
+    entry: Dict[str, Any] = field(default_factory=dict)   # its `teams.<name>` entry
 
 
 @dataclass
@@ -155,7 +158,9 @@ class BagReport:
     duration_s: float
     messages: int
     start_time: float = 0.0                               # [s] bag time of its first message
-    global_plan: Optional[Dict[str, Any]] = None         # as /mediator/plan gave it
+    global_plan: Optional[Dict[str, Any]] = None     # the full plan (assembled, or old JSON)
+    global_summary: Optional[Dict[str, Any]] = None  # the mediator's GlobalPlan
+    global_stamp_s: float = 0.0                      # [s] its header stamp
     team_plans: Dict[str, TeamPlanRecord] = field(default_factory=dict)
     plans: Dict[str, List[PlanVersion]] = field(default_factory=dict)
     events: List[Event] = field(default_factory=list)
@@ -167,7 +172,7 @@ class BagReport:
     perceived: Dict[str, frozenset] = field(default_factory=dict)   # team -> its last cells
     workspaces: Dict[str, Pose2D] = field(default_factory=dict)     # map -> <team>/workspace
     trajectories: Dict[str, List[Tuple[float, float, float]]] = field(default_factory=dict)
-    # each team's pit stop centre [m] in its workspace frame, from its workspace markers
+    # each team's pit stop centre [m] in its workspace frame (tf <team>/pit_stop)
     pit_stops: Dict[str, Tuple[float, float]] = field(default_factory=dict)
     problems: List[LogRecord] = field(default_factory=list)         # WARN and worse
     step_duration_s: Optional[float] = None              # the scenario's, when given
@@ -180,7 +185,8 @@ class BagReport:
     @property
     def teams(self) -> List[str]:
         """Every team the bag knows of: the global plan's first, then the others seen."""
-        names = list(self.global_plan["teams"]) if self.global_plan else []
+        names = list(self.global_plan["teams"]) if self.global_plan else \
+            list(self.global_summary["teams"]) if self.global_summary else []
         for source in (self.plans, self.statuses, self.obstacles, self.workspaces):
             names += [t for t in source if t not in names]
         return names
@@ -216,13 +222,14 @@ def _team_of(topic: str, msg_team: str) -> str:
 
 
 def _wanted(topic: str, msg_type: str) -> bool:
-    if topic in (topics.MEDIATOR_PLAN, topics.MEDIATOR_STATUS):
+    if topic == topics.MEDIATOR_PLAN and msg_type in (GLOBAL_PLAN_TYPE, STRING_TYPE):
+        return True
+    if topic == topics.MEDIATOR_STATUS and msg_type == STRING_TYPE:
         return True
     if msg_type in (PLAN_TYPE, EXECUTION_TYPE, OBSTACLES_TYPE, TRANSFER_TYPE):
         return True
     return (topic in (topics.TF, topics.TF_STATIC) and msg_type == TF_TYPE) or \
-        (topic == topics.ROSOUT and msg_type == LOG_TYPE) or \
-        (topic == topics.FACTORY_MARKERS and msg_type == MARKERS_TYPE)
+        (topic == topics.ROSOUT and msg_type == LOG_TYPE)
 
 
 def read_bag(path: str, progress: Optional[Progress] = None,
@@ -283,25 +290,23 @@ class _Reader:
             self.obstacles(topic, msg, time_s)
         elif msg_type == TF_TYPE:
             self.transforms(msg, time_s)
-        elif msg_type == MARKERS_TYPE:
-            for marker in msg.markers:
-                if marker.id == PIT_STOP_ID and marker.type == Marker.CUBE_LIST \
-                        and marker.ns and "/" not in marker.ns and marker.points:
-                    self.report.pit_stops[marker.ns] = (marker.points[0].x, marker.points[0].y)
         elif msg_type == LOG_TYPE and msg.level >= LOG_WARN:
             self.report.problems.append(LogRecord(time_s, msg.level, msg.name,
                                                   msg.msg.strip()))
 
     def global_plan(self, msg: Any, time_s: float) -> None:
         path = self.report.path
-        if msg._type != STRING_TYPE:
-            plan = _typed_global_plan(msg)
-        else:
-            try:
-                plan = json.loads(msg.data)
-            except ValueError as err:
-                raise ReportError(f"{path}: {topics.MEDIATOR_PLAN} at {time_s:.1f} s is not a "
-                                  f"JSON plan ({_one_line(err)})") from None
+        if msg._type == GLOBAL_PLAN_TYPE:
+            self.report.global_summary = summary_from_fields(msg)
+            self.report.global_stamp_s = msg.header.stamp.to_sec()
+            self.report.global_plan = None       # assembled from the team plans when asked for
+            self.report.events.append(Event(time_s, "mediator", "global plan published"))
+            return
+        try:                                     # bags of older versions: the plan as JSON
+            plan = json.loads(msg.data)
+        except ValueError as err:
+            raise ReportError(f"{path}: {topics.MEDIATOR_PLAN} at {time_s:.1f} s is not a "
+                              f"JSON plan ({_one_line(err)})") from None
         if not isinstance(plan, dict) or not isinstance(plan.get("teams"), dict) \
                 or not isinstance(plan.get("makespan"), int):
             raise ReportError(f"{path}: {topics.MEDIATOR_PLAN} at {time_s:.1f} s is not a plan "
@@ -312,8 +317,10 @@ class _Reader:
     def plan(self, topic: str, msg: Any, time_s: float) -> None:
         team = _team_of(topic, msg.team)
         cost = dict(zip(msg.cost_names, msg.cost_values))
+        entry = team_entry_from_fields(msg)
         self.report.plans.setdefault(team, []).append(
-            PlanVersion(time_s, team, msg.makespan, plan_from_msg(msg)["actions"], cost))
+            PlanVersion(time_s, team, msg.makespan, entry["actions"], cost,
+                        msg.header.stamp.to_sec(), entry))
         previous = self.report.team_plans.get(team)
         self.report.team_plans[team] = TeamPlanRecord(
             team=team, makespan=msg.makespan, actions=len(msg.actions), cost=cost,
@@ -358,10 +365,12 @@ class _Reader:
         for transform in msg.transforms:
             parent = transform.header.frame_id.lstrip("/")
             child = transform.child_frame_id.lstrip("/")
-            if parent != "map":
-                continue
             t = transform.transform.translation
-            if child.endswith("/workspace"):
+            if parent.endswith("/workspace") and child == parent[:-len("workspace")] + "pit_stop":
+                self.report.pit_stops[child[:-len("/pit_stop")]] = (t.x, t.y)
+            elif parent != "map":
+                continue
+            elif child.endswith("/workspace"):
                 self.report.workspaces[child[:-len("/workspace")]] = \
                     (t.x, t.y, _yaw(transform.transform.rotation))
             elif child.endswith("/base_link"):
@@ -377,28 +386,15 @@ class _Reader:
         trajectory.append((time_s, x, y))
 
 
-def _typed_global_plan(msg: Any) -> Dict[str, Any]:
-    """A typed /mediator/plan (transfers and makespans, no team's actions) in the DESIGN
-    section 5 shape with empty action lists: fields are read by name (makespan, scenario,
-    transfers[] as factory_msgs/Transfer, teams[] with team_makespans[])."""
-    transfers = []
-    for t in getattr(msg, "transfers", []):
-        transfers.append({"from": t.from_team, "to": t.to_team, "type": t.robot_type,
-                          "count": t.count, "lend_step": t.lend_step,
-                          "arrive_step": t.arrive_step,
-                          **({"robots": list(t.robots)} if getattr(t, "robots", None) else {})})
-    names = list(getattr(msg, "teams", []))
-    makespans = list(getattr(msg, "team_makespans", [])) or [None] * len(names)
-    return {"scenario": getattr(msg, "scenario", ""), "makespan": int(msg.makespan),
-            "transfers": transfers,
-            "teams": {n: {"makespan": m, "actions": [], "cost": {}}
-                      for n, m in zip(names, makespans)},
-            "typed": msg._type}
-
-
 def require_plan(report: BagReport) -> Dict[str, Any]:
-    """The global plan, or a ReportError saying why there is none."""
+    """The global plan (DESIGN section 5), or a ReportError saying why there is none. A typed
+    /mediator/plan holds makespans and transfers only: the plan is assembled from it and the
+    plan each team published for it (the last one stamped no later than the GlobalPlan;
+    later ones are replans), as the operator's `assemble_plan` does."""
     if report.global_plan is not None:
+        return report.global_plan
+    if report.global_summary is not None:
+        report.global_plan = _assembled(report)
         return report.global_plan
     status = report.last_mediator_status
     hint = f"last mediator status: {status}" if status else \
@@ -410,6 +406,22 @@ def read_layout(path: str) -> BagReport:
     """Only what places the workspaces: the static tf and the obstacle grids."""
     return read_bag(path, only=lambda topic, msg_type: topic == topics.TF_STATIC
                     or msg_type == OBSTACLES_TYPE)
+
+
+def _assembled(report: BagReport) -> Dict[str, Any]:
+    chosen: Dict[str, Dict[str, Any]] = {}
+    for team in report.global_summary["teams"]:
+        versions = report.plans.get(team)
+        if not versions:
+            raise ReportError(f"{report.path}: no plan of team {team} on /{team}/plan; the "
+                              "global plan cannot be assembled (was it recorded?)")
+        before = [v.entry for v in versions if v.stamp_s <= report.global_stamp_s]
+        chosen[team] = before[-1] if before else versions[0].entry
+    try:
+        return assemble(report.global_summary, chosen)
+    except AssemblyError as err:
+        raise ReportError(f"{report.path}: the recorded plans do not fit together ({err})") \
+            from None
 
 
 class ThrottledProgress:

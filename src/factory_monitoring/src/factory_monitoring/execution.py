@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from factory_monitoring.bag import BagReport, PlanVersion, StatusRecord, TransferRecord
-from factory_planning.mediator import transfer_bindings
+from factory_planning.assembly import transfer_bindings
 
 RUNNING_STATES = ("running", "waiting")
 ARRIVED_TOLERANCE_M = 0.1      # [m] a move arrived once the robot is this near its cell's centre

@@ -202,30 +202,12 @@ IN_FLIGHT = ColorRGBA(1.0, 0.45, 0.0, 0.95)
 ARRIVED = ColorRGBA(0.7, 0.7, 0.7, 0.6)
 
 
-def pit_stop_in_map(entry: Dict, where: str) -> Point:
-    """The centre of a team's pit stop in map from a floor entry {pit_stop, cell_size, origin}
-    (the transport's); raises ValueError naming `where`."""
-    try:
-        x, y = (int(v) for v in entry["pit_stop"])
-        origin = tuple(float(v) for v in entry.get("origin", (0.0, 0.0, 0.0)))
-        size = float(entry.get("cell_size", 0.5))
-        if len(origin) != 3 or size <= 0:
-            raise ValueError
-    except (KeyError, TypeError, ValueError):
-        raise ValueError(f"{where}: needs pit_stop: [x, y], cell_size: m > 0, "
-                         "origin: [x, y, yaw]") from None
-    # the conversions do not use the grid size, which the floor file does not give
-    workspace = Workspace(width=x, height=y, pit_stop=(x, y), obstacles=frozenset(),
-                          cell_size=size, origin=origin)
-    px, py, _ = workspace.cell_pose((x, y))
-    return Point(px, py, 0.0)
-
-
 def transfer_markers(transfers: Sequence[TransferState], pit_stops: Dict[str, Point]
                      ) -> MarkerArray:
-    """Every transfer so far as an arrow from the lender's pit stop to the borrower's, in map,
-    namespace `transfers`: orange and labelled while the robot is on its way, thin and grey
-    once it arrived. Transfers between unknown pit stops are left out."""
+    """Every transfer so far as an arrow from the lender's pit stop to the borrower's (their
+    centres in map, from the tf frames `<team>/pit_stop`), namespace `transfers`: orange and
+    labelled while the robot is on its way, thin and grey once it arrived. Transfers between
+    unknown pit stops are left out."""
     markers = []
     for index, transfer in enumerate(transfers):
         start, end = pit_stops.get(transfer.from_team), pit_stops.get(transfer.to_team)

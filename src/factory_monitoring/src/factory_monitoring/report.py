@@ -16,8 +16,8 @@ from typing import Any, Callable, Dict, List, Optional, Tuple
 
 from factory_monitoring.bag import (LOG_ERROR, BagReport, ReportError, ThrottledProgress,
                                     change_text, read_bag, require_plan)
-from factory_monitoring.execution import (TeamExecution, TransferOutcome, bindings,
-                                          planned_actions, team_executions, transfer_outcomes)
+from factory_monitoring.execution import (TeamExecution, TransferOutcome, team_executions,
+                                          transfer_outcomes)
 
 __all__ = ["ReportError", "ThrottledProgress", "read_bag", "require_plan", "summary",
            "write_report", "full_plan"]
@@ -26,25 +26,10 @@ Validate = Callable[[Dict[str, Any]], List[str]]
 MAX_LOG_LINES = 12          # distinct warning/error lines listed in the summary
 
 
-def full_plan(report: BagReport, executions: Dict[str, TeamExecution]) -> Dict[str, Any]:
-    """The global plan with every team's actions (DESIGN section 5): as recorded when the
-    mediator's plan holds them, else put together from each team's own plan (borrowed robots
-    bound as the transfers bound them)."""
-    plan = require_plan(report)
-    if all(entry.get("actions") for entry in plan["teams"].values()):
-        return plan
-    bound = bindings(report)
-    teams = {}
-    for team, entry in plan["teams"].items():
-        execution = executions.get(team)
-        makespan, actions = planned_actions(report, team,
-                                            execution.started_s if execution else None)
-        binding = bound.get(team, {})
-        teams[team] = {"makespan": entry.get("makespan") or makespan,
-                       "cost": entry.get("cost") or {},
-                       "actions": [dict(a, robot=binding.get(a["robot"], a["robot"]))
-                                   for a in actions]}
-    return dict(plan, teams=teams)
+def full_plan(report: BagReport) -> Dict[str, Any]:
+    """The global plan with every team's actions (DESIGN section 5): the JSON of older bags,
+    else assembled from the mediator's GlobalPlan and each team's own plan (`require_plan`)."""
+    return require_plan(report)
 
 
 def _step_text(step: Optional[int]) -> str:
@@ -198,9 +183,8 @@ def write_report(report: BagReport, out_dir: str, validate: Optional[Validate] =
     from factory_monitoring.charts import draw_execution_gantt, draw_topdown, robot_colours
     from factory_planning.gantt import draw_gantt     # matplotlib only when a chart is drawn
     say = progress or (lambda _: None)
-    require_plan(report)
+    plan = full_plan(report)
     executions, step_s = team_executions(report)
-    plan = full_plan(report, executions)
     try:
         os.makedirs(out_dir, exist_ok=True)
     except OSError as err:
