@@ -41,6 +41,7 @@ import yaml
 
 from factory_planning import limits
 from factory_planning.scenario import NAME_RE, ScenarioError, Scenario
+from scenario_builder import tiny_plan
 
 REPO = Path(__file__).resolve().parents[3]
 SCENARIO_FILES = [REPO / "config" / "scenarios" / name for name in
@@ -459,20 +460,7 @@ def tiny_plans() -> List[Dict[str, Any]]:
     finally:
         mediator.close()
     with_transfer = assemble(summary, {c.name: c.plan for c in clients})
-    busy = [{"t": 0, "robot": "bw1", "action": "change_tool", "tool": "cut"},
-            {"t": 1, "robot": "bw1", "action": "move", "to": [1, 2]},
-            {"t": 2, "robot": "bw1", "action": "process", "toy": "b1", "stage": "cut"},
-            {"t": 3, "robot": "bw1", "action": "move", "to": [2, 2]},
-            {"t": 4, "robot": "bw1", "action": "process", "toy": "b2", "stage": "cut"},
-            {"t": 5, "robot": "bw1", "action": "move", "to": [3, 2]},
-            {"t": 6, "robot": "bw1", "action": "process", "toy": "b3", "stage": "cut"}]
-    idle = [{"t": 0, "robot": "iw1", "action": "change_tool", "tool": "paint"},
-            {"t": 1, "robot": "iw1", "action": "move", "to": [2, 2]},
-            {"t": 2, "robot": "iw1", "action": "process", "toy": "i1", "stage": "paint"}]
-    alone = {"scenario": "tiny_two_teams", "makespan": 7, "transfers": [],
-             "teams": {"busy": {"makespan": 7, "actions": busy},
-                       "idle": {"makespan": 3, "actions": idle}}}
-    return [alone, with_transfer]
+    return [tiny_plan(), with_transfer]
 
 
 def known_verdict(rng: random.Random, plan: Dict[str, Any], max_makespan: int

@@ -39,3 +39,20 @@ def tiny_document(width: int = 4, height: int = 2, obstacles=(), robots=None, to
 
 def tiny_scenario(**kwargs) -> Scenario:
     return parse_scenario(tiny_document(**kwargs), "tiny.yaml")
+
+
+def tiny_plan() -> Dict[str, Any]:
+    """A valid hand-made global plan of tiny_two_teams (no transfer): busy 7, idle 3."""
+    busy = [{"t": 0, "robot": "bw1", "action": "change_tool", "tool": "cut"},
+            {"t": 1, "robot": "bw1", "action": "move", "to": [1, 2]},
+            {"t": 2, "robot": "bw1", "action": "process", "toy": "b1", "stage": "cut"},
+            {"t": 3, "robot": "bw1", "action": "move", "to": [2, 2]},
+            {"t": 4, "robot": "bw1", "action": "process", "toy": "b2", "stage": "cut"},
+            {"t": 5, "robot": "bw1", "action": "move", "to": [3, 2]},
+            {"t": 6, "robot": "bw1", "action": "process", "toy": "b3", "stage": "cut"}]
+    idle = [{"t": 0, "robot": "iw1", "action": "change_tool", "tool": "paint"},
+            {"t": 1, "robot": "iw1", "action": "move", "to": [2, 2]},
+            {"t": 2, "robot": "iw1", "action": "process", "toy": "i1", "stage": "paint"}]
+    return {"scenario": "tiny_two_teams", "makespan": 7, "transfers": [],
+            "teams": {"busy": {"makespan": 7, "actions": busy},
+                      "idle": {"makespan": 3, "actions": idle}}}

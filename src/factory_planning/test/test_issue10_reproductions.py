@@ -21,7 +21,7 @@ from factory_planning.protocol import Commitment, Query
 from factory_planning.scenario import (ScenarioError, load_scenario, parse_scenario_text,
                                        team_view)
 from factory_planning.validator import validate_plan
-from scenario_builder import REPO, SCENARIOS
+from scenario_builder import REPO, SCENARIOS, tiny_plan
 
 TOY = SCENARIOS / "toy_factory.yaml"
 TINY = REPO / "tests" / "scenarios" / "tiny_two_teams.yaml"
@@ -125,23 +125,6 @@ def test_a_5000_digit_number_is_refused(tmp_path):
 
 
 # -- cogfactory validate ----------------------------------------------------------------------
-
-def tiny_plan():
-    """A valid hand-made global plan of tiny_two_teams (no transfer): busy 7, idle 3."""
-    busy = [{"t": 0, "robot": "bw1", "action": "change_tool", "tool": "cut"},
-            {"t": 1, "robot": "bw1", "action": "move", "to": [1, 2]},
-            {"t": 2, "robot": "bw1", "action": "process", "toy": "b1", "stage": "cut"},
-            {"t": 3, "robot": "bw1", "action": "move", "to": [2, 2]},
-            {"t": 4, "robot": "bw1", "action": "process", "toy": "b2", "stage": "cut"},
-            {"t": 5, "robot": "bw1", "action": "move", "to": [3, 2]},
-            {"t": 6, "robot": "bw1", "action": "process", "toy": "b3", "stage": "cut"}]
-    idle = [{"t": 0, "robot": "iw1", "action": "change_tool", "tool": "paint"},
-            {"t": 1, "robot": "iw1", "action": "move", "to": [2, 2]},
-            {"t": 2, "robot": "iw1", "action": "process", "toy": "i1", "stage": "paint"}]
-    return {"scenario": "tiny_two_teams", "makespan": 7, "transfers": [],
-            "teams": {"busy": {"makespan": 7, "actions": busy},
-                      "idle": {"makespan": 3, "actions": idle}}}
-
 
 def rules(plan):
     return [v.rule for v in validate_plan(load_scenario(str(TINY)), plan)]
