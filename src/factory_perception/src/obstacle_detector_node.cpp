@@ -5,6 +5,7 @@
 // latched `obstacle_grid` (OccupancyGrid: occupied / free / unknown), latched
 // `obstacle_markers` (MarkerArray) and `diagnostics`. No PCL header here. See
 // docs/perception.md for the parameters.
+#include <factory_perception/cloud_msg.h>
 #include <factory_perception/obstacle_detector.h>
 #include <factory_perception/team_workspace.h>
 
@@ -15,7 +16,6 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
-#include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -289,17 +289,7 @@ private:
                         join(stale).c_str(), robot_pose_timeout_s_);
 
     // --- the cloud's layout and frame, before tf or PCL see it
-    CloudView view;
-    view.data = msg->data.data();
-    view.size = msg->data.size();
-    view.width = msg->width;
-    view.height = msg->height;
-    view.point_step = msg->point_step;
-    view.row_step = msg->row_step;
-    view.is_bigendian = msg->is_bigendian;
-    view.frame_id = msg->header.frame_id;
-    for (const auto& f : msg->fields)
-      view.fields.push_back(CloudField{ f.name, f.offset, f.datatype, f.count });
+    CloudView view = viewOf(*msg);
     const std::string bad =
         checkCloudLayout(view, CloudExpectation{ settings_.cloud_width, settings_.cloud_height, camera_frame_ },
                          nullptr);

@@ -2,10 +2,10 @@
 // binary_compressed PCD (all its fields, organised as it came), for detect_obstacles and for
 // checking a Kinect's calibration offline. Run it in the team's namespace:
 //   ROS_NAMESPACE=team1 rosrun factory_perception save_cloud empty_grid.pcd
+#include <factory_perception/cloud_msg.h>
 #include <factory_perception/pcd_cloud.h>
 
 #include <ros/ros.h>
-#include <sensor_msgs/PointCloud2.h>
 
 #include <cstdlib>
 #include <string>
@@ -42,17 +42,7 @@ int main(int argc, char** argv)
               topic.c_str(), timeout_s);
     return 2;
   }
-  factory_perception::CloudView view;
-  view.data = msg->data.data();
-  view.size = msg->data.size();
-  view.width = msg->width;
-  view.height = msg->height;
-  view.point_step = msg->point_step;
-  view.row_step = msg->row_step;
-  view.is_bigendian = msg->is_bigendian;
-  view.frame_id = msg->header.frame_id;
-  for (const auto& f : msg->fields)
-    view.fields.push_back(factory_perception::CloudField{ f.name, f.offset, f.datatype, f.count });
+  auto view = factory_perception::viewOf(*msg);
   std::string error;
   if (!factory_perception::writePcd(out, view, &error))
   {
