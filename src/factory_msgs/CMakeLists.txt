@@ -14,6 +14,8 @@ add_message_files(FILES
   RobotPose.msg
   RobotPoseArray.msg
   RobotState.msg
+  TagDetection.msg
+  TagDetectionArray.msg
   TeamOutcome.msg
   TimedAction.msg
   Transfer.msg

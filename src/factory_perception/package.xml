@@ -35,8 +35,13 @@
   <depend>cv_bridge</depend>
   <depend>image_transport</depend>
   <depend>camera_info_manager</depend>
+  <depend>camera_calibration_parsers</depend>
   <depend>libopencv-dev</depend>
 
   <exec_depend>factory_config</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+
   <test_depend>rostest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-opencv</test_depend>
 </package>

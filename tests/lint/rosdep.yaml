@@ -26,6 +26,8 @@ python3-matplotlib:
   debian: [python3-matplotlib]
 python3-numpy:
   debian: [python3-numpy]
+python3-opencv:
+  debian: [python3-opencv]
 python3-pil:
   debian: [python3-pil]
 python3-pytest:

@@ -149,6 +149,30 @@ TeamWorkspace parseTeamWorkspace(const std::string& yaml_text, const std::string
       ws.obstacles.push_back(r.cell(obstacles[i], path + ".workspace.obstacles[" + std::to_string(i) + "]",
                                     ws.geometry.width, ws.geometry.height));
   }
+  if (const YAML::Node pit = w["pit_stop"])
+    ws.pit_stop = r.cell(pit, path + ".workspace.pit_stop", ws.geometry.width, ws.geometry.height);
+  if (const YAML::Node stages = t["stages"])
+  {
+    if (!stages.IsSequence())
+      r.fail(path + ".stages", shown(stages) + " is not a list of stage names");
+    for (const auto& stage : stages)
+      ws.stages.push_back(stage.as<std::string>());
+  }
+  if (const YAML::Node toys = t["toys"])
+  {
+    if (!toys.IsSequence())
+      r.fail(path + ".toys", shown(toys) + " is not a list of {id, slot}");
+    for (std::size_t i = 0; i < toys.size(); ++i)
+    {
+      const std::string tpath = path + ".toys[" + std::to_string(i) + "]";
+      if (!toys[i].IsMap() || !toys[i]["id"] || !toys[i]["slot"])
+        r.fail(tpath, "a toy needs id and slot");
+      TeamToy toy;
+      toy.id = toys[i]["id"].as<std::string>();
+      toy.slot = r.whole(toys[i]["slot"], tpath + ".slot", 1);
+      ws.toys.push_back(toy);
+    }
+  }
   std::sort(ws.obstacles.begin(), ws.obstacles.end());
   ws.obstacles.erase(std::unique(ws.obstacles.begin(), ws.obstacles.end()), ws.obstacles.end());
 
@@ -188,6 +212,14 @@ TeamWorkspace parseTeamWorkspace(const std::string& yaml_text, const std::string
       tr.radius = it->second;
       if (robot["start"])
         tr.start = r.cell(robot["start"], rpath + ".start", ws.geometry.width, ws.geometry.height);
+      if (robot["hardware"])
+        tr.hardware = robot["hardware"].as<std::string>();
+      if (robot["tool"])
+        tr.tool = robot["tool"].as<std::string>();
+      if (robot["battery"])
+        tr.battery = r.whole(robot["battery"], rpath + ".battery", 0);
+      if (robot["tag"])
+        tr.tag = r.whole(robot["tag"], rpath + ".tag", 0);
       ws.robots.push_back(tr);
     }
   }

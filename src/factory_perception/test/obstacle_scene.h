@@ -9,6 +9,7 @@
 #include <factory_perception/team_workspace.h>
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace factory_perception
@@ -23,7 +24,15 @@ inline TeamWorkspace toyTeam()
   ws.geometry.height = 3;
   ws.geometry.cell_size = 0.5;
   ws.obstacles = { Cell{ 3, 2 } };
-  ws.robots = { { "w1", "wet_worker", 0.15, Cell{ 1, 2 } }, { "d1", "dry_worker", 0.15, Cell{ 2, 1 } } };
+  for (const auto& r : { std::make_pair("w1", Cell{ 1, 2 }), std::make_pair("d1", Cell{ 2, 1 }) })
+  {
+    TeamRobot robot;
+    robot.name = r.first;
+    robot.type = robot.name == "w1" ? "wet_worker" : "dry_worker";
+    robot.radius = 0.15;
+    robot.start = r.second;
+    ws.robots.push_back(robot);
+  }
   return ws;
 }
 

@@ -1,5 +1,6 @@
-// A team's workspace as the obstacle detector needs it, read from a scenario file or from the
-// team's share (`cogfactory view SCENARIO --team TEAM`, the `~scenario_yaml` of team nodes).
+// A team's workspace as perception needs it (the obstacle detector, AprilTag localisation and
+// the AR view), read from a scenario file or from the team's share (`cogfactory view SCENARIO
+// --team TEAM`, the `~scenario_yaml` of team nodes).
 // ROS-free. The full scenario rules are checked by `cogfactory check-scenario`; this reader
 // checks the keys it uses and names the file, the YAML path and what was found.
 #ifndef FACTORY_PERCEPTION_TEAM_WORKSPACE_H
@@ -25,6 +26,16 @@ struct TeamRobot
   std::string type;
   double radius = 0.15;  // [m] footprint radius of its type (scenario default 0.15)
   factory_geometry::Cell start;
+  std::string hardware;       // youbot | nxt | mock; empty if not given
+  std::string tool = "none";  // tool at the start
+  int battery = -1;           // -1: no battery model
+  int tag = -1;               // AprilTag id; -1: none
+};
+
+struct TeamToy
+{
+  std::string id;
+  int slot = 0;  // line position north of cell (slot, H)
 };
 
 struct TeamWorkspace
@@ -33,6 +44,9 @@ struct TeamWorkspace
   factory_geometry::WorkspaceGeometry geometry;   // width, height, cell size, origin in map
   std::vector<factory_geometry::Cell> obstacles;  // static, from the scenario
   std::vector<TeamRobot> robots;
+  factory_geometry::Cell pit_stop;
+  std::vector<std::string> stages;  // in the order every toy passes them
+  std::vector<TeamToy> toys;
   double max_robot_radius = 0.15;  // [m] over the scenario's robot types, for robots of other teams
 
   // [m] extent of the grid in the workspace frame.
