@@ -1,9 +1,22 @@
 cmake_minimum_required(VERSION 3.10)
 project(factory_hardware_mocks)
 
-find_package(catkin REQUIRED)
+set(CMAKE_CXX_STANDARD 14)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED COMPONENTS
+  camera_info_manager factory_perception image_transport nav_msgs roscpp sensor_msgs tf2)
 catkin_python_setup()
-catkin_package()
+catkin_package(CATKIN_DEPENDS nav_msgs roscpp sensor_msgs)
+
+include_directories(${catkin_INCLUDE_DIRS})
+
+# The overhead camera mock renders with factory_perception's synthetic camera (real tag
+# bitmaps from libapriltag's family data), so it is C++.
+add_executable(mock_overhead_camera src/mock_overhead_camera.cpp)
+target_link_libraries(mock_overhead_camera ${catkin_LIBRARIES})
+target_compile_options(mock_overhead_camera PRIVATE -Wall -Wextra)
+install(TARGETS mock_overhead_camera RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Source files are not executable; these relays run them with the
 # workspace's Python, so rosrun finds exactly one program each.

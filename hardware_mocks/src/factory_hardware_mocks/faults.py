@@ -5,9 +5,10 @@ motion command the mock receives, `start` from the mock's start. A fault at
 a negative time (or unset) is off.
 
 Keys: stall_at, slow_at (+ slow_factor), link_drop_at (+ link_drop_for),
-garbage_at, truncate_at, low_battery_at (+ low_battery_mv / low_battery_v).
+garbage_at, truncate_at, low_battery_at (+ low_battery_mv / low_battery_v),
+push_at (+ push_dx, push_dy).
 """
-from typing import Dict, Optional
+from typing import Dict, Optional, Tuple
 
 KNOWN = {
     'stall_at': 'wheels blocked: the base stops moving',
@@ -20,8 +21,13 @@ KNOWN = {
     'low_battery_at': 'the battery drops to low_battery_mv / low_battery_v',
     'low_battery_mv': 'NXT battery after low_battery_at (default 5900 mV)',
     'low_battery_v': 'youBot battery after low_battery_at (default 20.0 V)',
+    'push_at': 'the robot is pushed once: its true pose jumps by push_dx, push_dy; its odometry does not see it',
+    'push_dx': '[m] push along map x (default 0.3, more than half a 0.5 m cell)',
+    'push_dy': '[m] push along map y (default 0.0)',
     'clock': 'motion (default) or start',
 }
+# Keys that are distances, not times: any value is allowed.
+NOT_TIMES = ('push_dx', 'push_dy')
 
 
 class FaultError(ValueError):
@@ -41,9 +47,11 @@ class Faults:
             try:
                 self.values[key] = float(value)
             except (TypeError, ValueError):
-                raise FaultError(f"{where}/{key}: {value!r} is not a number of seconds") from None
+                unit = 'metres' if key in NOT_TIMES else 'seconds'
+                raise FaultError(f"{where}/{key}: {value!r} is not a number of {unit}") from None
         self.start_time: Optional[float] = None
         self.motion_time: Optional[float] = None
+        self.pushed = False
 
     @staticmethod
     def parse_cli(items) -> Dict[str, object]:
@@ -79,6 +87,13 @@ class Faults:
         if e is None or e < at:
             return False
         return duration is None or duration < 0 or e < at + duration
+
+    def push_due(self, now: float) -> Optional[Tuple[float, float]]:
+        """The push displacement (dx, dy) [m] the first time it is due, else None."""
+        if self.pushed or not self.active('push_at', now):
+            return None
+        self.pushed = True
+        return self.get('push_dx', 0.3), self.get('push_dy', 0.0)
 
     def summary(self) -> str:
         if not self.values:

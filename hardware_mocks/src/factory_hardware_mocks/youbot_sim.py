@@ -75,6 +75,10 @@ class YoubotSim:
             self.vel = [0.0, 0.0, 0.0]
         integrate_pose(self.odom, self.vel[0], self.vel[1], self.vel[2], dt)
         integrate_pose(self.truth, self.vel[0], self.vel[1], self.vel[2], dt)
+        push = self.faults.push_due(now)
+        if push:  # bumped: the wheels (odometry) do not see it, the camera does
+            self.truth[0] += push[0]
+            self.truth[1] += push[1]
         for name, goal in self.q_goal.items():
             if stalled:
                 break

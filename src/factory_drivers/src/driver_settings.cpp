@@ -1,5 +1,7 @@
 #include "factory_drivers/driver_settings.h"
 
+#include <cmath>
+
 namespace factory_drivers
 {
 double TaskTimeouts::forKind(Task::Kind kind) const
@@ -46,6 +48,27 @@ DriverSettings readDriverSettings(Params& p, const std::string& default_robot)
     ds.initial_pose.y = ip[1];
     ds.initial_pose.yaw = ip[2];
   }
+  const std::vector<double> slot = p.getDoubles("pit_stop_slot", { 0.0, 0.0 }, 2);
+  if (!(std::abs(slot[0]) <= 0.45 && std::abs(slot[1]) <= 0.45))
+    throw DriverConfigError(p.name("pit_stop_slot") +
+                            " must be [x, y] in cells within +-0.45 of the pit stop's "
+                            "centre, found [" +
+                            std::to_string(slot[0]) + ", " + std::to_string(slot[1]) + "]");
+  ds.pit_stop_slot.x = slot[0];
+  ds.pit_stop_slot.y = slot[1];
+  const YAML::Node all = p.node("workspaces");
+  if (all.IsMap())
+    for (const auto& team : all)
+      if (team.second.IsMap() && team.second["pit_stop"])
+      {
+        const std::string name = team.first.as<std::string>();
+        const std::vector<double> c = Params::toDoubles(team.second["pit_stop"],
+                                                        p.name("workspaces/" + name + "/pit_stop"));
+        if (c.size() != 2 || c[0] != std::floor(c[0]) || c[1] != std::floor(c[1]))
+          throw DriverConfigError(p.name("workspaces/" + name + "/pit_stop") + " must be a cell [x, y]");
+        ds.pit_stops[name].x = static_cast<int>(c[0]);
+        ds.pit_stops[name].y = static_cast<int>(c[1]);
+      }
   return ds;
 }
 
@@ -80,6 +103,8 @@ std::map<std::string, factory_geometry::WorkspaceGeometry> readWorkspaces(const 
         ws.origin_y = o[1];
         ws.origin_yaw = o[2];
       }
+      else if (key == "pit_stop")
+        continue;  // read by readDriverSettings
       else if (key == "size")
       {
         const std::vector<double> s = Params::toDoubles(field.second, w + "/size");
@@ -89,7 +114,7 @@ std::map<std::string, factory_geometry::WorkspaceGeometry> readWorkspaces(const 
         ws.height = static_cast<int>(s[1]);
       }
       else
-        throw DriverConfigError(w + ": unknown key '" + key + "'; keys are cell_size, origin, size");
+        throw DriverConfigError(w + ": unknown key '" + key + "'; keys are cell_size, origin, size, pit_stop");
     }
     if (!(ws.cell_size > 0))
       throw DriverConfigError(w + "/cell_size must be > 0 m");

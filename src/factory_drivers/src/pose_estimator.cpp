@@ -29,6 +29,10 @@ void PoseEstimator::updateOdom(const Pose2D& odom_pose, double stamp)
 
 void PoseEstimator::updateLocalisation(const Pose2D& map_pose, double stamp)
 {
+  // The same (or an older) fix again is no news: re-anchoring odometry on it would pull a
+  // moving robot back to where it was last seen (a camera that lost its tag keeps the last tf).
+  if (has_loc_ && stamp <= loc_stamp_)
+    return;
   loc_ = map_pose;
   loc_stamp_ = stamp;
   has_loc_ = true;

@@ -172,7 +172,18 @@ void RobotDriver::moveToCell(TaskContext& ctx)
                       "cell " + formatCell(task.cell) + " is outside the workspace of " + team + " (x = 1.." +
                           (ws.width > 0 ? std::to_string(ws.width) : std::string("W")) + ", y = 1.." +
                           (ws.height > 0 ? std::to_string(ws.height) : std::string("H")) + ")");
-  const Pose2D target = ws.cellCentre(task.cell);
+  Pose2D target = ws.cellCentre(task.cell);
+  const auto pit = settings_.pit_stops.find(team);
+  if (pit != settings_.pit_stops.end() && pit->second == task.cell)
+  {
+    // A shared pit stop: this robot's own spot in it.
+    factory_geometry::Point2D spot = ws.cellCentreLocal(task.cell);
+    spot.x += settings_.pit_stop_slot.x * ws.cell_size;
+    spot.y += settings_.pit_stop_slot.y * ws.cell_size;
+    const factory_geometry::Point2D m = ws.toMap(spot);
+    target.x = m.x;
+    target.y = m.y;
+  }
   const std::string doing = "moving to " + formatCell(task.cell);
 
   refreshOdometry();

@@ -467,6 +467,39 @@ TEST(MockDriver, MovesAndFails)
   EXPECT_EQ(stuck->execute(moveTask(5, 3), nullptr, nullptr).code, ResultCode::STALLED);
 }
 
+TEST(MockDriver, ParksOnItsOwnSpotOfThePitStop)
+{
+  SimClock clock;
+  BackendSettings b;
+  DriverSettings s = driverSettings();
+  s.pit_stops["team1"] = factory_geometry::Cell{ 1, 1 };
+  s.pit_stop_slot = { 0.22, -0.22 };
+  auto d = makeDriver("mock", b);
+  d->initialize(s, simIo(clock));
+  ASSERT_TRUE(d->execute(moveTask(2, 1), nullptr, nullptr).success());
+  Pose2D p;
+  ASSERT_TRUE(d->pose(p));
+  EXPECT_NEAR(p.x, 0.75, 0.03);  // any other cell: its centre
+  EXPECT_NEAR(p.y, 0.25, 0.03);
+  ASSERT_TRUE(d->execute(moveTask(1, 1), nullptr, nullptr).success());
+  ASSERT_TRUE(d->pose(p));
+  EXPECT_NEAR(p.x, 0.25 + 0.11, 0.03);
+  EXPECT_NEAR(p.y, 0.25 - 0.11, 0.03);
+}
+
+TEST(DriverSettings, PitStopSlotAndPitStopsAreRead)
+{
+  Params p(YAML::Load("{pit_stop_slot: [0.22, 0.0], workspaces: {team1: {cell_size: 0.5, origin: [0, 0, 0], "
+                      "size: [5, 3], pit_stop: [1, 2]}}}"));
+  const DriverSettings s = readDriverSettings(p, "w1");
+  EXPECT_DOUBLE_EQ(s.pit_stop_slot.x, 0.22);
+  ASSERT_EQ(s.pit_stops.count("team1"), 1u);
+  EXPECT_EQ(s.pit_stops.at("team1").y, 2);
+  EXPECT_EQ(readWorkspaces(p).size(), 1u);
+  Params bad(YAML::Load("{pit_stop_slot: [0.6, 0.0]}"));
+  EXPECT_THROW(readDriverSettings(bad, "w1"), DriverConfigError);
+}
+
 TEST(DriverFactory, RejectsUnknownHardware)
 {
   try
@@ -604,6 +637,24 @@ TEST(PoseEstimator, FallsBackToOdometry)
   EXPECT_FALSE(loc);
   EXPECT_NEAR(p.x, 3.5, 1e-9);
   EXPECT_NEAR(p.y, 3.0, 1e-9);
+}
+
+TEST(PoseEstimator, ARepeatedOldFixDoesNotPullTheRobotBack)
+{
+  PoseEstimator e;
+  e.updateOdom({ 0.0, 0.0, 0.0 }, 0.0);
+  e.updateLocalisation({ 2.0, 1.0, 0.0 }, 0.0);
+  // The tag is hidden: the last tf (stamp 0) is handed in again while the robot drives on.
+  for (int i = 1; i <= 10; ++i)
+  {
+    e.updateOdom({ 0.05 * i, 0.0, 0.0 }, 0.1 * i);
+    e.updateLocalisation({ 2.0, 1.0, 0.0 }, 0.0);
+  }
+  Pose2D p;
+  bool loc = true;
+  ASSERT_TRUE(e.estimate(1.0, 0.5, p, loc));
+  EXPECT_FALSE(loc);
+  EXPECT_NEAR(p.x, 2.5, 1e-9);  // odometry chained to the last fix, not stuck at it
 }
 
 int main(int argc, char** argv)
