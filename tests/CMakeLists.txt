@@ -10,6 +10,10 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Test nodes get devel-space relays running the workspace's Python (the venv).
   catkin_install_python(PROGRAMS
+    test/camera_faults_check
+    test/camera_localization_check
+    test/camera_node_check
+    test/camera_push_check
     test/execution_check
     test/execution_driver_restart_check
     test/execution_failure_check
@@ -26,6 +30,10 @@ if(CATKIN_ENABLE_TESTING)
     test/team_planner_check
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_rostest(test/camera_faults.test)
+  add_rostest(test/camera_localization.test)
+  add_rostest(test/camera_node.test)
+  add_rostest(test/camera_push.test)
   add_rostest(test/execution.test)
   add_rostest(test/execution_driver_restart.test)
   add_rostest(test/execution_failure.test)

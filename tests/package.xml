@@ -20,6 +20,10 @@
   <test_depend>geometry_msgs</test_depend>
   <test_depend>sensor_msgs</test_depend>
   <test_depend>nav_msgs</test_depend>
+  <test_depend>factory_perception</test_depend>
+  <test_depend>sensor_msgs</test_depend>
+  <test_depend>tf2_msgs</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>rosgraph</test_depend>
   <test_depend>std_msgs</test_depend>

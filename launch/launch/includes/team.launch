@@ -20,6 +20,9 @@
   <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" or "valgrind" -->
   <arg name="perception" default="false"/>  <!-- Kinect obstacle detection (includes/obstacle_detection.launch) -->
+  <arg name="localization" default="ground_truth"/>  <!-- ground_truth (the mocks' tf) | camera (includes/camera.launch) -->
+  <arg name="camera" default=""/>        <!-- localization:=camera: the team's camera YAML -->
+  <arg name="robot_tags" default=""/>    <!-- localization:=camera: robot_tags of the factory -->
 
   <include file="$(find factory_bringup)/launch/includes/workspace.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -38,6 +41,14 @@
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="launch_prefix" value="$(arg launch_prefix)"/>
+  </include>
+
+  <include if="$(eval localization == 'camera')" file="$(find factory_bringup)/launch/includes/camera.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="team" value="$(arg team)"/>
+    <arg name="hardware" value="$(arg hardware)"/>
+    <arg name="camera" value="$(arg camera)"/>
+    <arg name="robot_tags" value="$(arg robot_tags)"/>
   </include>
 
   <group ns="$(arg team)">
@@ -62,6 +73,8 @@
       <rosparam if="$(eval workspaces != '')" command="load" file="$(arg workspaces)"/>
       <param name="step_duration" value="$(arg step_duration)"/>
       <param name="team" value="$(arg team)"/>
+      <!-- with cameras, the plan is checked against ar_localization's robot_poses -->
+      <param if="$(eval localization == 'camera')" name="pose_source" value="robot_poses"/>
       <remap from="transfer_events" to="/transfer_events"/>
       <remap from="mediator_status" to="/mediator/status"/>
     </node>

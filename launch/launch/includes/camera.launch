@@ -1,0 +1,52 @@
+<launch>
+  <!-- One team's overhead camera and its AprilTag localisation, in namespace /<team>
+       (team.launch includes it with localization:=camera):
+         hardware:=mock  overhead_camera/mock_overhead_camera renders every robot's tag at its
+                         ground truth through the team's calibrated camera
+         hardware:=real  overhead_camera/camera_node reads the team's camera device
+       Both publish overhead_camera/image_raw + camera_info; ar_localization publishes tf
+       map -> <robot>/base_link (the only source of it: the mocks' tf is off), robot_poses,
+       tag_detections, ar_view and ar_view_throttled, and the static tf of the camera. -->
+  <arg name="scenario"/>                 <!-- scenario YAML file -->
+  <arg name="team"/>                     <!-- team name, also the namespace -->
+  <arg name="camera"/>                   <!-- the team's camera YAML: camera_pose, camera_info_url (+ device, width, height, fps) -->
+  <arg name="robot_tags"/>               <!-- YAML robot_tags: {robot: tag} of every robot of the factory -->
+  <arg name="hardware" default="mock"/>  <!-- mock | real -->
+  <arg name="tags" default="$(find factory_config)/perception/tags.yaml"/>  <!-- tag sizes and mounts -->
+  <arg name="params" default="$(find factory_config)/perception/ar_localization.yaml"/>
+  <arg name="mock_params" default="$(find factory_hardware_mocks)/config/mock_overhead_camera.yaml"/>
+  <arg name="seed" default="1"/>         <!-- mock camera: floor texture and noise -->
+  <arg name="camera_faults" default="{}"/>  <!-- mock camera fault injection, e.g. {publish_camera_info: false} -->
+  <arg name="mock_robot_tags" default="$(arg robot_tags)"/>  <!-- the robots the mock draws (tests: strangers) -->
+  <arg name="launch_prefix" default=""/>
+
+  <group ns="$(arg team)">
+    <group ns="overhead_camera">
+      <node if="$(eval hardware == 'mock')" pkg="factory_hardware_mocks" type="mock_overhead_camera"
+            name="mock_overhead_camera" clear_params="true" output="log" required="true">
+        <rosparam command="load" file="$(arg mock_params)"/>
+        <rosparam command="load" file="$(arg camera)"/>
+        <rosparam command="load" file="$(arg mock_robot_tags)"/>
+        <param name="tags_file" value="$(arg tags)"/>
+        <param name="frame_id" value="$(arg team)/overhead_camera_optical"/>
+        <param name="seed" value="$(arg seed)"/>
+        <rosparam subst_value="true">$(arg camera_faults)</rosparam>
+      </node>
+      <node if="$(eval hardware == 'real')" pkg="factory_perception" type="camera_node"
+            name="camera_node" clear_params="true" output="log" required="true">
+        <rosparam command="load" file="$(arg camera)"/>
+        <param name="frame_id" value="$(arg team)/overhead_camera_optical"/>
+      </node>
+    </group>
+    <node pkg="factory_perception" type="ar_localization" name="ar_localization" clear_params="true"
+          output="screen" required="true" launch-prefix="$(arg launch_prefix)">
+      <rosparam command="load" file="$(arg params)"/>
+      <rosparam command="load" file="$(arg camera)"/>
+      <rosparam command="load" file="$(arg robot_tags)"/>
+      <param name="tags_file" value="$(arg tags)"/>
+      <param name="scenario_yaml"
+             command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+      <remap from="transfer_events" to="/transfer_events"/>
+    </node>
+  </group>
+</launch>
