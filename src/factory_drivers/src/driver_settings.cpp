@@ -49,10 +49,10 @@ DriverSettings readDriverSettings(Params& p, const std::string& default_robot)
     ds.initial_pose.yaw = ip[2];
   }
   const std::vector<double> slot = p.getDoubles("pit_stop_slot", { 0.0, 0.0 }, 2);
-  if (!(std::abs(slot[0]) <= 0.45 && std::abs(slot[1]) <= 0.45))
+  if (!(std::abs(slot[0]) <= 1.0 && std::abs(slot[1]) <= 1.0))
     throw DriverConfigError(p.name("pit_stop_slot") +
-                            " must be [x, y] in cells within +-0.45 of the pit stop's "
-                            "centre, found [" +
+                            " must be [x, y] in metres from the pit stop's centre, "
+                            "each within +-1, found [" +
                             std::to_string(slot[0]) + ", " + std::to_string(slot[1]) + "]");
   ds.pit_stop_slot.x = slot[0];
   ds.pit_stop_slot.y = slot[1];

@@ -177,9 +177,15 @@ void RobotDriver::moveToCell(TaskContext& ctx)
   if (pit != settings_.pit_stops.end() && pit->second == task.cell)
   {
     // A shared pit stop: this robot's own spot in it.
+    if (!(std::abs(settings_.pit_stop_slot.x) < ws.cell_size / 2 &&
+          std::abs(settings_.pit_stop_slot.y) < ws.cell_size / 2))
+      throw DriverFault(ResultCode::INVALID_GOAL, "~pit_stop_slot [" + std::to_string(settings_.pit_stop_slot.x) +
+                                                      ", " + std::to_string(settings_.pit_stop_slot.y) +
+                                                      "] m leaves the pit stop " + formatCell(task.cell) + " of " +
+                                                      team + " (cells of " + std::to_string(ws.cell_size) + " m)");
     factory_geometry::Point2D spot = ws.cellCentreLocal(task.cell);
-    spot.x += settings_.pit_stop_slot.x * ws.cell_size;
-    spot.y += settings_.pit_stop_slot.y * ws.cell_size;
+    spot.x += settings_.pit_stop_slot.x;
+    spot.y += settings_.pit_stop_slot.y;
     const factory_geometry::Point2D m = ws.toMap(spot);
     target.x = m.x;
     target.y = m.y;

@@ -473,7 +473,7 @@ TEST(MockDriver, ParksOnItsOwnSpotOfThePitStop)
   BackendSettings b;
   DriverSettings s = driverSettings();
   s.pit_stops["team1"] = factory_geometry::Cell{ 1, 1 };
-  s.pit_stop_slot = { 0.22, -0.22 };
+  s.pit_stop_slot = { 0.11, -0.11 };  // [m]
   auto d = makeDriver("mock", b);
   d->initialize(s, simIo(clock));
   ASSERT_TRUE(d->execute(moveTask(2, 1), nullptr, nullptr).success());
@@ -485,18 +485,24 @@ TEST(MockDriver, ParksOnItsOwnSpotOfThePitStop)
   ASSERT_TRUE(d->pose(p));
   EXPECT_NEAR(p.x, 0.25 + 0.11, 0.03);
   EXPECT_NEAR(p.y, 0.25 - 0.11, 0.03);
+  s.pit_stop_slot = { 0.3, 0.0 };  // outside a 0.5 m cell
+  auto far = makeDriver("mock", b);
+  far->initialize(s, simIo(clock));
+  const TaskResult r = far->execute(moveTask(1, 1), nullptr, nullptr);
+  EXPECT_EQ(r.code, ResultCode::INVALID_GOAL);
+  EXPECT_NE(r.reason.find("~pit_stop_slot"), std::string::npos) << r.reason;
 }
 
 TEST(DriverSettings, PitStopSlotAndPitStopsAreRead)
 {
-  Params p(YAML::Load("{pit_stop_slot: [0.22, 0.0], workspaces: {team1: {cell_size: 0.5, origin: [0, 0, 0], "
+  Params p(YAML::Load("{pit_stop_slot: [0.11, 0.0], workspaces: {team1: {cell_size: 0.5, origin: [0, 0, 0], "
                       "size: [5, 3], pit_stop: [1, 2]}}}"));
   const DriverSettings s = readDriverSettings(p, "w1");
-  EXPECT_DOUBLE_EQ(s.pit_stop_slot.x, 0.22);
+  EXPECT_DOUBLE_EQ(s.pit_stop_slot.x, 0.11);
   ASSERT_EQ(s.pit_stops.count("team1"), 1u);
   EXPECT_EQ(s.pit_stops.at("team1").y, 2);
   EXPECT_EQ(readWorkspaces(p).size(), 1u);
-  Params bad(YAML::Load("{pit_stop_slot: [0.6, 0.0]}"));
+  Params bad(YAML::Load("{pit_stop_slot: [1.5, 0.0]}"));
   EXPECT_THROW(readDriverSettings(bad, "w1"), DriverConfigError);
 }
 

@@ -45,15 +45,15 @@ struct DriverSettings
   TaskTimeouts timeouts;
   bool has_initial_pose = false;
   factory_geometry::Pose2D initial_pose;  // map; start of odometry if never localised
-  // Where the robot parks in a pit stop that several robots share, from the pit stop's centre in
-  // cells of the workspace frame ({0, 0}: the centre). Robots standing apart keep every tag in
+  // Where the robot parks in a pit stop that several robots share: [m] from the pit stop's
+  // centre in the workspace frame ({0, 0}: the centre). Robots standing apart keep every tag in
   // the overhead camera's view; team_launcher gives each robot its own spot with cameras on.
   factory_geometry::Point2D pit_stop_slot;
   std::map<std::string, factory_geometry::Cell> pit_stops;  // team -> pit stop (workspaces/<team>/pit_stop)
 };
 
 // `robot` (default `default_robot`), `team`, `motion/…`, `timeouts/…`, `initial_pose`
-// ([x, y, yaw] in map), `pit_stop_slot` ([x, y] in cells, each within +-0.45) and every
+// ([x, y, yaw] in map), `pit_stop_slot` ([x, y] in m, each within +-1) and every
 // `workspaces/<team>/pit_stop`. DriverConfigError naming the parameter on a bad value.
 DriverSettings readDriverSettings(Params& params, const std::string& default_robot);
 
