@@ -10,14 +10,14 @@
   <arg name="scenario"/>                 <!-- scenario YAML file -->
   <arg name="team"/>                     <!-- team name, also the namespace -->
   <arg name="camera"/>                   <!-- the team's camera YAML: camera_pose, camera_info_url (+ device, width, height, fps) -->
-  <arg name="robot_tags"/>               <!-- YAML robot_tags: {robot: tag} of every robot of the factory -->
+  <arg name="robot_tags"/>               <!-- YAML robot_tags: {robot: tag} of the robots this camera may see -->
   <arg name="hardware" default="mock"/>  <!-- mock | real -->
   <arg name="tags" default="$(find factory_config)/perception/tags.yaml"/>  <!-- tag sizes and mounts -->
   <arg name="params" default="$(find factory_config)/perception/ar_localization.yaml"/>
   <arg name="mock_params" default="$(find factory_hardware_mocks)/config/mock_overhead_camera.yaml"/>
   <arg name="seed" default="1"/>         <!-- mock camera: floor texture and noise -->
   <arg name="camera_faults" default="{}"/>  <!-- mock camera fault injection, e.g. {publish_camera_info: false} -->
-  <arg name="mock_robot_tags" default="$(arg robot_tags)"/>  <!-- the robots the mock draws (tests: strangers) -->
+  <arg name="mock_robot_tags" default="$(arg robot_tags)"/>  <!-- the robots the mock draws: every robot of the floor -->
   <arg name="launch_prefix" default=""/>
 
   <group ns="$(arg team)">

@@ -22,7 +22,8 @@
   <arg name="perception" default="false"/>  <!-- Kinect obstacle detection (includes/obstacle_detection.launch) -->
   <arg name="localization" default="ground_truth"/>  <!-- ground_truth (the mocks' tf) | camera (includes/camera.launch) -->
   <arg name="camera" default=""/>        <!-- localization:=camera: the team's camera YAML -->
-  <arg name="robot_tags" default=""/>    <!-- localization:=camera: robot_tags of the factory -->
+  <arg name="robot_tags" default=""/>    <!-- localization:=camera: robot_tags this team's camera may see -->
+  <arg name="mock_robot_tags" default=""/>  <!-- localization:=camera, mock: robot_tags of every robot -->
 
   <include file="$(find factory_bringup)/launch/includes/workspace.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -49,6 +50,7 @@
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="camera" value="$(arg camera)"/>
     <arg name="robot_tags" value="$(arg robot_tags)"/>
+    <arg name="mock_robot_tags" value="$(eval mock_robot_tags or robot_tags)"/>
   </include>
 
   <group ns="$(arg team)">

@@ -154,6 +154,7 @@ private:
       throw TagError(pnh_.resolveName("scenario_yaml") +
                      " is not set; give the team's share (cogfactory view SCENARIO --team TEAM)");
     share_ = parseTeamWorkspace(share_text, pnh_.resolveName("scenario_yaml"), "");
+    pnh_.deleteParam("scenario_yaml");  // read once, as every team node does (docs/security.md)
     team_ = share_.team;
     prefix_ = team_ + "/ar_localization";
     map_frame_ = param<std::string>("map_frame", "map");
@@ -550,8 +551,8 @@ private:
                         prefix_.c_str(), image_sub_.getTopic().c_str());
     if (!unknown.empty())
       ROS_WARN_THROTTLE(5.0,
-                        "%s: tag(s) %s are no robot of the factory (not in the scenario's tag: fields); "
-                        "ignored",
+                        "%s: tag(s) %s are on no robot this camera localises (its team's robots and "
+                        "the factory's exchangeable ones, ~robot_tags); ignored",
                         prefix_.c_str(), join(unknown).c_str());
     if (!rejected.empty())
       ROS_WARN_THROTTLE(5.0, "%s: no pose from %s", prefix_.c_str(), join(rejected).c_str());
