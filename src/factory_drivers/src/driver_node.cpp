@@ -25,6 +25,7 @@
 
 namespace factory_drivers
 {
+using factory_geometry::Cell;
 using factory_geometry::Pose2D;
 using factory_geometry::Twist2D;
 using factory_geometry::WorkspaceGeometry;
@@ -263,6 +264,7 @@ public:
     io.now = [] { return ros::Time::now().toSec(); };
     io.sleep = [](double dt) { ros::Duration(dt).sleep(); };
     io.workspace = [this](const std::string& team, WorkspaceGeometry& ws) { return workspace(team, ws); };
+    io.pit_stop = [this](const std::string& team, Cell& cell) { return pitStop(team, cell); };
     if (use_localisation_)
       io.localisation = [this](StampedPose& p) { return localisation(p); };
     driver_->initialize(ds, io, params);
@@ -292,6 +294,26 @@ public:
   }
 
 private:
+  // The pit stop of a team: the tf frame <team>/pit_stop its workspace_publisher publishes (the
+  // one place of a workspace the floor shares, docs/security.md), as a cell of its workspace.
+  bool pitStop(const std::string& team, Cell& cell)
+  {
+    WorkspaceGeometry ws;
+    if (!workspace(team, ws))
+      return false;
+    try
+    {
+      const auto t = tf_buffer_.lookupTransform(team + "/workspace", team + "/pit_stop", ros::Time(0),
+                                                ros::Duration(0.2));
+      cell = ws.cellAtLocal(t.transform.translation.x, t.transform.translation.y);
+      return true;
+    }
+    catch (const tf2::TransformException&)
+    {
+      return false;
+    }
+  }
+
   bool workspace(const std::string& team, WorkspaceGeometry& ws)
   {
     auto it = workspaces_.find(team);

@@ -56,19 +56,6 @@ DriverSettings readDriverSettings(Params& p, const std::string& default_robot)
                             std::to_string(slot[0]) + ", " + std::to_string(slot[1]) + "]");
   ds.pit_stop_slot.x = slot[0];
   ds.pit_stop_slot.y = slot[1];
-  const YAML::Node all = p.node("workspaces");
-  if (all.IsMap())
-    for (const auto& team : all)
-      if (team.second.IsMap() && team.second["pit_stop"])
-      {
-        const std::string name = team.first.as<std::string>();
-        const std::vector<double> c = Params::toDoubles(team.second["pit_stop"],
-                                                        p.name("workspaces/" + name + "/pit_stop"));
-        if (c.size() != 2 || c[0] != std::floor(c[0]) || c[1] != std::floor(c[1]))
-          throw DriverConfigError(p.name("workspaces/" + name + "/pit_stop") + " must be a cell [x, y]");
-        ds.pit_stops[name].x = static_cast<int>(c[0]);
-        ds.pit_stops[name].y = static_cast<int>(c[1]);
-      }
   return ds;
 }
 
@@ -103,8 +90,6 @@ std::map<std::string, factory_geometry::WorkspaceGeometry> readWorkspaces(const 
         ws.origin_y = o[1];
         ws.origin_yaw = o[2];
       }
-      else if (key == "pit_stop")
-        continue;  // read by readDriverSettings
       else if (key == "size")
       {
         const std::vector<double> s = Params::toDoubles(field.second, w + "/size");
@@ -114,7 +99,7 @@ std::map<std::string, factory_geometry::WorkspaceGeometry> readWorkspaces(const 
         ws.height = static_cast<int>(s[1]);
       }
       else
-        throw DriverConfigError(w + ": unknown key '" + key + "'; keys are cell_size, origin, size, pit_stop");
+        throw DriverConfigError(w + ": unknown key '" + key + "'; keys are cell_size, origin, size");
     }
     if (!(ws.cell_size > 0))
       throw DriverConfigError(w + "/cell_size must be > 0 m");

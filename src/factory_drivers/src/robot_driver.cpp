@@ -173,8 +173,9 @@ void RobotDriver::moveToCell(TaskContext& ctx)
                           (ws.width > 0 ? std::to_string(ws.width) : std::string("W")) + ", y = 1.." +
                           (ws.height > 0 ? std::to_string(ws.height) : std::string("H")) + ")");
   Pose2D target = ws.cellCentre(task.cell);
-  const auto pit = settings_.pit_stops.find(team);
-  if (pit != settings_.pit_stops.end() && pit->second == task.cell)
+  factory_geometry::Cell pit;
+  const bool has_slot = settings_.pit_stop_slot.x != 0.0 || settings_.pit_stop_slot.y != 0.0;
+  if (has_slot && io_.pit_stop && io_.pit_stop(team, pit) && pit == task.cell)
   {
     // A shared pit stop: this robot's own spot in it.
     if (!(std::abs(settings_.pit_stop_slot.x) < ws.cell_size / 2 &&

@@ -472,10 +472,14 @@ TEST(MockDriver, ParksOnItsOwnSpotOfThePitStop)
   SimClock clock;
   BackendSettings b;
   DriverSettings s = driverSettings();
-  s.pit_stops["team1"] = factory_geometry::Cell{ 1, 1 };
   s.pit_stop_slot = { 0.11, -0.11 };  // [m]
+  DriverIo io = simIo(clock);
+  io.pit_stop = [](const std::string& team, factory_geometry::Cell& c) {
+    c = factory_geometry::Cell{ 1, 1 };
+    return team == "team1";
+  };
   auto d = makeDriver("mock", b);
-  d->initialize(s, simIo(clock));
+  d->initialize(s, io);
   ASSERT_TRUE(d->execute(moveTask(2, 1), nullptr, nullptr).success());
   Pose2D p;
   ASSERT_TRUE(d->pose(p));
@@ -487,21 +491,16 @@ TEST(MockDriver, ParksOnItsOwnSpotOfThePitStop)
   EXPECT_NEAR(p.y, 0.25 - 0.11, 0.03);
   s.pit_stop_slot = { 0.3, 0.0 };  // outside a 0.5 m cell
   auto far = makeDriver("mock", b);
-  far->initialize(s, simIo(clock));
+  far->initialize(s, io);
   const TaskResult r = far->execute(moveTask(1, 1), nullptr, nullptr);
   EXPECT_EQ(r.code, ResultCode::INVALID_GOAL);
   EXPECT_NE(r.reason.find("~pit_stop_slot"), std::string::npos) << r.reason;
 }
 
-TEST(DriverSettings, PitStopSlotAndPitStopsAreRead)
+TEST(DriverSettings, PitStopSlotIsRead)
 {
-  Params p(YAML::Load("{pit_stop_slot: [0.11, 0.0], workspaces: {team1: {cell_size: 0.5, origin: [0, 0, 0], "
-                      "size: [5, 3], pit_stop: [1, 2]}}}"));
-  const DriverSettings s = readDriverSettings(p, "w1");
-  EXPECT_DOUBLE_EQ(s.pit_stop_slot.x, 0.11);
-  ASSERT_EQ(s.pit_stops.count("team1"), 1u);
-  EXPECT_EQ(s.pit_stops.at("team1").y, 2);
-  EXPECT_EQ(readWorkspaces(p).size(), 1u);
+  Params p(YAML::Load("{pit_stop_slot: [0.11, 0.0]}"));
+  EXPECT_DOUBLE_EQ(readDriverSettings(p, "w1").pit_stop_slot.x, 0.11);
   Params bad(YAML::Load("{pit_stop_slot: [1.5, 0.0]}"));
   EXPECT_THROW(readDriverSettings(bad, "w1"), DriverConfigError);
 }

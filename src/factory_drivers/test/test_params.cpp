@@ -114,7 +114,7 @@ TEST(DriverSettings, ReadsWorkspacesAndRejectsBadOnes)
   EXPECT_EQ(configError([] { readWorkspaces(load("workspaces: {team1: {origin: [1, 2]}}")); }),
             "~workspaces/team1/origin must be [x, y, yaw] in metres and radians, found 2 values");
   EXPECT_EQ(configError([] { readWorkspaces(load("workspaces: {team1: {cells: 3}}")); }),
-            "~workspaces/team1: unknown key 'cells'; keys are cell_size, origin, size, pit_stop");
+            "~workspaces/team1: unknown key 'cells'; keys are cell_size, origin, size");
   EXPECT_EQ(configError([] { readWorkspaces(load("workspaces: [team1]")); }),
             "~workspaces must map team names to {cell_size: m, origin: [x, y, yaw], size: [W, H]}");
 }

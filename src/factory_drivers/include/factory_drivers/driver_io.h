@@ -1,5 +1,5 @@
 // What the ROS-free core needs from its host (the ROS node, or a test): clocks,
-// localisation and the team workspaces.
+// localisation, the team workspaces and their pit stops.
 #ifndef FACTORY_DRIVERS_DRIVER_IO_H
 #define FACTORY_DRIVERS_DRIVER_IO_H
 
@@ -22,6 +22,8 @@ struct DriverIo
   std::function<void(double)> sleep;               // [s]
   std::function<bool(StampedPose&)> localisation;  // map -> base_link, may be empty
   std::function<bool(const std::string& team, factory_geometry::WorkspaceGeometry&)> workspace;
+  // The team's pit stop cell (the node reads the tf frame <team>/pit_stop); may be empty.
+  std::function<bool(const std::string& team, factory_geometry::Cell&)> pit_stop;
 };
 DriverIo defaultIo();  // steady clock, no localisation, no workspaces
 

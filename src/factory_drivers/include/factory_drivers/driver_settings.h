@@ -49,16 +49,14 @@ struct DriverSettings
   // centre in the workspace frame ({0, 0}: the centre). Robots standing apart keep every tag in
   // the overhead camera's view; team_launcher gives each robot its own spot with cameras on.
   factory_geometry::Point2D pit_stop_slot;
-  std::map<std::string, factory_geometry::Cell> pit_stops;  // team -> pit stop (workspaces/<team>/pit_stop)
 };
 
 // `robot` (default `default_robot`), `team`, `motion/…`, `timeouts/…`, `initial_pose`
-// ([x, y, yaw] in map), `pit_stop_slot` ([x, y] in m, each within +-1) and every
-// `workspaces/<team>/pit_stop`. DriverConfigError naming the parameter on a bad value.
+// ([x, y, yaw] in map) and `pit_stop_slot` ([x, y] in m, each within +-1). DriverConfigError
+// naming the parameter on a bad value.
 DriverSettings readDriverSettings(Params& params, const std::string& default_robot);
 
-// `workspaces: {<team>: {cell_size: m, origin: [x, y, yaw], size: [W, H], pit_stop: [x, y]}}`;
-// empty if unset.
+// `workspaces: {<team>: {cell_size: m, origin: [x, y, yaw], size: [W, H]}}`; empty if unset.
 std::map<std::string, factory_geometry::WorkspaceGeometry> readWorkspaces(const Params& params);
 
 }  // namespace factory_drivers
