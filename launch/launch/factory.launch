@@ -4,6 +4,7 @@
                    hardware:=mock|real rviz:=true|false record:=true|false bag:=FILE.bag
                    execute:=true|false perception:=true|false respawn:=true|false
                    output:=screen|log launch_prefix:=...
+                   localization:=ground_truth|camera [cameras:=FILE]
        roslaunch has no loops, so while it parses this file `generate_launch` writes the
        scenario's own launch file (every team's nodes, every robot's driver and mock, the
        transport, the mediator; each on its computer when machines:=FILE says so) into
@@ -25,10 +26,16 @@
   <arg name="respawn" default="false"/>   <!-- restart the drivers, transfer markers, kinect_node when they die -->
   <arg name="output" default=""/>         <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/>  <!-- prefixed to every factory node, e.g. "nice -n 5" -->
+  <!-- Who publishes tf map -> <robot>/base_link: ground_truth = the mocks (nothing on real
+       hardware: the drivers run on odometry); camera = each team's overhead camera and
+       ar_localization (the mocks' tf off, the executors on robot_poses; docs/perception.md).
+       /factory/robot_tf says which. -->
+  <arg name="localization" default="ground_truth"/>
+  <arg name="cameras" default=""/>        <!-- YAML: team -> camera_pose, camera_info_url, device; empty: mock cameras placed above each workspace (required on real hardware) -->
   <!-- Where the generated launch file goes: in this package, so roslaunch-check finds it
        (launch/generated is ignored by git); a directory per scenario and machines file. -->
   <arg name="launch_dir" default="$(find factory_bringup)/launch/generated"/>
-  <arg name="generated_name" value="$(eval 'factory' + (scenario + ('@' + machines if machines else '')).replace('/', '_').replace('.', '_')[-110:])"/>
+  <arg name="generated_name" value="$(eval 'factory' + (scenario + ('@' + machines if machines else '') + ('@' + cameras if cameras else '')).replace('/', '_').replace('.', '_')[-110:])"/>
   <arg name="generated" value="$(arg launch_dir)/$(arg generated_name)"/>
 
   <!-- Record first, so early statuses are in the bag as well as the latched plans. -->
@@ -39,7 +46,7 @@
   <!-- the value is the factory's name and teams; the scenario's path is in the command only -->
   <param name="factory/generated"
          command="rosrun factory_bringup generate_launch '$(arg scenario)' --out '$(arg generated)'
-                  --machines '$(arg machines)' --prune"/>
+                  --machines '$(arg machines)' --cameras '$(arg cameras)' --prune"/>
   <include file="$(arg generated)/generated.launch">
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="jobs" value="$(arg jobs)"/>
@@ -50,6 +57,7 @@
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="launch_prefix" value="$(arg launch_prefix)"/>
+    <arg name="localization" value="$(arg localization)"/>
   </include>
 
   <node if="$(arg rviz)" name="rviz" clear_params="true" pkg="rviz" type="rviz"

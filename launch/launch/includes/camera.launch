@@ -18,12 +18,18 @@
   <arg name="seed" default="1"/>         <!-- mock camera: floor texture and noise -->
   <arg name="camera_faults" default="{}"/>  <!-- mock camera fault injection, e.g. {publish_camera_info: false} -->
   <arg name="mock_robot_tags" default="$(arg robot_tags)"/>  <!-- the robots the mock draws: every robot of the floor -->
+  <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
+  <!-- restart camera_node (real) when it dies; ar_localization deletes its share of the
+       scenario once read and the mock stands for hardware, so neither is restarted -->
+  <arg name="respawn" default="false"/>
+  <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/>
 
   <group ns="$(arg team)">
     <group ns="overhead_camera">
       <node if="$(eval hardware == 'mock')" pkg="factory_hardware_mocks" type="mock_overhead_camera"
-            name="mock_overhead_camera" clear_params="true" output="log" required="true">
+            name="mock_overhead_camera" clear_params="true" machine="$(arg machine)"
+            output="$(eval output or 'log')" required="true">
         <rosparam command="load" file="$(arg mock_params)"/>
         <rosparam command="load" file="$(arg camera)"/>
         <rosparam command="load" file="$(arg mock_robot_tags)"/>
@@ -33,13 +39,16 @@
         <rosparam subst_value="true">$(arg camera_faults)</rosparam>
       </node>
       <node if="$(eval hardware == 'real')" pkg="factory_perception" type="camera_node"
-            name="camera_node" clear_params="true" output="log" required="true">
+            name="camera_node" clear_params="true" machine="$(arg machine)"
+            output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
+            required="$(eval not respawn)" respawn="$(arg respawn)" respawn_delay="2.0">
         <rosparam command="load" file="$(arg camera)"/>
         <param name="frame_id" value="$(arg team)/overhead_camera_optical"/>
       </node>
     </group>
     <node pkg="factory_perception" type="ar_localization" name="ar_localization" clear_params="true"
-          output="screen" required="true" launch-prefix="$(arg launch_prefix)">
+          machine="$(arg machine)" output="$(eval output or 'screen')" required="true"
+          launch-prefix="$(arg launch_prefix)">
       <rosparam command="load" file="$(arg params)"/>
       <rosparam command="load" file="$(arg camera)"/>
       <rosparam command="load" file="$(arg robot_tags)"/>

@@ -17,6 +17,11 @@
   <arg name="respawn" default="false"/>      <!-- restart the driver when it dies (mocks stand for hardware: never) -->
   <arg name="output" default=""/>            <!-- screen | log for every node; empty: log -->
   <arg name="launch_prefix" default=""/>     <!-- prefixed to the driver -->
+  <!-- ground_truth: the mock publishes tf map -> <robot>/base_link; camera: ar_localization
+       does (the mock's tf is off, so there is one source of it) -->
+  <arg name="localization" default="ground_truth"/>
+  <arg name="mock_tf" value="$(eval localization == 'ground_truth')"/>
+  <arg name="pit_stop_slot" default="[0.0, 0.0]"/>  <!-- [m] its own spot in a shared pit stop (pit stop frame) -->
 
   <!-- driver backend: on mock hardware youbot or nxt (a mock robot drives a mock youBot) -->
   <arg name="backend" value="$(eval (('youbot' if kind in ('youbot', 'mock') else 'nxt') if hardware == 'mock' else kind))"/>
@@ -25,7 +30,7 @@
     <node if="$(eval hardware == 'mock' and backend == 'youbot')" pkg="factory_hardware_mocks" type="mock_youbot"
           name="mock_youbot" clear_params="true" machine="$(arg machine)" output="$(eval output or 'log')">
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_youbot.yaml"/>
-      <param name="publish_tf" value="true"/>   <!-- ground truth stands in for localisation -->
+      <param name="publish_tf" value="$(arg mock_tf)"/>   <!-- ground truth stands in for localisation -->
       <param name="rate" value="25.0"/>
       <param name="joint_speed" value="3.0"/>
       <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
@@ -34,7 +39,7 @@
           name="mock_nxt_brick" clear_params="true" machine="$(arg machine)" output="$(eval output or 'log')">
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_nxt_brick.yaml"/>
       <param name="link" value="$(arg link)"/>
-      <param name="publish_tf" value="true"/>
+      <param name="publish_tf" value="$(arg mock_tf)"/>
       <param name="rate" value="25.0"/>
       <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
     </node>
@@ -46,6 +51,7 @@
       <rosparam command="load" file="$(find factory_drivers)/config/$(arg backend).yaml"/>
       <param name="hardware" value="$(arg backend)"/>
       <param name="team" value="$(arg team)"/>
+      <rosparam param="pit_stop_slot" subst_value="true">$(arg pit_stop_slot)</rosparam>
       <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
       <param if="$(eval hardware == 'mock' and backend == 'nxt')" name="nxt/device" value="$(arg link)"/>
     </node>

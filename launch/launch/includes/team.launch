@@ -1,7 +1,7 @@
 <launch>
   <!-- One team: its workspace (static tf, static obstacles), its planner, its rviz markers,
-       (execute:=true) its executor and (perception:=true) its Kinect obstacle detection, in
-       namespace /<team>. Every node gets only the team's share
+       (execute:=true) its executor, (perception:=true) its Kinect obstacle detection and
+       (localization:=camera) its overhead camera and AprilTag localisation, in namespace /<team>. Every node gets only the team's share
        of the scenario. The generated factory launch file includes this once per team and
        includes/robot.launch once per robot of the team, on the team's machine. -->
   <arg name="scenario"/>                 <!-- scenario YAML file -->
@@ -51,6 +51,10 @@
     <arg name="camera" value="$(arg camera)"/>
     <arg name="robot_tags" value="$(arg robot_tags)"/>
     <arg name="mock_robot_tags" value="$(eval mock_robot_tags or robot_tags)"/>
+    <arg name="machine" value="$(arg machine)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="output" value="$(arg output)"/>
+    <arg name="launch_prefix" value="$(arg launch_prefix)"/>
   </include>
 
   <group ns="$(arg team)">

@@ -18,10 +18,24 @@ part. Only the robots' drivers get workspace geometry of other teams (cell size,
 grid size: a lent robot works in the borrower's cells); the transport and the transfer
 markers find pit stops from the teams' tf frames `<team>/pit_stop`.
 
+Overhead cameras (`localization:=camera`, docs/perception.md): each team.launch then includes
+its camera and ar_localization, which becomes the one source of tf `map -> <robot>/base_link`
+(the mocks' ground-truth tf is off, robot.launch), and the executors take `robot_poses`. The
+floor files hold what they need, from the scenario and the cameras file only: each team's
+camera YAML (`camera_<team>.yaml`: its entry of the cameras file, or on mock hardware a camera
+placed straight above the workspace), `robot_tags_<team>.yaml` (the tags of the robots that
+can stand in that team's workspace: its own and the other teams' exchangeable ones),
+`robot_tags_all.yaml` (every robot's tag, for the mock cameras, which draw the world) and
+`slots.yaml` (each robot's own spot in a shared pit stop, so that no tag hides another; the
+transport's ~slots, the drivers' ~pit_stop_slot). What localization:=camera would lack (a robot
+without a tag, a team without a camera in the file on real hardware) is refused when roslaunch
+parses the file, in one line.
+
 ROS-free: tested without a roscore.
 """
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import textwrap
@@ -36,6 +50,7 @@ from factory_bringup.machines import MEDIATOR, Machine
 from factory_planning.scenario import Scenario, Team
 
 HARDWARE = ("mock", "real")
+LOCALIZATIONS = ("ground_truth", "camera")
 OUTPUTS = ("", "screen", "log")
 INCLUDES = "$(find factory_bringup)/launch/includes"
 # not factory.launch: `roslaunch PACKAGE FILE` finds launch files by name inside a package
@@ -44,6 +59,15 @@ RVIZ_NAME = "factory.rviz"
 # factory.launch writes one directory per scenario and machines file; one not written for
 # this long is removed (--prune): roslaunch needs it only while it parses, rviz while it starts.
 PRUNE_AGE_S = 24 * 3600.0
+# Cameras: the mock calibration (factory_config/perception) a placed camera uses, and the
+# highest tag above the floor its placement allows for [m].
+MOCK_CALIBRATION = "overhead_camera_640x480.yaml"
+TAG_HEIGHT = 0.15
+# Parking spots in a shared pit stop, from its centre in fractions of the factory's smallest
+# cell: 0.11 m on 0.5 m cells, so 12 cm tags do not overlap and each spot is within half a cell
+# (the executor's deviation tolerance and the drivers' check).
+PIT_STOP_SLOTS = ((0.0, 0.0), (0.22, 0.22), (-0.22, 0.22), (-0.22, -0.22), (0.22, -0.22))
+CAMERA_KEYS = ("camera_pose", "camera_info_url")
 
 
 class LaunchError(Exception):
@@ -64,6 +88,11 @@ class LaunchSettings:
     launch_prefix: str = ""           # e.g. "nice -n 5"; prefixed to every factory node
     markers: bool = True              # rviz markers (plan_markers, transfer_markers)
     perception: bool = False          # Kinect obstacle detection per team (docs/perception.md)
+    localization: str = "ground_truth"    # ground_truth (the mocks' tf) | camera (ar_localization)
+    # Facts of the generated file, not args: robots without a `tag:` and teams whose camera was
+    # placed (no entry in the cameras file). localization:=camera is refused with either.
+    untagged: Tuple[str, ...] = ()
+    placed_cameras: Tuple[str, ...] = ()
 
     def check(self) -> None:
         if self.hardware not in HARDWARE:
@@ -79,6 +108,20 @@ class LaunchSettings:
         if self.output not in OUTPUTS:
             raise LaunchError(f"output:={self.output}: use screen, log or nothing (each "
                               "node's own)")
+        if self.localization not in LOCALIZATIONS:
+            raise LaunchError(f"localization:={self.localization}: use one of "
+                              f"{', '.join(LOCALIZATIONS)}")
+        if self.localization == "camera" and self.untagged:
+            verb = "has" if len(self.untagged) == 1 else "have"
+            raise LaunchError(f"localization:=camera needs a `tag:` on every robot; "
+                              f"{', '.join(self.untagged)} {verb} none (add tag: ID to each "
+                              "in the scenario)")
+        if self.localization == "camera" and self.hardware == "real" and self.placed_cameras:
+            raise LaunchError(
+                f"hardware:=real localization:=camera: no camera for "
+                f"{', '.join(self.placed_cameras)} in the cameras file; give cameras:=FILE with "
+                "each team's camera_pose (calibrate_camera prints it), camera_info_url and "
+                "device (config/perception/cameras_example.yaml)")
 
 
 @dataclass
@@ -86,6 +129,11 @@ class FloorFiles:
     """Paths of the floor files written beside the launch file."""
     workspaces: str                                   # every workspace (drivers)
     team_workspaces: Dict[str, str] = field(default_factory=dict)   # a team's own (executor)
+    # the cameras' (written when every robot has a tag; localization:=camera is refused else)
+    slots: str = ""                                   # the transport's parking spots
+    robot_tags_all: str = ""                          # every robot's tag (mock cameras)
+    robot_tags: Dict[str, str] = field(default_factory=dict)    # what a team's camera may see
+    cameras: Dict[str, str] = field(default_factory=dict)       # a team's camera YAML
 
 
 def workspace_geometry(team: Team) -> Dict:
@@ -94,7 +142,104 @@ def workspace_geometry(team: Team) -> Dict:
             "size": [ws.width, ws.height]}
 
 
-def floor_documents(scenario: Scenario) -> Dict[str, Dict]:
+def untagged_robots(scenario: Scenario) -> List[str]:
+    return [r.name for t in scenario.teams for r in t.robots if r.tag is None]
+
+
+def load_cameras(path: str, team_names: Sequence[str]) -> Dict[str, Dict]:
+    """The floor's cameras file (one entry per team: camera_pose, camera_info_url, and for
+    camera_node device, width, height, fps); raises LaunchError naming the file and the key."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            given = yaml.safe_load(stream) or {}
+    except OSError as err:
+        raise LaunchError(f"{path}: cannot read the cameras file ({err.strerror})") from None
+    except yaml.YAMLError as err:
+        raise LaunchError(f"{path}: not YAML: {str(err).splitlines()[0]}") from None
+    if not isinstance(given, dict):
+        raise LaunchError(f"{path}: expected one entry per team, <team>: {{camera_pose, "
+                          "camera_info_url, ...}} (config/perception/cameras_example.yaml)")
+    for team, entry in given.items():
+        if team not in team_names:
+            raise LaunchError(f"{path}: {team}: unknown team; the scenario's teams are "
+                              f"{', '.join(team_names)}")
+        if not isinstance(entry, dict) or not set(CAMERA_KEYS) <= set(entry):
+            raise LaunchError(f"{path}: {team}: needs camera_pose: [x, y, z, roll, pitch, yaw] "
+                              "and camera_info_url")
+        pose = entry["camera_pose"]
+        if not isinstance(pose, list) or len(pose) != 6 or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                for v in pose):
+            raise LaunchError(f"{path}: {team}.camera_pose: {pose!r}: give six numbers "
+                              "[x, y, z, roll, pitch, yaw] (m, rad)")
+    return given
+
+
+def mock_camera_pose(team: Team, calibration: Dict) -> List[float]:
+    """[x, y, z, roll, pitch, yaw] of a camera straight above the workspace's centre (image top
+    towards the workspace's +y), high enough that the grid and half a cell around it are in
+    view at tag height."""
+    ws = team.workspace
+    k = calibration["camera_matrix"]["data"]
+    width, height = float(calibration["image_width"]), float(calibration["image_height"])
+    span_x = ws.width * ws.cell_size + ws.cell_size
+    span_y = ws.height * ws.cell_size + ws.cell_size
+    z = max(span_x * k[0] / width, span_y * k[4] / height) + TAG_HEIGHT
+    x, y = ws.to_map((ws.width * ws.cell_size / 2, ws.height * ws.cell_size / 2))
+    return [round(x, 4), round(y, 4), round(z, 3),
+            0.0, round(math.pi / 2, 6), round(ws.origin[2] + math.pi / 2, 6)]
+
+
+def mock_calibration() -> Dict:
+    import rospkg     # only here: the rest of the module needs no ROS package path
+    path = os.path.join(rospkg.RosPack().get_path("factory_config"), "perception",
+                        MOCK_CALIBRATION)
+    with open(path, encoding="utf-8") as stream:
+        return yaml.safe_load(stream)
+
+
+def pit_stop_slots(scenario: Scenario) -> Dict[str, Tuple[float, float]]:
+    """Each robot's own spot [m] in a shared pit stop (its frame), so that an overhead camera
+    sees every tag. Exchangeable robots (they visit the other teams' pit stops) take distinct
+    spots first; with more robots than spots, spots repeat and robots sharing one hide each
+    other's tags."""
+    cell = min(t.workspace.cell_size for t in scenario.teams)
+    robots = [r for t in scenario.teams for r in t.robots]
+    exchangeable = {name for name, rt in scenario.robot_types.items() if rt.exchangeable}
+    order = [r for r in robots if r.type in exchangeable]
+    order += [r for r in robots if r.type not in exchangeable]
+    spots = [(round(x * cell, 4), round(y * cell, 4)) for x, y in PIT_STOP_SLOTS]
+    return {r.name: spots[i % len(spots)] for i, r in enumerate(order)}
+
+
+def camera_documents(scenario: Scenario, cameras: Dict[str, Dict]) -> Dict[str, Dict]:
+    """The cameras' floor files by file name (none if a robot has no tag)."""
+    if untagged_robots(scenario):
+        return {}
+    robots = [r for t in scenario.teams for r in t.robots]
+    # The mock cameras draw the world: every robot. A team's ar_localization names only the
+    # robots that can stand in its workspace: its own and the other teams' exchangeable ones
+    # (whose names leave their team anyway when they are lent; docs/security.md).
+    exchangeable = {name for name, rt in scenario.robot_types.items() if rt.exchangeable}
+    documents = {"robot_tags_all.yaml": {"robot_tags": {r.name: int(r.tag) for r in robots}},
+                 "slots.yaml": {"slots": {name: list(slot) for name, slot in
+                                          pit_stop_slots(scenario).items()}}}
+    calibration = None
+    for team in scenario.teams:
+        documents[f"robot_tags_{team.name}.yaml"] = {"robot_tags": {
+            r.name: int(r.tag) for t in scenario.teams for r in t.robots
+            if t.name == team.name or r.type in exchangeable}}
+        entry = cameras.get(team.name)
+        if entry is None:
+            calibration = calibration or mock_calibration()
+            entry = {"camera_pose": mock_camera_pose(team, calibration),
+                     "camera_info_url": f"package://factory_config/perception/{MOCK_CALIBRATION}"}
+        documents[f"camera_{team.name}.yaml"] = entry
+    return documents
+
+
+def floor_documents(scenario: Scenario, cameras: Optional[Dict[str, Dict]] = None
+                    ) -> Dict[str, Dict]:
     """The floor files' contents by file name."""
     documents = {
         "workspaces.yaml": {"workspaces": {t.name: workspace_geometry(t) for t in scenario.teams}},
@@ -102,14 +247,22 @@ def floor_documents(scenario: Scenario) -> Dict[str, Dict]:
     for team in scenario.teams:
         documents[f"workspace_{team.name}.yaml"] = {
             "workspaces": {team.name: workspace_geometry(team)}}
+    documents.update(camera_documents(scenario, cameras or {}))
     return documents
 
 
 def floor_files(directory: str, scenario: Scenario) -> FloorFiles:
-    return FloorFiles(
+    files = FloorFiles(
         workspaces=os.path.join(directory, "workspaces.yaml"),
         team_workspaces={t.name: os.path.join(directory, f"workspace_{t.name}.yaml")
                          for t in scenario.teams})
+    if not untagged_robots(scenario):
+        files.slots = os.path.join(directory, "slots.yaml")
+        files.robot_tags_all = os.path.join(directory, "robot_tags_all.yaml")
+        for team in scenario.teams:
+            files.robot_tags[team.name] = os.path.join(directory, f"robot_tags_{team.name}.yaml")
+            files.cameras[team.name] = os.path.join(directory, f"camera_{team.name}.yaml")
+    return files
 
 
 def arg_text(value) -> str:
@@ -122,8 +275,8 @@ def arg_text(value) -> str:
 
 
 # The args of the generated file: its options, with the defaults of LaunchSettings and what
-# each does. Its content depends only on the scenario and the machines file, so factory.launch
-# can write it to a path named after those two, where roslaunch's tools find it again.
+# each does. Its content depends only on the scenario, the machines file and the cameras file, so
+# factory.launch can write it to a path named after those, where roslaunch's tools find it again.
 ARGS = (
     ("hardware", "mock | real: robot backends"),
     ("jobs", "planner worker processes per team"),
@@ -135,7 +288,24 @@ ARGS = (
     ("launch_prefix", "prefixed to every factory node, e.g. nice -n 5"),
     ("markers", "rviz markers (plan_markers per team, transfer_markers)"),
     ("perception", "Kinect obstacle detection per team (includes/obstacle_detection.launch)"),
+    ("localization", "who publishes tf map -> <robot>/base_link: ground_truth (the mocks; "
+                     "nothing on real hardware) | camera (each team's overhead camera and "
+                     "ar_localization, includes/camera.launch)"),
 )
+# Who publishes tf map -> <robot>/base_link, as the generated file tells it (/factory/robot_tf).
+ROBOT_TF = ("$(eval 'ar_localization per team (overhead cameras)' if localization == "
+            "'camera' else ('the mocks (ground truth)' if hardware == 'mock' else "
+            "'nothing: the drivers run on odometry (localization:=camera localises them)'))")
+
+
+def _when_camera(camera_value: str, otherwise: str) -> str:
+    """An arg value that depends on localization (quotes: one-line YAML lists and paths)."""
+    return f"$(eval {camera_value!r} if localization == 'camera' else {otherwise!r})"
+
+
+def _flow(values) -> str:
+    return "[" + ", ".join(f"{v:g}" for v in values) + "]"
+
 
 
 class _Builder:
@@ -179,27 +349,39 @@ class _Builder:
             + "\n"
 
 
-def check_options_command() -> str:
-    """The parameter command of the generated file that checks its args at parse time."""
-    return "rosrun factory_bringup generate_launch --check-options " + " ".join(
+def check_options_command(untagged: Sequence[str] = (),
+                          placed_cameras: Sequence[str] = ()) -> str:
+    """The parameter command of the generated file that checks its args at parse time (with
+    the scenario's facts the options depend on)."""
+    command = "rosrun factory_bringup generate_launch --check-options " + " ".join(
         f"--{name.replace('_', '-')} '$(arg {name})'" for name, _ in ARGS)
+    if untagged:
+        command += f" --untagged '{' '.join(untagged)}'"
+    if placed_cameras:
+        command += f" --placed-cameras '{' '.join(placed_cameras)}'"
+    return command
 
 
 def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machine],
-               files: FloorFiles) -> str:
+               files: FloorFiles, cameras: Optional[Dict[str, Dict]] = None) -> str:
     """The generated launch file (text). `machines` maps team names and `mediator` to their
-    computers; anything not in it runs where roslaunch runs. Its options are args."""
+    computers; anything not in it runs where roslaunch runs; `cameras` is the cameras file's
+    content (teams not in it get a placed mock camera). Its options are args."""
     launch = _Builder()
     launch.comment(f"The factory {scenario.name} ({', '.join(scenario.team_names)}), generated "
                    f"by `rosrun factory_bringup generate_launch` from {scenario_file}. Do not "
-                   "edit: regenerate it when the scenario or the machines file changes. "
+                   "edit: regenerate it when the scenario, the machines file or the cameras file "
+                   "changes. "
                    "roslaunch FILE [hardware:=real] [respawn:=true] ... (args below)")
     defaults = LaunchSettings()
     for name, meaning in ARGS:
         launch.comment(meaning)
         launch.element("arg", {"name": name, "default": arg_text(getattr(defaults, name))})
     # a bad option stops roslaunch here with one line, before anything starts
-    launch.element("param", {"name": "factory/options", "command": check_options_command()})
+    placed_cameras = [t for t in scenario.team_names if t not in (cameras or {})]
+    launch.element("param", {"name": "factory/options", "command": check_options_command(
+        untagged_robots(scenario), placed_cameras)})
+    launch.element("param", {"name": "factory/robot_tf", "value": ROBOT_TF})
     for name in scenario.team_names + [MEDIATOR]:
         if name in machines:
             launch.machine(machines[name])
@@ -214,27 +396,45 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
         where = f"on {machines[team.name].host}" if team.name in machines else "local"
         robots = ", ".join(f"{r.name} ({r.hardware})" for r in team.robots)
         launch.comment(f"team {team.name} ({where}): workspace, planner, markers, executor, "
-                       f"perception; robots {robots}")
+                       f"perception, overhead camera; robots {robots}")
         launch.include("team.launch", [
             ("scenario", scenario_file), ("team", team.name), ("jobs", "$(arg jobs)"),
             ("markers", "$(arg markers)"), ("hardware", "$(arg hardware)"),
             ("execute", "$(arg execute)"), ("perception", "$(arg perception)"),
             ("step_duration", scenario.step_duration),
-            ("workspaces", files.team_workspaces[team.name])] + placed(team.name))
+            ("workspaces", files.team_workspaces[team.name]),
+            ("localization", "$(arg localization)"),
+            ("camera", files.cameras.get(team.name, "")),
+            ("robot_tags", files.robot_tags.get(team.name, "")),
+            ("mock_robot_tags", files.robot_tags_all)] + placed(team.name))
+        slots = pit_stop_slots(scenario) if files.slots else {}
         for robot in team.robots:
-            x, y, yaw = team.workspace.cell_pose(robot.start)     # the start cell's centre
+            ws = team.workspace
+            x, y, yaw = ws.cell_pose(robot.start)     # the start cell's centre
+            pose = f"[{round(x, 6):g}, {round(y, 6):g}, {float(yaw):g}]"
+            slot = slots.get(robot.name, (0.0, 0.0))
+            spot = []
+            if slot != (0.0, 0.0):
+                # with the cameras, a robot parks on its own spot of a shared pit stop
+                spot = [("pit_stop_slot", _when_camera(_flow(slot), "[0, 0]"))]
+                if tuple(robot.start) == tuple(ws.pit_stop):
+                    cx, cy = ws.cell_centre_local(robot.start)
+                    sx, sy = ws.to_map((cx + slot[0], cy + slot[1]))
+                    pose = _when_camera(_flow((round(sx, 6), round(sy, 6), float(yaw))), pose)
             launch.include("robot.launch", [
                 ("robot", robot.name), ("team", team.name), ("kind", robot.hardware),
-                ("hardware", "$(arg hardware)"),
-                ("initial_pose", f"[{round(x, 6):g}, {round(y, 6):g}, {float(yaw):g}]"),
-                ("workspaces", files.workspaces),
+                ("hardware", "$(arg hardware)"), ("initial_pose", pose),
+                ("workspaces", files.workspaces), ("localization", "$(arg localization)"),
                 # mock NXT: the pty link lives on the robot's computer, unique per launch
-                ("link", f"/tmp/cogfactory_$(anon {robot.name}_nxt)")] + placed(team.name),
+                ("link", f"/tmp/cogfactory_$(anon {robot.name}_nxt)")] + spot + placed(team.name),
                 condition="$(arg execute)")
     launch.comment("the floor (where roslaunch runs): the mock transport of lent robots, the "
                    "transfer markers")
     # both find the pit stops from the teams' tf frames <team>/pit_stop (no team's data)
-    launch.include("transport.launch", [("delay", "$(arg transport_delay)")] + placed(""),
+    transport = [("delay", "$(arg transport_delay)")]
+    if files.slots:
+        transport.append(("slots", _when_camera(files.slots, "")))
+    launch.include("transport.launch", transport + placed(""),
                    condition="$(eval execute and hardware == 'mock')")
     launch.include("monitoring.launch", placed(""), condition="$(arg markers)")
     where = f"on {machines[MEDIATOR].host}" if MEDIATOR in machines else "local"
@@ -246,16 +446,18 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
 
 
 def write_launch(directory: str, scenario_file: str, scenario: Scenario,
-                 machines: Dict[str, Machine], rviz_text: Optional[str] = None) -> str:
+                 machines: Dict[str, Machine], rviz_text: Optional[str] = None,
+                 cameras: Optional[Dict[str, Dict]] = None) -> str:
     """Writes generated.launch, the floor files and (given its text) factory.rviz into
     `directory`; returns the launch file's path. Each file is written whole and renamed into
-    place, so a reader never sees half a file."""
+    place, so a reader never sees half a file. `cameras`: the cameras file (load_cameras)."""
     os.makedirs(directory, exist_ok=True)
     files = floor_files(directory, scenario)
-    text = launch_xml(scenario_file, scenario, machines, files)
-    for name, document in floor_documents(scenario).items():
+    text = launch_xml(scenario_file, scenario, machines, files, cameras)
+    for name, document in floor_documents(scenario, cameras).items():
+        what = "floor geometry" if name.startswith("workspace") else "overhead cameras"
         _write(os.path.join(directory, name),
-               "# generated from the scenario by factory_bringup (floor geometry)\n"
+               f"# generated from the scenario by factory_bringup ({what})\n"
                + yaml.safe_dump(document, default_flow_style=None, sort_keys=True))
     if rviz_text is not None:
         _write(os.path.join(directory, RVIZ_NAME), rviz_text)
