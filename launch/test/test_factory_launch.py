@@ -1,8 +1,10 @@
 """The generated factory launch file (factory_bringup.factory_launch) as roslaunch's own loader
 and tools read it: every node of every team, each on the machine the machines file gives, each
 team node given only its own team's share, node options from the top; factory.launch refuses
-a bad machines file with one line. No roscore: roslaunch only parses here."""
+a bad machines file with one line; with localization:=camera, each team's overhead camera and
+ar_localization, the one source of the robots' tf. No roscore: roslaunch only parses here."""
 import os
+import re
 import subprocess
 import time
 
@@ -12,7 +14,8 @@ import roslaunch.config
 import roslaunch.xmlloader
 import yaml
 
-from factory_bringup.factory_launch import (LaunchError, LaunchSettings, prune, write_launch)
+from factory_bringup.factory_launch import (LaunchError, LaunchSettings, load_cameras, prune,
+                                            write_launch)
 from factory_bringup.machines import parse_machines
 from factory_planning.scenario import load_scenario
 
@@ -33,9 +36,9 @@ def scenario():
     return load_scenario(TINY)
 
 
-def generate(tmp_path, scenario, machines_text=""):
+def generate(tmp_path, scenario, machines_text="", cameras=None):
     machines = parse_machines(machines_text, scenario.team_names, "machines.yaml")
-    return write_launch(str(tmp_path), TINY, scenario, machines)
+    return write_launch(str(tmp_path), TINY, scenario, machines, cameras=cameras)
 
 
 def load(path, *args):
@@ -59,6 +62,12 @@ def default_launch(scenario, tmp_path_factory):
 def placed_launch(scenario, tmp_path_factory):
     return load(generate(tmp_path_factory.mktemp("placed"), scenario, MACHINES),
                 "perception:=true")
+
+
+@pytest.fixture(scope="module")
+def camera_launch(scenario, tmp_path_factory):
+    return load(generate(tmp_path_factory.mktemp("camera"), scenario, MACHINES),
+                "localization:=camera", "respawn:=true")
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +99,10 @@ def test_every_node_of_the_factory_is_declared(default_launch):
     assert names(config) == expected_nodes()
     assert all(not n.machine_name for n in config.nodes)     # no machines file: all local
     assert {os.path.basename(f) for f in os.listdir(directory)} == {
-        "generated.launch", "workspaces.yaml", "workspace_busy.yaml", "workspace_idle.yaml"}
+        "generated.launch", "workspaces.yaml", "workspace_busy.yaml", "workspace_idle.yaml",
+        # the cameras' (every robot has a tag)
+        "slots.yaml", "robot_tags_all.yaml", "robot_tags_busy.yaml", "robot_tags_idle.yaml",
+        "camera_busy.yaml", "camera_idle.yaml"}
 
 
 def test_the_machines_file_places_each_teams_nodes_and_the_mediator(placed_launch):
@@ -274,3 +286,166 @@ def test_generate_launch_prints_where_each_node_runs(tmp_path):
     assert rows["/mediator"] == "mediator (ops@192.168.10.3)"
     assert rows["/mock_transport"] == rows["/transfer_markers"] == "local"
     assert set(rows) == expected_nodes()
+
+
+# -- overhead cameras (localization:=camera) ------------------------------------------------
+
+CAMERA_NODES = ("overhead_camera/mock_overhead_camera", "ar_localization")
+
+
+def test_ground_truth_is_the_default_the_mocks_publish_the_robots_tf(default_launch):
+    _, config = default_launch
+    assert not [n for n in names(config) if n.endswith(CAMERA_NODES)]
+    for robot in ("bw1", "iw1", "iw2"):
+        assert config.params[f"/{robot}/mock_youbot/publish_tf"].value is True
+        assert config.params[f"/{robot}/driver/pit_stop_slot"].value == [0.0, 0.0]
+    assert config.params["/busy/executor/pose_source"].value == "tf"
+    assert not under(config, "/mock_transport/slots/")
+    assert config.params["/factory/robot_tf"].value == "the mocks (ground truth)"
+
+
+def test_cameras_run_per_team_on_its_machine_and_are_the_one_source_of_the_robots_tf(
+        camera_launch):
+    config = camera_launch
+    nodes = by_name(config)
+    assert names(config) == expected_nodes() | {f"/{t}/{n}" for t in ROBOTS for n in CAMERA_NODES}
+    for team in ROBOTS:
+        for node in CAMERA_NODES:
+            assert nodes[f"/{team}/{node}"].machine_name == team
+        # it deletes its share of the scenario once read: required, never respawned; the
+        # mock stands for hardware
+        assert nodes[f"/{team}/ar_localization"].required
+        assert not nodes[f"/{team}/ar_localization"].respawn
+        assert not nodes[f"/{team}/overhead_camera/mock_overhead_camera"].respawn
+        assert config.params[f"/{team}/executor/pose_source"].value == "robot_poses"
+        mock = f"/{team}/overhead_camera/mock_overhead_camera"
+        assert config.params[f"/{team}/ar_localization/camera_pose"].value == \
+            config.params[f"{mock}/camera_pose"].value
+    for robot in ("bw1", "iw1", "iw2"):
+        assert config.params[f"/{robot}/mock_youbot/publish_tf"].value is False
+    assert config.params["/factory/robot_tf"].value == "ar_localization per team (overhead cameras)"
+
+
+def test_a_placed_mock_camera_sees_its_whole_workspace(camera_launch, scenario):
+    config = camera_launch
+    for team in scenario.teams:
+        x, y, z, roll, pitch, yaw = config.params[f"/{team.name}/ar_localization/camera_pose"].value
+        ws = team.workspace
+        assert (x, y) == pytest.approx(ws.to_map((ws.width * ws.cell_size / 2,
+                                                  ws.height * ws.cell_size / 2)), abs=1e-3)
+        assert (roll, pitch) == pytest.approx((0.0, 1.5708), abs=1e-4)    # straight down
+        # 640 x 480 px at f = 500 px (the mock calibration), tags up to 0.15 m high: the grid
+        # and half a cell each side are in view (z is rounded to mm)
+        view = (z - 0.15 + 1e-3) / 500
+        assert view * 640 >= (ws.width + 1) * ws.cell_size
+        assert view * 480 >= (ws.height + 1) * ws.cell_size
+
+
+def test_each_camera_names_only_the_robots_that_can_stand_in_its_workspace(camera_launch):
+    config = camera_launch
+    # tiny_two_teams: every robot is a wet_worker, exchangeable: every team's camera may see
+    # each of them (a lent robot arrives in the borrower's pit stop)
+    tags = {"bw1": 1, "iw1": 2, "iw2": 3}
+    for team in ROBOTS:
+        assert {k: config.params[f"/{team}/ar_localization/robot_tags/{k}"].value
+                for k in under(config, f"/{team}/ar_localization/robot_tags/")} == tags
+        share = yaml.safe_load(config.params[f"/{team}/ar_localization/scenario_yaml"].value)
+        assert [t["name"] for t in share["teams"]] == [team]
+
+
+def test_robots_sharing_a_pit_stop_park_apart_with_cameras(camera_launch):
+    config = camera_launch
+    slots = {r: tuple(config.params[f"/mock_transport/slots/{r}"].value) for r in
+             ("bw1", "iw1", "iw2")}
+    assert len(set(slots.values())) == 3                 # each robot its own spot
+    for robot, slot in slots.items():
+        assert tuple(config.params[f"/{robot}/driver/pit_stop_slot"].value) == \
+            pytest.approx(slot)
+        assert max(abs(v) for v in slot) < 0.25          # within half a 0.5 m cell
+
+
+def test_private_team_data_stays_out_of_the_cameras_parameters(camera_launch):
+    """docs/security.md: a team's ar_localization and the floor's mock cameras get no other
+    team's toys, stages, obstacles or plan; the transport gets robot names and spots only."""
+    config = camera_launch
+    for team in ROBOTS:
+        for node in CAMERA_NODES:
+            keys = under(config, f"/{team}/{node}/")
+            assert not [k for k in keys if k.split("/")[0] in ("toys", "stages", "obstacles",
+                                                                 "plan", "teams")], node
+    assert {k.split("/")[0] for k in under(config, "/mock_transport/")} <= {"delay", "slots"}
+
+
+def test_the_cameras_file_gives_each_teams_camera(tmp_path, scenario):
+    cameras = tmp_path / "cameras.yaml"
+    cameras.write_text("busy: {camera_pose: [1.0, 0.5, 2.0, 0.0, 1.5708, 1.5708], "
+                       "camera_info_url: 'file:///etc/busy.yaml', device: /dev/video2}\n")
+    path = generate(tmp_path / "g", scenario, cameras=load_cameras(str(cameras), ["busy", "idle"]))
+    config = load(path, "localization:=camera")
+    assert config.params["/busy/ar_localization/camera_pose"].value == [1.0, 0.5, 2.0, 0.0, 1.5708,
+                                                                        1.5708]
+    assert config.params["/busy/overhead_camera/mock_overhead_camera/camera_info_url"].value == \
+        "file:///etc/busy.yaml"
+    # idle has no entry: placed above its workspace on mock hardware, refused on real
+    assert config.params["/idle/ar_localization/camera_pose"].value[2] > 1.0
+    result = run_roslaunch(tmp_path, "--nodes", path, "localization:=camera", "hardware:=real")
+    ours = [line for line in result.stderr.splitlines() if line.startswith("generate_launch:")]
+    assert result.returncode != 0 and len(ours) == 1
+    assert ours[0].startswith("generate_launch: hardware:=real localization:=camera: no camera "
+                              "for idle in the cameras file")
+
+
+def test_real_cameras_run_camera_node_restarted_by_respawn(tmp_path, scenario):
+    cameras = tmp_path / "cameras.yaml"
+    cameras.write_text("".join(
+        f"{t}: {{camera_pose: [1, 1, 2, 0, 1.5708, 1.5708], camera_info_url: 'file:///c.yaml', "
+        f"device: /dev/video0}}\n" for t in ROBOTS))
+    path = generate(tmp_path / "g", scenario, cameras=load_cameras(str(cameras), list(ROBOTS)))
+    config = load(path, "localization:=camera", "hardware:=real", "respawn:=true")
+    nodes = by_name(config)
+    for team in ROBOTS:
+        assert f"/{team}/overhead_camera/mock_overhead_camera" not in nodes
+        camera = nodes[f"/{team}/overhead_camera/camera_node"]
+        assert camera.respawn and not camera.required
+        assert config.params[f"/{team}/overhead_camera/camera_node/device"].value == "/dev/video0"
+    assert config.params["/factory/robot_tf"].value == "ar_localization per team (overhead cameras)"
+
+
+@pytest.mark.parametrize("text, message", [
+    ("team9: {camera_pose: [0, 0, 2, 0, 1.57, 0], camera_info_url: u}", ": team9: unknown team"),
+    ("busy: {camera_pose: [0, 0, 2], camera_info_url: u}", ": busy.camera_pose: [0, 0, 2]: give "
+                                                           "six numbers"),
+    ("busy: {device: /dev/video0}", ": busy: needs camera_pose"),
+    ("busy: [", ": not YAML"),
+])
+def test_a_bad_cameras_file_is_refused_with_one_line(tmp_path, text, message):
+    cameras = tmp_path / "cameras.yaml"
+    cameras.write_text(text)
+    with pytest.raises(LaunchError, match="^" + re.escape(f"{cameras}{message}")):
+        load_cameras(str(cameras), ["busy", "idle"])
+
+
+@pytest.mark.parametrize("settings, message", [
+    ({"localization": "gps"}, "localization:=gps: use one of ground_truth, camera"),
+    ({"localization": "camera", "untagged": ("w1", "w2")},
+     "localization:=camera needs a `tag:` on every robot; w1, w2 have none"),
+    ({"localization": "camera", "hardware": "real", "placed_cameras": ("team2",)},
+     "hardware:=real localization:=camera: no camera for team2 in the cameras file"),
+])
+def test_what_the_cameras_would_lack_is_refused(settings, message):
+    with pytest.raises(LaunchError, match=re.escape(message)):
+        LaunchSettings(**settings).check()
+    LaunchSettings(**{**settings, "localization": "ground_truth"}).check()   # without: fine
+
+
+def test_factory_launch_refuses_a_bad_cameras_file_with_one_line(tmp_path):
+    cameras = tmp_path / "cameras.yaml"
+    cameras.write_text("team9: {camera_pose: [0, 0, 2, 0, 1.57, 0], camera_info_url: u}\n")
+    result = run_roslaunch(tmp_path, "--nodes", "factory_bringup", "factory.launch",
+                           f"scenario:={TINY}", "localization:=camera", f"cameras:={cameras}")
+    assert result.returncode != 0
+    ours = [line for line in result.stderr.splitlines() if line.startswith("generate_launch:")]
+    assert ours == [f"generate_launch: {cameras}: team9: unknown team; the scenario's teams are "
+                    "busy, idle"]
+    assert "Traceback" not in result.stderr
+    assert not os.path.exists(tmp_path / "generated")          # nothing was written
