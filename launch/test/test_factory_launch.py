@@ -393,6 +393,15 @@ def test_the_cameras_file_gives_each_teams_camera(tmp_path, scenario):
     assert result.returncode != 0 and len(ours) == 1
     assert ours[0].startswith("generate_launch: hardware:=real localization:=camera: no camera "
                               "for idle in the cameras file")
+    # roslaunch shows who publishes the robots' tf when it parses the file
+    for args, source in ((["localization:=camera"], "ar_localization per team"),
+                         ([], "the mocks (ground truth)"),
+                         (["hardware:=real"], "nothing: the drivers run on odometry")):
+        result = run_roslaunch(tmp_path, "--nodes", path, *args)
+        assert result.returncode == 0, result.stderr
+        told = [line for line in result.stderr.splitlines() if line.startswith("factory: tf")]
+        assert len(told) == 1 and told[0].startswith(
+            f"factory: tf map -> <robot>/base_link from {source}"), result.stderr
 
 
 def test_real_cameras_run_camera_node_restarted_by_respawn(tmp_path, scenario):

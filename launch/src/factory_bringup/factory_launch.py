@@ -292,10 +292,20 @@ ARGS = (
                      "nothing on real hardware) | camera (each team's overhead camera and "
                      "ar_localization, includes/camera.launch)"),
 )
-# Who publishes tf map -> <robot>/base_link, as the generated file tells it (/factory/robot_tf).
-ROBOT_TF = ("$(eval 'ar_localization per team (overhead cameras)' if localization == "
-            "'camera' else ('the mocks (ground truth)' if hardware == 'mock' else "
-            "'nothing: the drivers run on odometry (localization:=camera localises them)'))")
+# Who publishes tf map -> <robot>/base_link: the generated file keeps it as /factory/robot_tf
+# and says it when roslaunch parses the file (generate_launch --check-options).
+ROBOT_TF_CAMERA = "ar_localization per team (overhead cameras)"
+ROBOT_TF_MOCK = "the mocks (ground truth)"
+ROBOT_TF_NONE = "nothing: the drivers run on odometry (localization:=camera localises them)"
+ROBOT_TF = (f"$(eval {ROBOT_TF_CAMERA!r} if localization == 'camera' else ({ROBOT_TF_MOCK!r} "
+            f"if hardware == 'mock' else {ROBOT_TF_NONE!r}))")
+
+
+def robot_tf_source(settings: LaunchSettings) -> str:
+    """Who publishes tf map -> <robot>/base_link with these options (as ROBOT_TF)."""
+    if settings.localization == "camera":
+        return ROBOT_TF_CAMERA
+    return ROBOT_TF_MOCK if settings.hardware == "mock" else ROBOT_TF_NONE
 
 
 def _when_camera(camera_value: str, otherwise: str) -> str:
