@@ -1,22 +1,24 @@
-% = MEDIATOR: FINDCOLLABORATION_n (Definition 1 of the seeds) ==================
-% in:  type/1, team/1, horizon/1, max_robots/2, delay/4, lend_earliest/4,
-%      borrow_latest/4
-% out: f/5   f(I,J,L,U,X): team I lends U robots of type X to team J at step L
+% = MEDIATOR: FINDCOLLABORATION_n (Definition 1 of the seeds) ==================================
+% in:  type/1, horizon/1, max_robots/2, lend_earliest/4, borrow_latest/4, bad_need/3,
+%      hint_lend/3, hint_need/3; per Hall cut C: hall_borrower/2, hall_lender/2, hall_delay/4
+% out: lend/4, need/4 (the lenders' and borrowers' choices; the transfers are a flow)
 %
-% A team with borrow_latest/4 facts for type X is in Borrowers_X and must be
-% served; a team with lend_earliest/4 facts for X is in Lenders_X and may lend.
-% The two sets are disjoint (the translator rejects a team in both).
+% The choices of Definition 1 that make it hard are discrete: which single type each lender
+% lends and each borrower takes, and how many (levels, below). Given them, finding the counts
+% f(i,j,x) is a transportation problem: lender i sends at most its level, at most max_robots(x)
+% to one borrower, only where its lend step plus Delay(i,j,x) meets the borrower's deadline, and
+% every borrower receives its level. factory_planning.collaboration solves that by max flow; when
+% it has no solution, the min cut names borrowers A of one type x whose demand exceeds what the
+% lenders can bring them, and the Hall condition of A (part hall_cut) rules out every choice
+% with that defect. docs/coordination.md proves the reductions and the cuts.
 %
-% Search space (docs/coordination.md proves each reduction):
-%   - W1: every transfer of lender I leaves at one step, the earliest step at
-%     which I can lend its total U_I, i.e. min{ Lend_earliest_{m,X}(I) : m >= U_I }.
-%   - W2: a lender picks the smallest "level" K >= U_I (K a count at which that
-%     earliest step changes); a borrower picks the largest level S <= its
-%     received total, with deadline max{ Borrow_latest_{m,X}(J) : m <= S }.
-%     Both functions are computed here, so inputs need not be monotone.
-%   - W3: robots are unary: give(I,J,X,N) = "I gives J at least N robots".
+%   - W1: every transfer of lender I leaves at one step, the earliest step at which I can lend
+%     its total, min{ Lend_earliest_{m,X}(I) : m >= total }.
+%   - W2: a lender picks a "level" K (a count at which that earliest step changes) and lends
+%     at most K; a borrower picks a level S with deadline max{ Borrow_latest_{m,X}(J) : m <= S }
+%     and receives at least S. Both functions are computed here, so inputs need not be monotone.
 
-% - Input ---------------------------------------------------------------------
+% - Input --------------------------------------------------------------------------------------
 lender(I,X)   :- lend_earliest(I,_,_,X).
 borrower(J,X) :- borrow_latest(J,_,_,X).
 lender(I)     :- lender(I,_).
@@ -32,56 +34,45 @@ borrow_by(J,X,S,D) :- borrower(J,X), max_robots(X,Mb), S = 1..Mb,
 % Levels: the largest K with a given lend step, the smallest S with a given deadline.
 lend_level(I,X,K,T) :- lend_by(I,X,K,T), not lend_by(I,X,K+1,T).
 need_level(J,X,S,D) :- borrow_by(J,X,S,D), not borrow_by(J,X,S-1,D).
-lend_prev(I,X,K,K0) :- lend_level(I,X,K,_),
-                       K0 = #max{ K1 : lend_level(I,X,K1,_), K1 < K }, K0 > 0.
-need_next(J,X,S,S1) :- need_level(J,X,S,_), max_robots(X,Mb),
-                       S1 = #min{ S2 : need_level(J,X,S2,_), S2 > S }, S1 <= Mb.
 
-% Pairs that some choice of levels could make meet in time (Def. 1(a): l + t <= latest).
-pair(I,J,X) :- lender(I,X), borrower(J,X), delay(I,J,X,Dt), horizon(H), Dt <= H,
-               T0 = #min{ T : lend_level(I,X,_,T) }, D0 = #max{ D : need_level(J,X,_,D) },
-               T0 + Dt <= D0.
-
-% - Choice --------------------------------------------------------------------
-% A lender lends at most one type, at one level; a borrower takes exactly one type.
+% - Choice -------------------------------------------------------------------------------------
+% A lender lends at most one type, at one level; a borrower takes exactly one type, at one level
+% (bad_need(J,X,S): no lenders could bring S robots of type X by that level's deadline even all
+% together, computed by the translator).
 { lend(I,X,K,T) : lend_level(I,X,K,T) } 1 :- lender(I).
-1 { need(J,X,S,D) : need_level(J,X,S,D) } 1 :- borrower(J).
-lends(I,X) :- lend(I,X,_,_).
-needs(J,X) :- need(J,X,_,_).
+1 { need(J,X,S,D) : need_level(J,X,S,D), not bad_need(J,X,S) } 1 :- borrower(J).
 
-% At most max_robots(X) robots of type X between two teams, in one batch.
-{ give(I,J,X,N) : N = 1..Mb } :- pair(I,J,X), max_robots(X,Mb).
-
-% - Constraints ---------------------------------------------------------------
-% unary counts: "at least N" implies "at least N-1"
-:- give(I,J,X,N), N > 1, not give(I,J,X,N-1).
-% only the lender's single type is lent (DESIGN §4: lenders lend at most one type)
-:- give(I,J,X,1), not lends(I,X).
-% only the borrower's single type is borrowed (DESIGN §4: borrowers take exactly one type)
-:- give(I,J,X,1), not needs(J,X).
-% Def. 1(a): lend step + Delay(I,J,X) <= the borrower's latest step for its level
-:- give(I,J,X,1), lend(I,X,_,T), need(J,X,_,D), delay(I,J,X,Dt), T + Dt > D.
-% Def. 1(a): the borrower receives at least the count of its level
-:- need(J,X,S,_), #count{ I,N : give(I,J,X,N) } < S.
-% Def. 1(b): the lender lends at most the count of its level
-:- lend(I,X,K,_), #count{ J,N : give(I,J,X,N) } > K.
-
-% symmetry breaking, for speed: a lender that lends nothing picks no level
-:- lend(I,X,_,_), not give(I,_,X,1).
-% symmetry breaking, for speed: the lender's level is the smallest that covers its total
-:- lend(I,X,K,_), lend_prev(I,X,K,K0), #count{ J,N : give(I,J,X,N) } <= K0.
-% symmetry breaking, for speed: the borrower's level is the largest its total reaches
-:- need(J,X,S,_), need_next(J,X,S,S1), #count{ I,N : give(I,J,X,N) } >= S1.
-
-% redundant: per type, borrowers' counts cannot exceed lenders' counts
+% - Constraints --------------------------------------------------------------------------------
+% Def. 1: a borrower of type X needs some lender of type X.
+lends_type(X) :- lend(_,X,_,_).
+:- need(_,X,_,_), not lends_type(X).
+% Def. 1 (Hall's condition for all borrowers of one type): they need no more robots than the
+% lenders of that type lend.
 :- type(X), #sum{ S,b,J : need(J,X,S,_); -K,l,I : lend(I,X,K,_) } > 0.
-% redundant: the same over all types
-:- #sum{ S,b,J : need(J,_,S,_); -K,l,I : lend(I,_,K,_) } > 0.
 % redundant: the least needs of all borrowers cannot exceed the largest offers of all lenders
 least_need(J,S) :- borrower(J), S = #min{ S1 : need_level(J,_,S1,_) }.
 most_lend(I,K)  :- lender(I), K = #max{ K1 : lend_level(I,_,K1,_) }.
 :- #sum{ S,b,J : least_need(J,S); -K,l,I : most_lend(I,K) } > 0.
 
-% - Output --------------------------------------------------------------------
-f(I,J,L,U,X) :- give(I,J,X,1), lend(I,X,_,L), U = #count{ N : give(I,J,X,N) }.
-#show f/5.
+% - Search hints -------------------------------------------------------------------------------
+% The translator's greedy split of supply and demand among the types (run with
+% --heuristic=Domain): without it the solver first puts most teams on one type and then spends
+% long repairing the balance (docs/coordination.md, "Solver configuration").
+#heuristic lend(I,X,K,T) : lend_level(I,X,K,T), hint_lend(I,X,K). [1,true]
+#heuristic lend(I,X,K,T) : lend_level(I,X,K,T), not hint_lend(I,X,K). [1,false]
+#heuristic need(J,X,S,D) : need_level(J,X,S,D), hint_need(J,X,S). [1,true]
+#heuristic need(J,X,S,D) : need_level(J,X,S,D), not hint_need(J,X,S). [1,false]
+
+#show lend/4.
+#show need/4.
+
+% - Hall cut -----------------------------------------------------------------------------------
+#program hall_cut(c,x).
+% Def. 1 (Hall's condition for the borrowers A of cut c that take type x): lender I reaches a
+% borrower J of A if it lends type x at a step T with T + Delay(I,J,x) <= J's deadline; it can
+% bring A at most its level K and at most max_robots(x) per borrower it reaches.
+hall_reach(c,I,J) :- hall_borrower(c,J), need(J,x,_,D), lend(I,x,_,T), hall_delay(c,I,J,Dt),
+                     T + Dt <= D.
+hall_brings(c,I,N) :- hall_lender(c,I), lend(I,x,K,_), max_robots(x,Mb), N = 1..K,
+                      #count{ J : hall_reach(c,I,J) } >= (N+Mb-1)/Mb.
+:- #sum{ S,J : hall_borrower(c,J), need(J,x,S,_) ; -1,I,N : hall_brings(c,I,N) } > 0.

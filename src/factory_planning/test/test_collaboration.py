@@ -16,7 +16,8 @@ import pytest
 from factory_planning import cli
 from factory_planning.bench.generators import generate_instance
 from factory_planning.collaboration import (CollaborationInputError, CollaborationInstance,
-                                            instance_facts, instance_from_dict, solve)
+                                            instance_facts, instance_from_dict, profiles,
+                                            solve, transport)
 from factory_planning.collaboration_check import check_collaboration
 from factory_planning.paths import mediator_encoding
 
@@ -133,25 +134,67 @@ def test_solver_matches_exhaustive_search(chunk: int) -> None:
     assert answers == {True, False}, "each chunk should contain both answers"
 
 
-def test_every_answer_set_is_a_collaboration() -> None:
-    # soundness of the whole encoding, not just of the first model clingo happens to find
+def master_choices(inst: CollaborationInstance) -> List[Any]:
+    """Every answer set of the ASP master (no Hall cuts): the lenders' and borrowers' choices
+    of type and level, as (lend, need) maps {team: (type, level, step)}."""
+    facts, teams = instance_facts(inst)
+    ctl = clingo.Control(["--models=0"], logger=lambda code, message: None)
+    ctl.load(str(mediator_encoding()))
+    ctl.add("base", [], facts)
+    ctl.ground([("base", [])])
+    models: List[Any] = []
+    ctl.solve(on_model=lambda m, found=models: found.append(m.symbols(shown=True)))
+    choices = []
+    for symbols in models:
+        lend: Dict[Any, Any] = {}
+        need: Dict[Any, Any] = {}
+        for sym in symbols:
+            team, x, level, step = (a.number for a in sym.arguments)
+            (lend if sym.name == "lend" else need)[teams[team]] = (inst.types[x], level, step)
+        choices.append((lend, need))
+    return choices
+
+
+def test_master_and_transport_are_sound_and_complete() -> None:
+    # Every answer set of the master whose flows meet every borrower gives a collaboration
+    # (soundness of the master, the flows and W1's lend step), and whenever one exists some
+    # answer set does (completeness: no constraint of the master loses a collaboration; the
+    # Hall cuts only steer the search to such an answer set).
     for seed in range(500, 620):
         data = random_small(seed)
         inst = instance_from_dict(data)
-        facts, teams = instance_facts(inst)
-        ctl = clingo.Control(["--models=0"], logger=lambda code, message: None)
-        ctl.load(str(mediator_encoding()))
-        ctl.add("base", [], facts)
-        ctl.ground([("base", [])])
-        models: List[Any] = []
-        ctl.solve(on_model=lambda m, found=models: found.append(m.symbols(shown=True)))
-        assert bool(models) == exhaustive_exists(data), f"seed {seed}"
-        for symbols in models:
+        lend_by = profiles(inst).lend_by
+        any_flow = False
+        for lend, need in master_choices(inst):
             rows = []
-            for sym in symbols:
-                i, j, step, count, x = (a.number for a in sym.arguments)
-                rows.append([teams[i], teams[j], step, count, inst.types[x]])
-            assert definition1_holds(data, as_map(rows)), f"seed {seed}: {rows}"
+            for x in inst.types:
+                flows, short = transport(inst, x, lend, need)
+                if flows is None:
+                    assert short, f"seed {seed}: a short flow names its Hall violators"
+                    break
+                rows += [(i, j, u, x) for i, j, u in flows]
+            else:
+                any_flow = True
+                total: Dict[Any, int] = {}
+                for i, _j, u, _x in rows:
+                    total[i] = total.get(i, 0) + u
+                f = [[i, j, lend_by[(i, x)][total[i] - 1], u, x] for i, j, u, x in rows]
+                assert definition1_holds(data, as_map(f)), f"seed {seed}: {f}"
+        assert any_flow == exhaustive_exists(data), f"seed {seed}"
+
+
+def test_hall_cuts_are_exercised_and_exact() -> None:
+    # instances whose first choice of types and levels has no flow: the solver adds Hall cuts
+    # and still agrees with the exhaustive search
+    with_cuts = 0
+    for seed in range(400):
+        data = random_small(seed)
+        result = solve(instance_from_dict(data))
+        assert result.exists == exhaustive_exists(data), f"seed {seed}"
+        if result.cuts:
+            with_cuts += 1
+            assert result.rounds > 1
+    assert with_cuts >= 5, "the random inputs should need Hall cuts now and then"
 
 
 def test_library_checker_agrees_with_definition() -> None:
@@ -317,14 +360,19 @@ def test_table2_writes_one_record_per_cell(tmp_path, capsys) -> None:
 
     out = tmp_path / "table2.json"
     records = bench_table2.run_table2(str(out), progress=io.StringIO(), teams=(2,),
-                                      max_robots=(2,), families=("generated",))
+                                      max_robots=(2,), families=("generated",),
+                                      large_teams=(64,), large_instances=2)
     table = capsys.readouterr().out
     assert "| 2 | 2 |" in table and "< 1e-6" in table
+    assert "| 64 | 2 |" in table and "load" in table         # large cell; self-describing
     data = json.loads(out.read_text())
     assert data["cells"] == json.loads(json.dumps(records))
+    assert data["machine"]["cores"] >= 1 and "load_before" in data
     assert [(r["n"], r["instances"]) for r in records] == [("1", 8), ("2", 16), ("4", 32),
-                                                           (">1", 48)]
-    for r in records:
+                                                           (">1", 48), ("4", 2)]
+    large = records[-1]
+    assert large["teams"] == 64 and large["verified"] and large["peak_rss_mb"] > 0
+    for r in records[:-1]:
         assert r["instances"] >= 2 * int(r["n"] if r["n"] != ">1" else 2)   # >= m̄·n
         assert 0 <= r["mean_s"] <= r["max_s"]
     assert (tmp_path / "table2.png").stat().st_size > 0

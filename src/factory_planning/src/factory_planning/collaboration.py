@@ -4,19 +4,25 @@ ROS-free. An instance lists, per robot type x, the bound max_robots[x] (m̄_x) o
 type x moved between two teams, the horizon l̄, the transfer delays and the teams' answers
 condensed into ``lend_earliest`` (Lend_earliest_{m,x}(i)) and ``borrow_latest``
 (Borrow_latest_{m,x}(j)). A team with borrow_latest rows is a borrower and must be served; a
-team with lend_earliest rows may lend; no team may be both. :func:`solve` runs
-``encodings/mediator/collaboration.lp`` through the clingo Python API. The independent check of
+team with lend_earliest rows may lend; no team may be both. :func:`solve` chooses types and
+levels with ``encodings/mediator/collaboration.lp`` through the clingo Python API, computes the
+transfers of each type as a max flow and adds Hall cuts to the ASP program until the flows
+meet every borrower's need or the program has no answer. The independent check of
 Definition 1 in plain Python is `collaboration_check.check_collaboration`; the benchmark's
 instance generators are in `bench.generators`. docs/coordination.md explains the semantics and
 the reductions the encoding uses.
 """
 from __future__ import annotations
 
+import bisect
 import time
 from dataclasses import dataclass, field
 from typing import Any, Dict, Iterable, List, Optional, Set, Tuple, Union
 
 import clingo
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import maximum_flow
 
 from factory_planning import limits
 from factory_planning.inputs import InputError, decode_utf8, describe, load_json, read_bytes
@@ -28,9 +34,9 @@ Transfer = Tuple[TeamId, TeamId, int, int, TypeId]   # (lender, borrower, step l
 
 REQUIRED_KEYS = ("types", "max_robots", "horizon", "delay", "lend_earliest", "borrow_latest")
 OPTIONAL_KEYS = ("teams",)
-# frumpy was 2-20x faster than the default on tight (supply = demand) instances and never slower
-# on generated ones (docs/coordination.md, "Solver configuration").
-SOLVER_OPTIONS = ("--configuration=frumpy",)
+# frumpy, with the master's #heuristic hints (Domain): docs/coordination.md, "Solver
+# configuration".
+SOLVER_OPTIONS = ("--configuration=frumpy", "--heuristic=Domain")
 
 
 class CollaborationInputError(InputError):
@@ -94,7 +100,9 @@ class CollaborationInstance:
 class CollaborationResult:
     exists: bool
     f: List[Transfer]
-    seconds: float        # [s] wall time of translation, grounding and solving
+    seconds: float        # [s] wall time of translation, grounding, solving and max flows
+    rounds: int = 1       # master solves (one more after each round of Hall cuts)
+    cuts: int = 0         # Hall cuts added
 
     def to_dict(self) -> Dict[str, Any]:
         return {"exists": self.exists, "f": [list(row) for row in self.f],
@@ -169,8 +177,8 @@ def instance_from_dict(data: Any, source: str = "<instance>") -> CollaborationIn
     teams = data.get("teams")
     if teams is not None and not isinstance(teams, list):
         fail("teams", f"found {_kind(teams)}; expected a list of team names")
-    if teams is not None and len(teams) > limits.MAX_TEAMS:
-        fail("teams", f"{len(teams)} teams (limit {limits.MAX_TEAMS})")
+    if teams is not None and len(teams) > limits.MAX_COLLABORATION_TEAMS:
+        fail("teams", f"{len(teams)} teams (limit {limits.MAX_COLLABORATION_TEAMS})")
     return CollaborationInstance(types=list(types), max_robots=max_robots,
                                  horizon=data["horizon"], delay=rows["delay"],
                                  lend_earliest=rows["lend_earliest"],
@@ -181,9 +189,11 @@ def instance_from_dict(data: Any, source: str = "<instance>") -> CollaborationIn
 _TYPE_RULE = f"a type is a string (at most {limits.MAX_NAME_LENGTH} characters) or an integer"
 _TEAM_RULE = f"a team is a string (at most {limits.MAX_NAME_LENGTH} characters) or an integer"
 _MAX_ROWS = {
-    "delay": limits.MAX_TEAMS * (limits.MAX_TEAMS - 1) * limits.MAX_ROBOT_TYPES,
-    "lend_earliest": limits.MAX_TEAMS * limits.MAX_ROBOT_TYPES * limits.MAX_TRANSFER_ROBOTS,
-    "borrow_latest": limits.MAX_TEAMS * limits.MAX_ROBOT_TYPES * limits.MAX_TRANSFER_ROBOTS}
+    "delay": limits.MAX_TRANSPORT_PAIRS,
+    "lend_earliest": (limits.MAX_COLLABORATION_TEAMS * limits.MAX_ROBOT_TYPES
+                      * limits.MAX_TRANSFER_ROBOTS),
+    "borrow_latest": (limits.MAX_COLLABORATION_TEAMS * limits.MAX_ROBOT_TYPES
+                      * limits.MAX_TRANSFER_ROBOTS)}
 _ROW_FORMS = {"delay": "lender, borrower, type, steps",
               "lend_earliest": "lender, count, type, step",
               "borrow_latest": "borrower, count, type, step"}
@@ -287,23 +297,125 @@ def _validate(inst: CollaborationInstance) -> None:
         fail("borrow_latest", f"team {describe(team)} also has lend_earliest rows; a team is "
                               "either a borrower (no to Q1) or a lender (yes to Q1), not both")
     teams = inst.all_teams()
-    if len(teams) > limits.MAX_TEAMS:
-        fail("teams", f"{len(teams)} teams in the rows (limit {limits.MAX_TEAMS})")
-    # give(i, j, x, n) is grounded per lender, borrower, type and count (collaboration.lp)
-    atoms = (len(roles["lend_earliest"]) * len(roles["borrow_latest"]) * len(inst.types)
-             * max([1] + [inst.max_robots[x] for x in inst.types]))
-    if atoms > limits.MAX_COLLABORATION_ATOMS:
-        fail("top level", f"lenders x borrowers x types x max_robots = {atoms} (limit "
-                          f"{limits.MAX_COLLABORATION_ATOMS}); split the instance")
+    if len(teams) > limits.MAX_COLLABORATION_TEAMS:
+        fail("teams", f"{len(teams)} teams in the rows (limit {limits.MAX_COLLABORATION_TEAMS})")
+    # the transportation step looks at every lender-borrower pair of a type (max flow)
+    pairs = len(roles["lend_earliest"]) * len(roles["borrow_latest"]) * len(inst.types)
+    if pairs > limits.MAX_TRANSPORT_PAIRS:
+        fail("top level", f"lenders x borrowers x types = {pairs} (limit "
+                          f"{limits.MAX_TRANSPORT_PAIRS}); split the instance")
 
 
 # --- solving ----------------------------------------------------------------------------------
+#
+# The discrete choices (which single type each lender lends and each borrower takes, and at
+# which level) are made by the ASP master `encodings/mediator/collaboration.lp`. Given them,
+# the counts f(i, j, x) form a transportation problem per type, solved by max flow (scipy); if
+# a type's flow falls short, the min cut names borrowers whose demand exceeds what the lenders
+# can bring them, and their Hall condition is added to the master as the program part
+# `hall_cut` (valid for every choice, so nothing is lost). docs/coordination.md proves it.
 
-def instance_facts(inst: CollaborationInstance) -> Tuple[str, List[TeamId]]:
-    """ASP facts of an instance; teams and types become their indices (0, 1, ...).
+
+@dataclass
+class Profiles:
+    """The effective functions of docs/coordination.md per (team, type): `lend_by[(i, x)][K-1]`
+    = LE*(i, x, K), the earliest step lending K robots (None: not within the horizon), and
+    `need_by[(j, x)][S-1]` = BL*(j, x, S), the deadline when receiving S (None: no row)."""
+    lend_by: Dict[Tuple[TeamId, TypeId], List[Optional[int]]]
+    need_by: Dict[Tuple[TeamId, TypeId], List[Optional[int]]]
+
+
+def profiles(inst: CollaborationInstance) -> Profiles:
+    rows: Dict[Tuple[TeamId, TypeId], Dict[int, int]] = {}
+    for i, m, x, step in inst.lend_earliest:
+        rows.setdefault((i, x), {})[m] = step
+    lend_by: Dict[Tuple[TeamId, TypeId], List[Optional[int]]] = {}
+    for (i, x), by_count in rows.items():
+        steps: List[Optional[int]] = []
+        best: Optional[int] = None
+        for k in range(inst.max_robots[x], 0, -1):       # LE*(K) = min over m >= K
+            if k in by_count and (best is None or by_count[k] < best):
+                best = by_count[k]
+            steps.append(best)
+        lend_by[(i, x)] = [s if s is not None and s <= inst.horizon else None
+                           for s in reversed(steps)]
+    rows = {}
+    for j, m, x, step in inst.borrow_latest:
+        rows.setdefault((j, x), {})[m] = step
+    need_by: Dict[Tuple[TeamId, TypeId], List[Optional[int]]] = {}
+    for (j, x), by_count in rows.items():
+        deadlines: List[Optional[int]] = []
+        best = None
+        for s in range(1, inst.max_robots[x] + 1):       # BL*(S) = max over m <= S
+            if s in by_count and (best is None or by_count[s] > best):
+                best = by_count[s]
+            deadlines.append(best)
+        need_by[(j, x)] = deadlines
+    return Profiles(lend_by, need_by)
+
+
+def unreachable_needs(inst: CollaborationInstance, prof: Profiles
+                      ) -> List[Tuple[TeamId, TypeId, int]]:
+    """(j, x, S): fewer than S robots of type x could reach j by BL*(j, x, S) even if every
+    lender of x sent min(m̄_x, the most it can lend by that deadline minus the delay). Such a
+    level is never part of a collaboration (an input-level necessary condition)."""
+    steps_of: Dict[TypeId, List[Tuple[TeamId, List[int]]]] = {}
+    for (i, x), steps in prof.lend_by.items():
+        defined = [s for s in steps if s is not None]         # non-decreasing in K
+        if defined:
+            steps_of.setdefault(x, []).append((i, defined))
+    unreachable = []
+    for (j, x), deadlines in prof.need_by.items():
+        for s, deadline in enumerate(deadlines, start=1):
+            if deadline is None:
+                continue
+            reach = 0
+            for i, defined in steps_of.get(x, ()):
+                dt = inst.delay_of(i, j, x)
+                if dt is not None:
+                    reach += min(inst.max_robots[x], bisect.bisect_right(defined, deadline - dt))
+                    if reach >= s:
+                        break
+            if reach < s:
+                unreachable.append((j, x, s))
+    return unreachable
+
+
+def search_hints(inst: CollaborationInstance, prof: Profiles
+                 ) -> Tuple[List[Tuple[TeamId, TypeId, int]], List[Tuple[TeamId, TypeId, int]]]:
+    """A greedy split of supply and demand among the types, only to steer the search (the
+    master's #heuristic): each lender its largest offer; the borrowers, fewest options first,
+    the type with the most supply left over. Returns (lenders' (i, x, K), borrowers' (j, x, S))."""
+    offer: Dict[TeamId, Tuple[TypeId, int]] = {}
+    for (i, x), steps in prof.lend_by.items():
+        k = max((n for n, s in enumerate(steps, start=1) if s is not None), default=0)
+        if k and (i not in offer or k > offer[i][1]):
+            offer[i] = (x, k)
+    left = {x: 0 for x in inst.types}
+    for x, k in offer.values():
+        left[x] += k
+    options: Dict[TeamId, List[Tuple[TypeId, int]]] = {}
+    for (j, x), deadlines in prof.need_by.items():
+        s = next((n for n, d in enumerate(deadlines, start=1) if d is not None), None)
+        if s is not None:
+            options.setdefault(j, []).append((x, s))
+    order = {x: k for k, x in enumerate(inst.types)}
+    needs = []
+    for j, choices in sorted(options.items(), key=lambda item: len(item[1])):
+        x, s = max(choices, key=lambda c: (left[c[0]] - c[1], -order[c[0]]))
+        left[x] -= s
+        needs.append((j, x, s))
+    return [(i, x, k) for i, (x, k) in offer.items()], needs
+
+
+def instance_facts(inst: CollaborationInstance, prof: Optional[Profiles] = None
+                   ) -> Tuple[str, List[TeamId]]:
+    """ASP facts of the master; teams and types become their indices (0, 1, ...). Delays are
+    not facts: only the transportation step and the Hall cuts use them.
 
     Returns the program text and the team list whose positions are the team indices.
     """
+    prof = prof or profiles(inst)
     teams = inst.all_teams()
     team_index = {team: k for k, team in enumerate(teams)}
     type_index = {x: k for k, x in enumerate(inst.types)}
@@ -311,43 +423,148 @@ def instance_facts(inst: CollaborationInstance) -> Tuple[str, List[TeamId]]:
     lines.append("% robot types")
     for x in inst.types:
         lines.append(f"type({type_index[x]}). max_robots({type_index[x]},{inst.max_robots[x]}).")
-    lines.append("% teams")
-    for team in teams:
-        lines.append(f"team({team_index[team]}).")
-    lines.append("% delays")
-    for i, j, x, t in inst.delay:
-        lines.append(f"delay({team_index[i]},{team_index[j]},{type_index[x]},{t}).")
     lines.append("% lenders")
     for i, m, x, step in inst.lend_earliest:
         lines.append(f"lend_earliest({team_index[i]},{m},{step},{type_index[x]}).")
     lines.append("% borrowers")
     for j, m, x, step in inst.borrow_latest:
         lines.append(f"borrow_latest({team_index[j]},{m},{step},{type_index[x]}).")
+    lines.append("% need levels no lenders can meet, even all together")
+    for j, x, s in unreachable_needs(inst, prof):
+        lines.append(f"bad_need({team_index[j]},{type_index[x]},{s}).")
+    lines.append("% search hints")
+    lends, needs = search_hints(inst, prof)
+    for i, x, k in lends:
+        lines.append(f"hint_lend({team_index[i]},{type_index[x]},{k}).")
+    for j, x, s in needs:
+        lines.append(f"hint_need({team_index[j]},{type_index[x]},{s}).")
     return "\n".join(lines) + "\n", teams
+
+
+Choice = Tuple[TypeId, int, int]      # (type, level, lend step / deadline)
+
+
+def transport(inst: CollaborationInstance, x: TypeId, lend: Dict[TeamId, Choice],
+              need: Dict[TeamId, Choice]
+              ) -> Tuple[Optional[List[Tuple[TeamId, TeamId, int]]], List[TeamId]]:
+    """The transportation problem of type x for the master's choices, by max flow: lenders send
+    at most their level, at most m̄_x to one borrower, only where lend step + delay meets the
+    borrower's deadline; every borrower must receive its level. Returns ([(i, j, u)], []) or,
+    when the flow falls short, (None, A): the borrowers outside the residual graph's source
+    side, whose demand exceeds what the lenders can bring them (Hall's condition fails)."""
+    lenders = [i for i, choice in lend.items() if choice[0] == x]
+    borrowers = [j for j, choice in need.items() if choice[0] == x]
+    if not borrowers:
+        return [], []
+    mb = inst.max_robots[x]
+    first = 2 + len(lenders)                       # node 0 source, 1 sink, lenders, borrowers
+    tails, heads, caps = [], [], []
+    for a, i in enumerate(lenders):
+        tails.append(0)
+        heads.append(2 + a)
+        caps.append(lend[i][1])
+    for b, j in enumerate(borrowers):
+        tails.append(first + b)
+        heads.append(1)
+        caps.append(need[j][1])
+    for a, i in enumerate(lenders):
+        for b, j in enumerate(borrowers):
+            dt = inst.delay_of(i, j, x)
+            if dt is not None and lend[i][2] + dt <= need[j][2]:
+                tails.append(2 + a)
+                heads.append(first + b)
+                caps.append(mb)
+    size = first + len(borrowers)
+    graph = csr_matrix((np.array(caps, dtype=np.int32), (tails, heads)), shape=(size, size))
+    flow = maximum_flow(graph, 0, 1).flow.tocoo()
+    used = {(int(r), int(c)): int(v) for r, c, v in zip(flow.row, flow.col, flow.data) if v > 0}
+    received = sum(used.get((first + b, 1), 0) for b in range(len(borrowers)))
+    if received == sum(need[j][1] for j in borrowers):
+        return [(lenders[r - 2], borrowers[c - first], v) for (r, c), v in sorted(used.items())
+                if 2 <= r < first and c >= first], []
+    residual: Dict[int, List[int]] = {}
+    for u, v, c in zip(tails, heads, caps):
+        f = used.get((u, v), 0)
+        if c > f:
+            residual.setdefault(u, []).append(v)
+        if f > 0:
+            residual.setdefault(v, []).append(u)
+    reached, stack = {0}, [0]
+    while stack:
+        for v in residual.get(stack.pop(), ()):
+            if v not in reached:
+                reached.add(v)
+                stack.append(v)
+    return None, [j for b, j in enumerate(borrowers) if first + b not in reached]
 
 
 def solve(inst: CollaborationInstance, encoding: Optional[str] = None) -> CollaborationResult:
     """Find an n·m̄·l̄-collaboration, or report that none exists (exists=False, f=[])."""
     start = time.perf_counter()
-    facts, teams = instance_facts(inst)
-    # Info messages (e.g. delay/4 absent) are expected for small instances.
+    prof = profiles(inst)
+    facts, teams = instance_facts(inst, prof)
+    team_index = {team: k for k, team in enumerate(teams)}
+    type_index = {x: k for k, x in enumerate(inst.types)}
+    # Info messages (e.g. bad_need/3 absent) are expected.
     ctl = clingo.Control(["--models=1", *SOLVER_OPTIONS], logger=lambda code, message: None)
     # Control.load took ~11 ms per call here, Control.add of the same text ~0.5 ms.
     with open(encoding or mediator_encoding(), encoding="utf-8") as stream:
         ctl.add("base", [], stream.read())
     ctl.add("base", [], facts)
     ctl.ground([("base", [])])
-    rows: List[Transfer] = []
+    lenders_of: Dict[TypeId, List[TeamId]] = {}
+    for i, x in prof.lend_by:
+        lenders_of.setdefault(x, []).append(i)
+    rounds = cuts = 0
+    rows: List[Tuple[TeamId, TeamId, int, TypeId]] = []
     found = False
-    with ctl.solve(yield_=True) as handle:
-        for model in handle:
+    while not found:
+        rounds += 1
+        symbols = None
+        with ctl.solve(yield_=True) as handle:
+            for model in handle:
+                symbols = model.symbols(shown=True)
+                break
+        if symbols is None:
+            break                                  # no choice meets every Hall condition
+        lend: Dict[TeamId, Choice] = {}
+        need: Dict[TeamId, Choice] = {}
+        for sym in symbols:
+            team, x, level, step = (a.number for a in sym.arguments)
+            (lend if sym.name == "lend" else need)[teams[team]] = (inst.types[x], level, step)
+        rows, parts = [], []
+        for x in inst.types:
+            flows, short = transport(inst, x, lend, need)
+            if flows is not None:
+                rows += [(i, j, u, x) for i, j, u in flows]
+                continue
+            cuts += 1
+            facts = [f"hall_borrower({cuts},{team_index[j]})." for j in short]
+            for i in lenders_of.get(x, ()):
+                delays = [(j, inst.delay_of(i, j, x)) for j in short]
+                delays = [(j, dt) for j, dt in delays if dt is not None]
+                if delays:
+                    facts.append(f"hall_lender({cuts},{team_index[i]}).")
+                    facts += [f"hall_delay({cuts},{team_index[i]},{team_index[j]},{dt})."
+                              for j, dt in delays]
+            ctl.add(f"hall_facts_{cuts}", [], "\n".join(facts))
+            parts += [(f"hall_facts_{cuts}", []),
+                      ("hall_cut", [clingo.Number(cuts), clingo.Number(type_index[x])])]
+        if parts:
+            ctl.ground(parts)
+        else:
             found = True
-            for sym in model.symbols(shown=True):
-                i, j, step, count, x = (a.number for a in sym.arguments)
-                rows.append((teams[i], teams[j], step, count, inst.types[x]))
-            break
-    rows.sort(key=lambda r: (teams.index(r[0]), teams.index(r[1]), inst.types.index(r[4])))
-    return CollaborationResult(exists=found, f=rows, seconds=time.perf_counter() - start)
+    f: List[Transfer] = []
+    if found:
+        total: Dict[TeamId, int] = {}
+        for i, _j, u, _x in rows:
+            total[i] = total.get(i, 0) + u
+        for i, j, u, x in rows:        # W1: all of i's transfers at the step for its total
+            step = prof.lend_by[(i, x)][total[i] - 1]
+            f.append((i, j, step, u, x))
+        f.sort(key=lambda r: (team_index[r[0]], team_index[r[1]], type_index[r[4]]))
+    return CollaborationResult(exists=found, f=f, seconds=time.perf_counter() - start,
+                               rounds=rounds, cuts=cuts)
 
 
 # --- helpers ----------------------------------------------------------------------------------

@@ -22,8 +22,6 @@ MAX_SCENARIO_BYTES = 4 * 1024 * 1024
 # A plan holds at most (robots + borrowed) x makespan actions of ~70 bytes each; 64 MiB covers
 # a full 64-team factory of long plans.
 MAX_PLAN_BYTES = 64 * 1024 * 1024
-# Collaboration instances hold a few rows per team, type and count.
-MAX_INSTANCE_BYTES = 16 * 1024 * 1024
 # Nesting of lists and maps: a scenario is 6 levels deep, a plan 5. Deeper input is malformed
 # and would make the recursive YAML/JSON constructors fail (RecursionError).
 MAX_NESTING_DEPTH = 20
@@ -77,8 +75,15 @@ MAX_GROUND_ATOMS = 2_000_000
 MAX_TRANSFERS = MAX_TEAMS * (MAX_TEAMS - 1)
 
 # -- coordination -------------------------------------------------------------------------------
-# FINDCOLLABORATION grounds give(i, j, x, n) for every pair of teams, type and count.
-MAX_COLLABORATION_ATOMS = 262_144
+# FINDCOLLABORATION's ASP master grounds atoms per team, type and count only; the transportation
+# step (max flow) and the Hall cuts look at lender-borrower pairs of one type, so pairs bound
+# its time and memory: 1024 teams with 4 types (~10^6 pairs) take under a second and 1 GB
+# (docs/benchmarks.md, Table II). Instances come from the mediator (one row set per team) or
+# from `cogfactory collaborate` files, which may describe more teams than a scenario holds.
+MAX_COLLABORATION_TEAMS = 2_048
+MAX_TRANSPORT_PAIRS = 4_194_304       # lenders x borrowers x types
+# A delay row per lender, borrower and type: 1024 teams with 4 types write ~35 MB of JSON.
+MAX_INSTANCE_BYTES = 64 * 1024 * 1024
 
 # -- services and CLI ---------------------------------------------------------------------------
 # Questions in one query_batch request: the mediator asks at most one per type, count and

@@ -14,8 +14,8 @@ def generate_instance(num_teams: int, num_types: int, max_robots: int, seed: int
 
     Lend_earliest_{m,x} is non-decreasing in m (lending more is harder) and defined up to the
     robots a lender can spare; Borrow_latest_{m,x} is non-decreasing in m (more help may arrive
-    later) and defined from the fewest robots that help. Delays are given for every ordered pair
-    of teams and type, as a scenario's transfer section does.
+    later) and defined from the fewest robots that help. Delays are given for every lender,
+    borrower and type (the pairs that can transfer).
     """
     rng = random.Random(seed)
     types = [f"type{k + 1}" for k in range(num_types)]
@@ -42,7 +42,14 @@ def generate_instance(num_teams: int, num_types: int, max_robots: int, seed: int
                         break
                     lend_rows.append((team, m, x, step))
                     step += rng.randint(0, 3)
-    delays = [(i, j, x, rng.randint(1, 4)) for i in teams for j in teams if i != j for x in types]
+    # A delay is drawn for every ordered pair and type (the stream of random numbers, and so
+    # every instance, is the one the benchmark has always used), but only lender -> borrower
+    # delays are kept: no other pair can transfer, and 1024 teams would otherwise hold 4
+    # million rows.
+    delays = [(i, j, x, t) for i, j, x, t in
+              ((i, j, x, rng.randint(1, 4)) for i in teams for j in teams if i != j
+               for x in types)
+              if i not in borrowers and j in borrowers]
     return CollaborationInstance(types=types, max_robots={x: max_robots for x in types},
                                  horizon=horizon, delay=delays, lend_earliest=lend_rows,
                                  borrow_latest=need_rows, teams=teams,
@@ -83,7 +90,7 @@ def generate_tight_instance(num_teams: int, num_types: int, max_robots: int,
     lend_rows = [(i, m, x, 0) for i in lenders for x in subset() for m in range(1, spare[i] + 1)]
     need_rows = [(j, m, x, horizon) for j in borrowers for x in subset()
                  for m in range(need[j], max_robots + 1)]
-    delays = [(i, j, x, 1) for i in teams for j in teams if i != j for x in types]
+    delays = [(i, j, x, 1) for i in lenders for j in borrowers for x in types]
     return CollaborationInstance(types=types, max_robots={x: max_robots for x in types},
                                  horizon=horizon, delay=delays, lend_earliest=lend_rows,
                                  borrow_latest=need_rows, teams=teams,

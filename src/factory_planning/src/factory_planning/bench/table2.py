@@ -9,28 +9,38 @@ Two instance families: "generated" (bench.generators.generate_instance, shaped l
 answers) and "tight" (bench.generators.generate_tight_instance: time never binds and total supply
 equals total demand, so only the split among types decides; the hard core of the problem).
 
+Past the seed's 16 teams: 64, 256 and 1024 teams with m̄ = 4 and n = 4 (`LARGE_TEAMS`), m̄·n =
+16 instances per cell (the seed's minimum), each generated and solved in a child process of its
+own that reports its CPU seconds and its peak resident memory (instance included); every answer
+is checked against Definition 1 by `collaboration_check` (the "verified" column).
+
     python -m factory_planning.bench.table2 [--json FILE] [--png FILE]
 """
 from __future__ import annotations
 
 import argparse
-import datetime
 import json
+import multiprocessing
 import os
-import platform
+import resource
 import statistics
 import sys
 import time
 from typing import Any, Dict, List, Optional, Sequence, TextIO, Tuple
 
+from factory_planning.bench import context
 from factory_planning.bench.generators import generate_instance, generate_tight_instance
 from factory_planning.collaboration import solve
+from factory_planning.collaboration_check import check_collaboration
 
 TEAMS = (2, 4, 8, 16)
 MAX_ROBOTS = (2, 4)
 TYPES = (1, 2, 4)
 INSTANCES_PER_MN = 4          # instances per cell = 4·m̄·n
 FAMILIES = {"generated": generate_instance, "tight": generate_tight_instance}
+LARGE_TEAMS = (64, 256, 1024)  # with m̄ = 4 and n = 4 only, m̄·n instances per cell
+LARGE_MAX_ROBOTS = 4
+LARGE_TYPES = 4
 
 # Seed Table II, CPU seconds on a 16-core server: (teams, m̄) -> (n = 1, n > 1).
 # 0.0 stands for the seed's "< 1e-6".
@@ -63,6 +73,47 @@ def run_cell(teams: int, max_robots: int, types: int, instances: int,
     return _record(family, teams, max_robots, str(types), cpu, wall, found)
 
 
+def _large_instance(family: str, teams: int, k: int, connection: Any) -> None:
+    """Child process: generate and solve one instance, send back what it measured."""
+    inst = FAMILIES[family](teams, LARGE_TYPES, LARGE_MAX_ROBOTS,
+                            instance_seed(teams, LARGE_MAX_ROBOTS, LARGE_TYPES, k))
+    start = time.process_time()
+    result = solve(inst)
+    cpu = time.process_time() - start
+    verified = not result.exists or check_collaboration(inst, result.f) == []
+    connection.send((cpu, result.seconds, result.exists, verified, result.rounds, result.cuts,
+                     resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024))
+    connection.close()
+
+
+def run_large_cell(teams: int, family: str = "generated",
+                   instances: int = LARGE_MAX_ROBOTS * LARGE_TYPES) -> Dict[str, Any]:
+    cpu: List[float] = []
+    wall: List[float] = []
+    found = rounds = cuts = 0
+    rss: List[float] = []
+    verified = True
+    fork = multiprocessing.get_context("fork")
+    for k in range(instances):
+        parent, child = fork.Pipe(duplex=False)
+        process = fork.Process(target=_large_instance, args=(family, teams, k, child))
+        process.start()
+        child.close()
+        c, w, exists, ok, r, n_cuts, peak = parent.recv()
+        process.join()
+        cpu.append(c)
+        wall.append(w)
+        found += exists
+        verified = verified and ok
+        rounds = max(rounds, r)
+        cuts += n_cuts
+        rss.append(peak)
+    record = _record(family, teams, LARGE_MAX_ROBOTS, str(LARGE_TYPES), cpu, wall, found)
+    record.update(peak_rss_mb=round(max(rss), 1), max_rounds=rounds, hall_cuts=cuts,
+                  verified=verified)
+    return record
+
+
 def _record(family: str, teams: int, max_robots: int, n: str, cpu: Sequence[float],
             wall: Sequence[float], found: int) -> Dict[str, Any]:
     seed = SEED_TABLE2.get((teams, max_robots))
@@ -78,11 +129,18 @@ def _record(family: str, teams: int, max_robots: int, n: str, cpu: Sequence[floa
 def run_table2(json_path: Optional[str] = None, progress: TextIO = sys.stderr,
                png_path: Optional[str] = None, teams: Sequence[int] = TEAMS,
                max_robots: Sequence[int] = MAX_ROBOTS,
-               families: Sequence[str] = tuple(FAMILIES)) -> List[Dict[str, Any]]:
+               families: Sequence[str] = tuple(FAMILIES),
+               large_teams: Sequence[int] = LARGE_TEAMS,
+               large_instances: int = LARGE_MAX_ROBOTS * LARGE_TYPES) -> List[Dict[str, Any]]:
     """Run every cell, print the tables to stdout, write JSON (and the PNG chart) if asked.
 
-    Returns one record per cell: n is "1", "2", "4", or ">1" (n = 2 and 4 pooled).
+    Returns one record per cell: n is "1", "2", "4", or ">1" (n = 2 and 4 pooled); the large
+    cells (n = 4, m̄ = 4) also carry peak_rss_mb, max_rounds, hall_cuts and verified.
     """
+    load_before = context.load_average()
+    print("table2: " + context.describe({"instances per cell": f"{INSTANCES_PER_MN}·m̄·n "
+                                         f"(large cells m̄·n)", "T_coord": "CPU s of solve"}),
+          flush=True)
     records: List[Dict[str, Any]] = []
     for family in families:
         for t in teams:
@@ -99,13 +157,31 @@ def run_table2(json_path: Optional[str] = None, progress: TextIO = sys.stderr,
                           f"{rec['collaborations']} with a collaboration", file=progress,
                           flush=True)
                 records.append(_pool(family, t, mb, pooled))
+        for t in large_teams:
+            rec = run_large_cell(t, family, large_instances)
+            records.append(rec)
+            print(f"table2 {family}: teams {t:4d}, m̄ {LARGE_MAX_ROBOTS}, n {LARGE_TYPES}: "
+                  f"{rec['instances']} instances, mean {rec['mean_s']:.4f} s, max "
+                  f"{rec['max_s']:.4f} s, peak {rec['peak_rss_mb']:.0f} MB, "
+                  f"{rec['collaborations']} with a collaboration"
+                  f"{'' if rec['verified'] else ', SOME FAIL THE CHECK'}", file=progress,
+                  flush=True)
     for family in families:
-        print(f"\nT_coord [CPU s], {family} instances\n")
-        print(format_table([r for r in records if r["family"] == family]))
+        seed_cells = [r for r in records if r["family"] == family and "peak_rss_mb" not in r]
+        if seed_cells:
+            print(f"\nT_coord [CPU s], {family} instances\n")
+            print(format_table(seed_cells))
+        large = [r for r in records if r["family"] == family and "peak_rss_mb" in r]
+        if large:
+            print(f"\nPast the seed: m̄ = {LARGE_MAX_ROBOTS}, n = {LARGE_TYPES}, {family} "
+                  "instances\n")
+            print(format_large_table(large))
+    print(f"\ntable2: load average {load_before} before, {context.load_average()} after")
     if json_path:
         with open(json_path, "w", encoding="utf-8") as stream:
-            json.dump({"benchmark": "table2", "machine": machine(), "cells": records}, stream,
-                      indent=1)
+            json.dump({"benchmark": "table2", "machine": context.machine(),
+                       "load_before": load_before, "load_after": context.load_average(),
+                       "cells": records}, stream, indent=1)
         print(f"table2: wrote {json_path}", file=progress)
         png_path = png_path or os.path.splitext(json_path)[0] + ".png"
     if png_path:
@@ -125,22 +201,6 @@ def _pool(family: str, teams: int, max_robots: int,
                mean_s=mean, max_s=max(c["max_s"] for c in cells), mean_wall_s=mean_wall,
                max_wall_s=max(c["max_wall_s"] for c in cells))
     return rec
-
-
-def machine() -> Dict[str, Any]:
-    return {"cores": os.cpu_count(), "processor": _cpu_model(), "python": platform.python_version(),
-            "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
-
-
-def _cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as stream:
-            for line in stream:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def _seed_text(value: Optional[float]) -> str:
@@ -165,6 +225,19 @@ def format_table(records: List[Dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def format_large_table(records: List[Dict[str, Any]]) -> str:
+    """Markdown: per team count, mean / max CPU seconds, peak memory, Hall cuts, answers."""
+    lines = ["| teams | instances | mean / max CPU s | mean / max wall s | peak MB | max rounds "
+             "| Hall cuts | with collaboration | verified |",
+             "|---:|---:|---:|---:|---:|---:|---:|---:|:---|"]
+    for r in sorted(records, key=lambda r: r["teams"]):
+        lines.append(f"| {r['teams']} | {r['instances']} | {r['mean_s']:.3f} / {r['max_s']:.3f} "
+                     f"| {r['mean_wall_s']:.3f} / {r['max_wall_s']:.3f} | {r['peak_rss_mb']:.0f} "
+                     f"| {r['max_rounds']} | {r['hall_cuts']} | {r['collaborations']}/"
+                     f"{r['instances']} | {'yes' if r['verified'] else 'NO'} |")
+    return "\n".join(lines)
+
+
 def plot(records: List[Dict[str, Any]], png_path: str) -> None:
     """Mean T_coord against teams, ours (solid) and the seed's (dashed), one panel per m̄.
 
@@ -180,7 +253,7 @@ def plot(records: List[Dict[str, Any]], png_path: str) -> None:
         for n, colour in (("1", "tab:blue"), (">1", "tab:red")):
             mine = sorted((r["teams"], r["mean_s"], r["max_s"]) for r in records
                           if r["max_robots"] == mb and r["n"] == n
-                          and r["family"] == "generated")
+                          and r["family"] == "generated" and "peak_rss_mb" not in r)
             if not mine:
                 continue
             xs = [m[0] for m in mine]
@@ -197,10 +270,19 @@ def plot(records: List[Dict[str, Any]], png_path: str) -> None:
         if tight:
             ax.plot([t[0] for t in tight], [max(t[1], floor) for t in tight], "D-",
                     color="tab:green", label="this machine, tight, n > 1 (mean)")
+        large = sorted((r["teams"], r["mean_s"], r["max_s"]) for r in records
+                       if r["max_robots"] == mb and "peak_rss_mb" in r
+                       and r["family"] == "generated")
+        if large:
+            ax.plot([r[0] for r in large], [max(r[1], floor) for r in large], "o-",
+                    color="tab:purple", label="this machine, n = 4, past the seed (mean)")
+            ax.plot([r[0] for r in large], [max(r[2], floor) for r in large], "v:",
+                    color="tab:purple", alpha=0.6, label="this machine, n = 4 (max)")
+        ticks = sorted({r["teams"] for r in records})
         ax.set_xscale("log", base=2)
         ax.set_yscale("log")
-        ax.set_xticks(list(TEAMS))
-        ax.set_xticklabels([str(t) for t in TEAMS])
+        ax.set_xticks(ticks)
+        ax.set_xticklabels([str(t) for t in ticks])
         ax.set_xlabel("teams")
         ax.set_ylabel("T_coord [s, CPU]")
         ax.set_title(f"FINDCOLLABORATION_n, m̄ = {mb}")
@@ -215,8 +297,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", help="write one record per cell to this file")
     parser.add_argument("--png", help="chart path (default: next to --json)")
+    parser.add_argument("--no-large", action="store_true",
+                        help="only the seed's cells (2-16 teams), not 64/256/1024")
     args = parser.parse_args(argv)
-    run_table2(args.json, png_path=args.png)
+    run_table2(args.json, png_path=args.png, large_teams=() if args.no_large else LARGE_TEAMS)
     return 0
 
 
