@@ -12,6 +12,8 @@
   <exec_depend>factory_encodings</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>factory_feasibility</test_depend>
 </package>

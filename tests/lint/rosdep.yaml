@@ -34,6 +34,8 @@ python3-pytest:
   debian: [python3-pytest]
 python3-rospkg:
   debian: [python3-rospkg]
+python3-scipy:
+  debian: [python3-scipy]
 python3-setuptools:
   debian: [python3-setuptools]
 python3-yaml:
