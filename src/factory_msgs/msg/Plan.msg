@@ -7,5 +7,8 @@ Commitment[] commitments  # lend/borrow commitments the plan respects
 TimedAction[] actions # sorted by t, then robot
 string[] cost_names   # secondary costs reported, e.g. actions, early, fuel, time
 float64[] cost_values # value of each cost in cost_names (same order)
+bool optimal          # makespan and secondary cost proven optimal
+float64[] cost_bounds # if not optimal: the best lower bound of each cost in cost_names (same order)
+float64 cost_cap_s    # [s] time cap of the cost optimisation (0: none)
 string[] robots       # the team's own robots (its scenario entry, lent ones included); empty if unknown
 string[] robot_types  # type of each robot in `robots` (same order); the executor checks lends against them

@@ -328,6 +328,73 @@ def test_secondary_optimisation_improves_its_cost(cost):
     assert optimised.all_costs[cost] < baseline.all_costs[cost]
 
 
+BOUND_CASES = {
+    "slack": SLACK,
+    "battery": dict(width=3, height=2, toys=[{"id": "t1", "slot": 2}], max_makespan=12,
+                    robots=[{"name": "w1", "type": WET, "start": [1, 2], "battery": 3},
+                            {"name": "c1", "type": "charger", "start": [3, 1]}]),
+    "borrow": dict(width=4, height=2, max_makespan=10, robots=[{"name": "d1", "type": DRY,
+                                                                  "start": [2, 1]}],
+                   toys=[{"id": "t1", "slot": 3}, {"id": "t2", "slot": 4}]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BOUND_CASES))
+def test_action_bounds_keep_the_optimum(case):
+    # optimize-actions.lp counts actions per robot with redundant lower bounds; the optimum
+    # must equal that of a plain #minimize over the actions (the bounds cut no optimal plan)
+    from factory_planning.solver import TeamSolver
+    sc = scenario(**BOUND_CASES[case])
+    planner = TeamPlanner(sc, "team1")
+    commitments = [Commitment("borrow", WET, 1, 2)] if case == "borrow" else []
+    plan = planner.plan(commitments, optimize="actions")
+    assert plan.optimal
+    plain = "#minimize{ 1,R,T : does(R,A,T), A != lend }.\n"
+    instance, extra = planner._plan_instance(commitments, plan.makespan, None,
+                                             planner.time_estimate())
+    best = TeamSolver(instance, extra).optimize(plan.makespan, plain)
+    assert best is not None and best.optimal
+    assert best.cost == [plan.cost["actions"]]
+
+
+def test_capped_cost_search_reports_bound_and_gap():
+    # a cap of 0 s stops the cost search before it starts (deterministic): the first plan is
+    # returned, not claimed optimal, with a proven lower bound below its cost
+    sc = scenario(**SLACK)
+    planner = TeamPlanner(sc, "team1")
+    best = planner.plan(optimize="actions")
+    capped = planner.plan(optimize="actions", timeout_s=0)
+    check_valid(sc, capped)
+    assert best.optimal and not capped.optimal
+    assert capped.makespan == best.makespan
+    bound = capped.cost_bound["actions"]
+    assert 0 < bound <= best.cost["actions"] <= capped.cost["actions"]
+    entry = team_plan_to_json(capped)
+    assert entry["optimal"] is False and entry["cost_cap_s"] == 0
+    assert entry["cost_bound"] == {"actions": bound}
+    gap = entry["cost_gap"]["actions"]
+    assert gap == round((capped.cost["actions"] - bound) / capped.cost["actions"], 3) and gap > 0
+    back = team_plan_from_json("team1", json.loads(json.dumps(entry)))
+    assert not back.optimal and back.cost_bound == {"actions": bound}
+
+
+def test_cli_capped_cost_is_reported(tmp_path, capsys):
+    doc = tiny_document(**{k: v for k, v in SLACK.items()})
+    path = tmp_path / "slack.yaml"
+    import yaml
+    path.write_text(yaml.safe_dump(doc))
+    out = tmp_path / "plan.json"
+    assert main(["plan-team", str(path), "team1", "--optimize", "actions", "--timeout", "0",
+                 "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "NOT proven optimal (cost search capped at 0 s; lower bound actions >= " in printed
+    entry = json.loads(out.read_text())["teams"]["team1"]
+    assert entry["optimal"] is False and set(entry["cost_bound"]) == {"actions"}
+    assert main(["plan-team", str(path), "team1", "--timeout", "-1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "is not a time cap" in err
+
+
 # ---------------------------------------------------------------------------------------------
 # Plan I/O and CLI
 # ---------------------------------------------------------------------------------------------
@@ -336,7 +403,7 @@ def test_plan_json_round_trip():
     sc = scenario(**SLACK)
     plan = TeamPlanner(sc, "team1").plan(optimize="actions")
     entry = team_plan_to_json(plan)
-    assert set(entry) == {"makespan", "cost", "actions"}
+    assert set(entry) == {"makespan", "cost", "optimal", "actions"} and entry["optimal"] is True
     back = team_plan_from_json("team1", json.loads(json.dumps(entry)))
     assert team_plan_to_json(back) == entry
     fields = {"move": {"t", "robot", "action", "to"}, "change_tool": {"t", "robot", "action",

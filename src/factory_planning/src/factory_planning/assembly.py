@@ -18,6 +18,7 @@ from __future__ import annotations
 import copy
 from typing import Any, Dict, List, Mapping, Sequence
 
+from factory_planning.plan_io import cost_gap
 from factory_planning.plan_schema import PlanFormatError, borrowed_arrivals
 from factory_planning.protocol import BORROW, Commitment
 
@@ -145,5 +146,14 @@ def team_entry_from_fields(msg: Any) -> Dict[str, Any]:
         elif a.action == "lend":
             item["to"] = a.team or None
         actions.append(item)
-    return {"makespan": msg.makespan, "cost": dict(zip(msg.cost_names, msg.cost_values)),
-            "actions": actions}
+    entry: Dict[str, Any] = {"makespan": msg.makespan,
+                             "cost": dict(zip(msg.cost_names, msg.cost_values)),
+                             "optimal": bool(getattr(msg, "optimal", True))}
+    bounds = list(getattr(msg, "cost_bounds", []))
+    if not entry["optimal"] and len(bounds) == len(msg.cost_names):
+        entry["cost_bound"] = dict(zip(msg.cost_names, bounds))
+        entry["cost_gap"] = {k: cost_gap(v, entry["cost_bound"][k])
+                             for k, v in entry["cost"].items()}
+        entry["cost_cap_s"] = float(msg.cost_cap_s) or None
+    entry["actions"] = actions
+    return entry

@@ -64,3 +64,33 @@ def plan_costs(actions: Sequence[Dict[str, Any]], start: Mapping[str, Tuple[int,
     return {"actions": costs["actions"], "early": costs["early"],
             "fuel": round(costs["fuel"] / FUEL_SCALE, 2),
             "time": round(costs["time"] / TIME_SCALE, 3)}
+
+
+def structural_bound(criterion: str, tasks: Sequence[Tuple[str, Cell, str]],
+                     robots: Sequence[Tuple[Cell, str]], pit_stop: Cell,
+                     shortest_move_s: float) -> float:
+    """A lower bound on a plan's `criterion` cost that needs no search, for the plan JSON's
+    `cost_bound` when the optimisation stopped at its time cap (DESIGN §5).
+
+    `tasks`: the processes still to do as (toy, line cell, stage) in stage order per toy;
+    `robots`: (cell, tool) of every robot present at the start or arriving. Every task is one
+    process action; every stage no robot holds yet needs a tool change; every line cell with a
+    task that no robot stands on needs a move into it (distinct cells, distinct moves).
+    `early` counts a toy's r remaining stages as 1 + 2 + ... + r (one per step at most)."""
+    held = {tool for _cell, tool in robots}
+    occupied = {cell for cell, _tool in robots}
+    changes = len({stage for _toy, _cell, stage in tasks} - held)
+    entries = len({cell for _toy, cell, _stage in tasks if cell != pit_stop} - occupied)
+    processes = len(tasks)
+    if criterion == "actions":
+        return processes + changes + entries
+    if criterion == "early":
+        per_toy: Dict[str, int] = {}
+        for toy, _cell, _stage in tasks:
+            per_toy[toy] = per_toy.get(toy, 0) + 1
+        return sum(r * (r + 1) // 2 for r in per_toy.values()) + changes + entries
+    if criterion == "fuel":
+        return float(processes + changes + entries)
+    if criterion == "time":
+        return round((processes + changes) * NON_MOVE_TIME_S + entries * shortest_move_s, 3)
+    raise ValueError(f"unknown criterion {criterion!r}")

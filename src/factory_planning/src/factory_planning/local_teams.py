@@ -23,7 +23,7 @@ class TeamWorkerError(Exception):
 
 
 def _serve(team_text: str, team_name: str, jobs: int, optimize: Optional[str],
-           connection) -> None:
+           timeout_s: Optional[float], connection) -> None:
     from factory_planning.team_planner import TeamPlanner   # imported in the worker only
     to_stderr("cogfactory")                                 # a spawned process starts bare
     try:
@@ -44,7 +44,8 @@ def _serve(team_text: str, team_name: str, jobs: int, optimize: Optional[str],
                 result: Any = planner.answer_batch(request[1])
             else:
                 commitments, horizon = request[1], request[2]
-                plan = planner.plan(commitments, horizon=horizon, optimize=optimize)
+                plan = planner.plan(commitments, horizon=horizon, optimize=optimize,
+                                    timeout_s=timeout_s)
                 result = (team_plan_to_json(plan), plan.optimal)
             connection.send(("ok", result))
         except Exception as err:
@@ -56,14 +57,15 @@ class ProcessTeamClient:
     """A TeamClient (see factory_planning.mediator) whose team planner runs in its own process."""
 
     def __init__(self, scenario: Scenario, team_name: str, jobs: int = 1,
-                 optimize: Optional[str] = None):
+                 optimize: Optional[str] = None, timeout_s: Optional[float] = 60.0):
         self.name = team_name
         self.plan: Optional[Dict[str, Any]] = None      # the team's plan after `assign`
         share = yaml.safe_dump(team_view(scenario, team_name), sort_keys=False)
         context = multiprocessing.get_context("spawn")
         self.connection, child = context.Pipe()
         self.process = context.Process(target=_serve, name=f"team-{team_name}", daemon=True,
-                                       args=(share, team_name, jobs, optimize, child))
+                                       args=(share, team_name, jobs, optimize, timeout_s,
+                                             child))
         self.process.start()
         child.close()          # so that a dead worker shows as end-of-file, not as silence
         self._reply()                                          # wait until grounded

@@ -1,7 +1,8 @@
 """Team plans to and from the JSON of DESIGN §5, and assembly of the whole plan document.
 
-A team entry is ``{"makespan": L, "cost": {<criterion>: value}, "actions": [...]}`` with the
-action objects of §5, whose shape `factory_planning.plan_schema` checks.
+A team entry is ``{"makespan": L, "cost": {<criterion>: value}, "optimal": bool, "actions":
+[...]}`` (plus `cost_bound`, `cost_gap` and `cost_cap_s` when a time cap stopped the cost search)
+with the action objects of §5, whose shape `factory_planning.plan_schema` checks.
 """
 from __future__ import annotations
 
@@ -25,13 +26,29 @@ class TeamPlan:
     optimal: bool = True              # secondary cost proven optimal (False after a timeout)
     all_costs: Dict[str, float] = field(default_factory=dict)   # every criterion, for reports
     stats: Dict[str, Any] = field(default_factory=dict)
+    cost_bound: Dict[str, float] = field(default_factory=dict)  # lower bound if not optimal
+    cost_cap_s: Optional[float] = None   # [s] the optimisation's time cap (None: uncapped)
+
+
+def cost_gap(cost: float, bound: float) -> float:
+    """Relative gap between a plan's cost and a lower bound on it: (cost - bound) / cost."""
+    return round((cost - bound) / cost, 3) if cost > 0 else 0.0
 
 
 def team_plan_to_json(plan: TeamPlan) -> Dict[str, Any]:
-    """The `teams.<name>` entry of DESIGN §5."""
-    return {"makespan": plan.makespan, "cost": dict(plan.cost),
-            "actions": [action_json(a) for a in sorted(plan.actions,
-                                                       key=lambda a: (a["t"], a["robot"]))]}
+    """The `teams.<name>` entry of DESIGN §5: makespan, cost, `optimal` (makespan and cost
+    proven optimal) and, when a time cap stopped the cost search, `cost_bound` (the best
+    lower bound found), `cost_gap` and `cost_cap_s`; then the actions."""
+    entry: Dict[str, Any] = {"makespan": plan.makespan, "cost": dict(plan.cost),
+                             "optimal": bool(plan.optimal)}
+    if not plan.optimal:
+        entry["cost_bound"] = dict(plan.cost_bound)
+        entry["cost_gap"] = {k: cost_gap(v, plan.cost_bound[k]) for k, v in plan.cost.items()
+                             if k in plan.cost_bound}
+        entry["cost_cap_s"] = plan.cost_cap_s
+    entry["actions"] = [action_json(a) for a in sorted(plan.actions,
+                                                       key=lambda a: (a["t"], a["robot"]))]
+    return entry
 
 
 def team_plan_from_json(team: str, entry: Any) -> TeamPlan:
@@ -44,7 +61,14 @@ def team_plan_from_json(team: str, entry: Any) -> TeamPlan:
     if not isinstance(cost, dict):
         raise PlanFormatError(f"{where}.cost: expected an object")
     actions = [action_json(a) for a in parse_actions(entry, team)]
-    return TeamPlan(team=team, makespan=makespan, cost=dict(cost), actions=actions)
+    optimal = entry.get("optimal", True)
+    if not isinstance(optimal, bool):
+        raise PlanFormatError(f"{where}.optimal: expected true or false")
+    bound = entry.get("cost_bound", {})
+    if not isinstance(bound, dict):
+        raise PlanFormatError(f"{where}.cost_bound: expected an object")
+    return TeamPlan(team=team, makespan=makespan, cost=dict(cost), actions=actions,
+                    optimal=optimal, cost_bound=dict(bound))
 
 
 def plan_document(scenario: str, teams: Dict[str, TeamPlan],

@@ -17,7 +17,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from factory_planning import hybrid, limits
 from factory_planning.costs import (NON_MOVE_TIME_S, TIME_SCALE, MoveTimeEstimate, plan_costs,
-                                    trapezoid_time_s)
+                                    structural_bound, trapezoid_time_s)
 from factory_planning.engine_pool import EnginePool
 from factory_planning.instance import (Instance, RobotState, TeamState, allowed_moves,
                                        borrowed_term, shortest_paths, team_facts)
@@ -241,12 +241,20 @@ class TeamPlanner:
         # a fresh Control grounded for exactly the makespan for the final (optimised) plan
         instance, extra = self._plan_instance(commitments, makespan, state, estimate)
         solver = TeamSolver(instance, extra, self.options)
+        optimise_started = time.perf_counter()
+        capped = False
         if criterion == "makespan":
             model = solver.solve(makespan)
+        elif timeout_s is not None and timeout_s <= 0:
+            model, capped = solver.solve(makespan), True      # a cap of 0: the first plan
         else:
             program = (team_encoding(f"optimize-{criterion}.lp").read_text()
                        + f"\naction_time({round(TIME_SCALE * NON_MOVE_TIME_S)}).\n")
             model = solver.optimize(makespan, program, timeout_s)
+            if model is None:           # the cap came before the first plan: take any plan
+                model, capped = solver.solve(makespan), True
+            else:
+                capped = not model.optimal
         if model is None:
             raise NoPlanError(f"{self.team.name}: no plan found in time for makespan "
                                 f"{makespan + offset}")
@@ -258,12 +266,47 @@ class TeamPlanner:
         costs = plan_costs(actions, start, types, self.team.workspace.cell_size,
                            self.team.workspace.pit_stop, estimate)
         shown = criterion if criterion != "makespan" else "actions"
+        optimal, bound = criterion == "makespan" or not capped, {}
+        if not optimal:
+            bound = {shown: self._cost_bound(shown, commitments, state, estimate)}
+            optimal = costs[shown] <= bound[shown]       # the bound itself proves the plan
+            self.progress(f"{self.team.name}: {shown} {costs[shown]:g} "
+                          + ("meets its lower bound" if optimal else
+                             f"not proven optimal (cap {timeout_s:g} s): lower bound "
+                             f"{bound[shown]:g}"))
         return TeamPlan(team=self.team.name, makespan=makespan + offset,
-                        cost={shown: costs[shown]}, actions=actions,
-                        optimal=criterion == "makespan" or model.optimal, all_costs=costs,
+                        cost={shown: costs[shown]}, actions=actions, optimal=optimal,
+                        cost_bound={} if optimal else bound,
+                        cost_cap_s=timeout_s if criterion != "makespan" else None,
+                        all_costs=costs,
                         stats={"criterion": criterion,
                                "seconds": round(time.perf_counter() - started, 3),
+                               "optimize_s": round(time.perf_counter() - optimise_started, 3),
                                **({"feasibility": self.hybrid.report()} if self.hybrid else {})})
+
+    def _cost_bound(self, criterion: str, commitments: Sequence[Commitment],
+                    state: Optional[TeamState], estimate: MoveTimeEstimate) -> float:
+        """The structural lower bound of `costs.structural_bound` for this plan's start: the
+        toys' remaining stages, the robots present (own, or the replan state's) and the
+        borrowed ones arriving at the pit stop with no tool."""
+        ws = self.team.workspace
+        done = state.done if state is not None else {}
+        tasks = [(toy.id, ws.line_cell(toy.slot), stage) for toy in self.team.toys
+                 for stage in self.team.stages[done.get(toy.id, 0):]]
+        if state is not None:
+            present = [(name, rs.cell, rs.tool) for name, rs in state.robots.items()]
+        else:
+            present = [(r.name, r.start, r.tool) for r in self.team.robots]
+        robots = []
+        for name, cell, tool in present:
+            parsed = parse_borrowed(name)
+            robot_type = parsed[0] if parsed else self.team.robot(name).type
+            usable = tool in self.scenario.robot_types[robot_type].stages
+            robots.append((cell, tool if usable else "none"))
+        robots += [(ws.pit_stop, "none") for c in commitments if c.kind == "borrow"]
+        shortest = min([estimate(self.scenario.robot_types[r.type], ws.cell_size)
+                        for r in self.team.robots] or [0.0])
+        return structural_bound(criterion, tasks, robots, ws.pit_stop, shortest)
 
     @staticmethod
     def _min_with(feasible: Callable[[int], bool], lo: int, hi: int) -> Optional[int]:

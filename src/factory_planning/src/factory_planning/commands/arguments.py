@@ -44,8 +44,22 @@ def bounded_seconds(lowest: float, highest: float) -> Callable[[str], float]:
     return parse
 
 
+def cap_seconds(highest: float) -> Callable[[str], float]:
+    """A time cap in seconds, 0 <= value <= highest, plain decimal notation (0: no search)."""
+    def parse(text: str) -> float:
+        value = float(text) if _NUMBER.fullmatch(text) else math.nan
+        if not 0.0 <= value <= highest:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} is not a time cap; use seconds in [0, {highest:g}], e.g. 60 or 2.5 "
+                "(0: the first plan, no cost search)")
+        return value
+    parse.__name__ = "seconds"
+    return parse
+
+
 jobs = bounded_int(1, limits.MAX_JOBS, "a number of solver processes")
 timeout_s = bounded_seconds(0.0, limits.MAX_TIMEOUT_S)
+cost_cap_s = cap_seconds(limits.MAX_TIMEOUT_S)
 
 
 def commitment(kind: str) -> Callable[[str], Commitment]:

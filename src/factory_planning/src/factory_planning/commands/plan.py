@@ -16,6 +16,7 @@ from factory_planning.local_teams import ProcessTeamClient, TeamWorkerError
 from factory_planning.mediator import Mediator, MediatorError, NoCollaboration, PublicFactory
 from factory_planning.plan_io import write_json
 from factory_planning.scenario import SECONDARY_COSTS, Scenario, load_scenario, public_view
+from factory_planning.team_planner import DEFAULT_OPTIMIZE_TIMEOUT_S
 from factory_planning.validator import validate_plan
 
 
@@ -28,6 +29,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--optimize", choices=("makespan",) + SECONDARY_COSTS,
                         help="secondary cost for every team (default: each team's own)")
     parser.add_argument("--gantt", metavar="FILE.png", help="also draw the plan as a Gantt chart")
+    parser.add_argument("--timeout", type=arguments.cost_cap_s, default=DEFAULT_OPTIMIZE_TIMEOUT_S,
+                        metavar="S", help="[s] cap on each team's secondary-cost optimisation "
+                        f"(default {DEFAULT_OPTIMIZE_TIMEOUT_S:g}; 0: the first plan); a capped "
+                        "cost is reported with its lower bound")
     parser.set_defaults(func=run)
 
 
@@ -35,8 +40,8 @@ def progress(message: str) -> None:
     print(f"[{time.strftime('%H:%M:%S')}] {message}", file=sys.stderr, flush=True)
 
 
-def global_plan(scenario: Scenario, jobs: int = 1,
-                optimize: Optional[str] = None) -> Dict[str, Any]:
+def global_plan(scenario: Scenario, jobs: int = 1, optimize: Optional[str] = None,
+                timeout_s: float = DEFAULT_OPTIMIZE_TIMEOUT_S) -> Dict[str, Any]:
     """Plan the whole factory; raises NoCollaboration, MediatorError or TeamWorkerError.
 
     The mediator gets only answers and makespans; this function owns every team (their
@@ -46,7 +51,8 @@ def global_plan(scenario: Scenario, jobs: int = 1,
     clients: List[ProcessTeamClient] = []
     try:
         for team in scenario.team_names:
-            clients.append(ProcessTeamClient(scenario, team, jobs=jobs, optimize=optimize))
+            clients.append(ProcessTeamClient(scenario, team, jobs=jobs, optimize=optimize,
+                                             timeout_s=timeout_s))
         mediator = Mediator(PublicFactory.from_view(public_view(scenario)), clients,
                             progress=progress)
         try:
@@ -63,6 +69,17 @@ def global_plan(scenario: Scenario, jobs: int = 1,
     finally:
         for client in clients:
             client.close()
+
+
+def optimality(entry: Dict[str, Any]) -> str:
+    """'proven optimal', or what a time cap left open: the lower bound and the gap."""
+    if entry.get("optimal", True):
+        return "proven optimal"
+    bounds = ", ".join(f"{k} >= {v:g} (gap {entry.get('cost_gap', {}).get(k, 0) * 100:.0f} %)"
+                       for k, v in entry.get("cost_bound", {}).items())
+    cap = entry.get("cost_cap_s")
+    return (f"NOT proven optimal (cost search capped at {cap:g} s" if cap is not None
+            else "NOT proven optimal (") + (f"; lower bound {bounds})" if bounds else ")")
 
 
 def summary(plan: Dict[str, Any]) -> str:
@@ -82,7 +99,8 @@ def summary(plan: Dict[str, Any]) -> str:
         costs = ", ".join(f"{k} {v:g}" for k, v in entry.get("cost", {}).items())
         lines.append(f"  {team}: makespan {entry['makespan']} (alone: "
                      f"{alone if alone is not None else 'impossible'}), "
-                     f"{len(entry['actions'])} actions" + (f", {costs}" if costs else ""))
+                     f"{len(entry['actions'])} actions" + (f", {costs}" if costs else "")
+                     + f"; {optimality(entry)}")
     stats = plan["stats"]
     lines.append(f"  {stats['queries']} questions, T_query {stats['t_query_s']:.2f} s, "
                  f"T_coord {stats['t_coord_s']:.2f} s, local plans {stats['t_local_s']:.2f} s")
@@ -96,7 +114,8 @@ def run(args: argparse.Namespace) -> int:
     if args.gantt:
         check_writable(args.gantt, "--gantt", CommandError)
     try:
-        plan = global_plan(scenario, jobs=args.jobs, optimize=args.optimize)
+        plan = global_plan(scenario, jobs=args.jobs, optimize=args.optimize,
+                           timeout_s=args.timeout)
     except NoCollaboration as err:
         print(f"cogfactory: {scenario.source}: {err}", file=sys.stderr)
         return EXIT_NO_SOLUTION

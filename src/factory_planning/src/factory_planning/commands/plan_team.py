@@ -18,7 +18,8 @@ from factory_planning.cli import EXIT_NO_SOLUTION, CommandError
 from factory_planning.commands import arguments
 from factory_planning.hybrid import HybridError
 from factory_planning.inputs import check_writable
-from factory_planning.plan_io import plan_document, write_json
+from factory_planning.commands.plan import optimality
+from factory_planning.plan_io import plan_document, team_plan_to_json, write_json
 from factory_planning.scenario import SECONDARY_COSTS, Scenario, load_scenario
 from factory_planning.team_planner import Commitment, NoPlanError, PlanningError, TeamPlanner
 
@@ -38,8 +39,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", help="write the plan JSON here (default: stdout summary only)")
     parser.add_argument("--jobs", type=arguments.jobs, default=1,
                         help="solver processes (default 1)")
-    parser.add_argument("--timeout", type=arguments.timeout_s, default=60.0,
-                        help="[s] limit for proving the secondary cost optimal (default 60)")
+    parser.add_argument("--timeout", type=arguments.cost_cap_s, default=60.0,
+                        help="[s] cap on proving the secondary cost optimal (default 60; 0: "
+                             "the first plan); a capped cost is reported with its lower bound")
     parser.set_defaults(func=run)
 
 
@@ -110,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
     transfers = ", ".join(f"{c.kind} {c.count} {c.robot_type} at {c.step}"
                           for c in commitments) or "none"
     cost = ", ".join(f"{k} {v}" for k, v in plan.cost.items())
-    proven = "" if plan.optimal else " (not proven optimal: timeout)"
+    proven = f" ({optimality(team_plan_to_json(plan))})"
     print(f"{job.team}: makespan {plan.makespan}, {cost}{proven}, {len(plan.actions)} actions; "
           f"commitments: {transfers}" + (f"; written to {args.out}" if args.out else ""))
     return 0

@@ -113,6 +113,10 @@ def plan_to_msg(scenario: str, team: str, entry: Dict[str, Any],
         msg.actions.append(item)
     msg.cost_names = list(entry.get("cost", {}))
     msg.cost_values = [float(v) for v in entry.get("cost", {}).values()]
+    msg.optimal = bool(entry.get("optimal", True))
+    bounds = entry.get("cost_bound", {})
+    msg.cost_bounds = [float(bounds[k]) for k in msg.cost_names if k in bounds]
+    msg.cost_cap_s = float(entry.get("cost_cap_s") or 0.0)
     return msg
 
 
