@@ -329,3 +329,44 @@ def test_transfer_relay_routes_released_robots_like_the_assembled_plan():
              "t1": {"makespan": 6, "actions": []}, "t4": {"makespan": 6, "actions": []}}
     bound = bind_transfers(transfers, plans)
     assert [t["robots"] for t in bound] == [["x1"], ["x2"], ["y1"]]
+
+
+class TimedTeam(ModelTeam):
+    """A model team that reports CPU seconds per request like a team worker process: one
+    second per question of a batch and `plan_s` for its local plan."""
+    plan_s: float = 0.0
+    last_cpu_s: Optional[float] = None
+
+    def answer_batch(self, queries):
+        self.last_cpu_s = float(len(queries))
+        return super().answer_batch(queries)
+
+    def assign(self, commitments, horizon):
+        self.last_cpu_s = self.plan_s
+        return super().assign(commitments, horizon)
+
+
+def test_distributed_time_is_the_slowest_team_per_round():
+    # one computer per team: each round costs the slowest team's seconds, the local plans the
+    # slowest plan; a client that does not report its CPU time makes the figure unknown
+    teams = [TimedTeam("team1", {"wet": 2}, 4, ["wet"]), TimedTeam("team2", {"wet": 1}, 9, ["wet"])]
+    teams[0].plan_s, teams[1].plan_s = 2.5, 7.0
+    mediator = Mediator(factory(teams, {"wet": 1}, 12), teams)
+    mediator.assign_all(mediator.coordinate())
+    asked: Dict[int, List[int]] = {}
+    for team in teams:
+        for index, batch in enumerate(team.batches):
+            asked.setdefault(index, []).append(len(batch))
+    stats = mediator.stats.to_dict()
+    assert stats["rounds"] == mediator.stats.rounds >= len(asked)
+    assert stats["distributed_local_s"] == 7.0
+    # every round asks each team at most one batch; the sum of the per-round maxima is
+    # between the slowest team's total and the sum over all teams
+    total = [sum(len(b) for b in team.batches) for team in teams]
+    assert max(total) <= stats["distributed_query_s"] <= sum(total)
+    untimed = [ModelTeam("team1", {"wet": 2}, 4, ["wet"]), ModelTeam("team2", {"wet": 1}, 9,
+                                                                      ["wet"])]
+    mediator = Mediator(factory(untimed, {"wet": 1}, 12), untimed)
+    mediator.assign_all(mediator.coordinate())
+    assert mediator.stats.to_dict()["distributed_query_s"] is None
+    assert mediator.stats.to_dict()["distributed_local_s"] is None

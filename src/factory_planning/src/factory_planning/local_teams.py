@@ -6,6 +6,7 @@ client (`plan`), which only the operator's code that owns every team reads."""
 from __future__ import annotations
 
 import multiprocessing
+import time
 import traceback
 from typing import Any, Dict, List, Optional, Sequence
 
@@ -26,15 +27,17 @@ def _serve(team_text: str, team_name: str, jobs: int, optimize: Optional[str],
            timeout_s: Optional[float], connection) -> None:
     from factory_planning.team_planner import TeamPlanner   # imported in the worker only
     to_stderr("cogfactory")                                 # a spawned process starts bare
+    cpu = time.process_time()
     try:
         planner = TeamPlanner(parse_scenario_text(team_text, f"{team_name} share"), team_name,
                               jobs=jobs)
     except Exception as err:                                  # reported to the parent
         connection.send(("error", f"{type(err).__name__}: {err}"))
         return
-    connection.send(("ready", None))
+    connection.send(("ready", None, time.process_time() - cpu))
     while True:
         request = connection.recv()
+        cpu = time.process_time()
         if request[0] == "close":
             planner.close()
             connection.send(("closed", None))
@@ -47,7 +50,7 @@ def _serve(team_text: str, team_name: str, jobs: int, optimize: Optional[str],
                 plan = planner.plan(commitments, horizon=horizon, optimize=optimize,
                                     timeout_s=timeout_s)
                 result = (team_plan_to_json(plan), plan.optimal)
-            connection.send(("ok", result))
+            connection.send(("ok", result, time.process_time() - cpu))
         except Exception as err:
             connection.send(("error", f"{type(err).__name__}: {err}".splitlines()[0]
                              if str(err) else traceback.format_exc().splitlines()[-1]))
@@ -60,6 +63,9 @@ class ProcessTeamClient:
                  optimize: Optional[str] = None, timeout_s: Optional[float] = 60.0):
         self.name = team_name
         self.plan: Optional[Dict[str, Any]] = None      # the team's plan after `assign`
+        # [s] CPU time the worker spent on its last request (its grounding, then each batch or
+        # assign): what the team would need on a computer of its own (`bench scale`)
+        self.last_cpu_s: Optional[float] = None
         share = yaml.safe_dump(team_view(scenario, team_name), sort_keys=False)
         context = multiprocessing.get_context("spawn")
         self.connection, child = context.Pipe()
@@ -84,11 +90,12 @@ class ProcessTeamClient:
 
     def _reply(self) -> Any:
         try:
-            status, value = self.connection.recv()
+            status, value, *cpu = self.connection.recv()
         except (EOFError, OSError):
             raise self._ended() from None
         if status == "error":
             raise TeamWorkerError(f"team {self.name}: {value}")
+        self.last_cpu_s = cpu[0] if cpu else None
         return value
 
     def answer_batch(self, queries: Sequence[Query]) -> List[bool]:

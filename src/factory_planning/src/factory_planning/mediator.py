@@ -163,12 +163,21 @@ class MediatorStats:
     t_coord_s: float = 0.0
     t_local_s: float = 0.0
     horizons: List[int] = field(default_factory=list)          # global makespans examined
+    # One computer per team: per round of questions the slowest team's CPU seconds, summed
+    # (None once a client does not report its CPU time), and the slowest local plan.
+    distributed_query_s: Optional[float] = 0.0
+    distributed_local_s: Optional[float] = None
+    rounds: int = 0                                            # rounds of questions
 
     def to_dict(self) -> Dict[str, Any]:
+        def rounded(value: Optional[float]) -> Optional[float]:
+            return None if value is None else round(value, 3)
         return {"queries": sum(self.queries.values()), "queries_per_team": dict(self.queries),
                 "inferred": self.inferred, "t_query_s": round(self.t_query_s, 3),
                 "t_coord_s": round(self.t_coord_s, 3), "t_local_s": round(self.t_local_s, 3),
-                "horizons": list(self.horizons)}
+                "horizons": list(self.horizons), "rounds": self.rounds,
+                "distributed_query_s": rounded(self.distributed_query_s),
+                "distributed_local_s": rounded(self.distributed_local_s)}
 
 
 @dataclass
@@ -194,12 +203,14 @@ class _AnswerBook:
         self.client = client
         self.stats = stats
         self.known = AnswerCache()
+        self.last_cpu_s: Optional[float] = 0.0     # of the last `ask` (0: nothing was asked)
         stats.queries.setdefault(client.name, 0)
 
     def lookup(self, query: Query) -> Optional[bool]:
         return self.known.lookup(query)
 
     def ask(self, queries: Sequence[Query]) -> List[bool]:
+        self.last_cpu_s = 0.0
         pending = []
         for query in dict.fromkeys(queries):
             if self.lookup(query) is None:
@@ -216,6 +227,7 @@ class _AnswerBook:
                 raise MediatorError(f"team {self.client.name} gave {len(answers)} answers to "
                                     f"{len(pending)} questions")
             self.stats.queries[self.client.name] += len(pending)
+            self.last_cpu_s = getattr(self.client, "last_cpu_s", None)
             for query, answer in zip(pending, answers):
                 self.known.add(query, answer)
         return [self.lookup(q) for q in queries]
@@ -287,9 +299,17 @@ class Mediator:
             answers = self._parallel({
                 team: (lambda b=batch, t=team: self.books[t].ask([s.make(step) for s, step in b]))
                 for team, batch in batches.items()})
+            self.stats.rounds += 1
+            self._add_distributed([self.books[team].last_cpu_s for team in batches])
             for team, batch in batches.items():
                 for (search, step), yes in zip(batch, answers[team]):
                     search.update(step, yes)
+
+    def _add_distributed(self, cpu: Sequence[Optional[float]]) -> None:
+        """One round on one computer per team takes as long as its slowest team."""
+        if self.stats.distributed_query_s is not None:
+            self.stats.distributed_query_s = (None if None in cpu else
+                                              self.stats.distributed_query_s + max(cpu))
 
     # -- the search ----------------------------------------------------------------------------
 
@@ -397,6 +417,8 @@ class Mediator:
 
         replies = self._parallel({team: (lambda t=team: assign(t)) for team in self.factory.teams})
         self.stats.t_local_s = time.monotonic() - started
+        local = [getattr(client, "last_cpu_s", None) for client in self.clients.values()]
+        self.stats.distributed_local_s = None if None in local else max(local)
         transfers = []
         for lender, borrower, step, count, robot_type in coordination.transfers:
             transfers.append({"from": lender, "to": borrower, "type": robot_type,

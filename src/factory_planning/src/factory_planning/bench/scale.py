@@ -10,11 +10,10 @@ figure plus its Table II 16-team figure); here all 16 teams share this machine.
 """
 from __future__ import annotations
 
-import os
-import platform
 import time
 from typing import Any, Callable, Dict, List, Optional
 
+from factory_planning.bench import context
 from factory_planning.scenario import Scenario, parse_scenario
 
 TYPES = {
@@ -65,17 +64,24 @@ def scale_scenario(teams: int = 16, robots: int = 9) -> Scenario:
 
 
 def run_scale(teams: int = 16, robots: int = 9, jobs: int = 1, optimize: Optional[str] = None,
-              log: Callable[[str], None] = print) -> List[Dict[str, Any]]:
+              log: Callable[[str], None] = print, timeout_s: float = 60.0
+              ) -> List[Dict[str, Any]]:
     from factory_planning.commands.plan import global_plan
     from factory_planning.validator import validate_plan
     scenario = scale_scenario(teams, robots)
     log(f"scale: {teams} teams x {robots} robots, {len(TYPES)} exchangeable types, "
         f"k = {HORIZON}")
+    load_before = context.load_average()
     started = time.perf_counter()
-    plan = global_plan(scenario, jobs=jobs, optimize=optimize)
+    plan = global_plan(scenario, jobs=jobs, optimize=optimize, timeout_s=timeout_s)
     seconds = time.perf_counter() - started
     violations = validate_plan(scenario, plan)
     own = plan["stats"]["own_makespans"]
+    stats = plan["stats"]
+    parts = [stats.get("distributed_setup_s"), stats.get("distributed_query_s"),
+             stats.get("t_coord_s"), stats.get("distributed_local_s")]
+    not_proven = sorted(team for team, entry in plan["teams"].items()
+                        if not entry.get("optimal", True))
     record = {
         "teams": teams, "robots_per_team": robots, "types": len(TYPES), "k": HORIZON,
         "optimize": optimize or "each team's own",
@@ -86,19 +92,46 @@ def run_scale(teams: int = 16, robots: int = 9, jobs: int = 1, optimize: Optiona
         "queries": plan["stats"]["queries"], "t_query_s": plan["stats"]["t_query_s"],
         "t_coord_s": plan["stats"]["t_coord_s"], "t_local_s": plan["stats"]["t_local_s"],
         "seconds": round(seconds, 2), "valid": not violations,
+        "cost_cap_s": timeout_s, "all_proven_optimal": not not_proven,
+        "not_proven_optimal": not_proven,
+        "costs": {team: entry.get("cost", {}) for team, entry in plan["teams"].items()},
+        "cost_bounds": {team: entry["cost_bound"] for team, entry in plan["teams"].items()
+                        if "cost_bound" in entry},
+        # one computer per team: the slowest team's grounding, per round of questions the
+        # slowest team (CPU seconds in its own process), the coordination and the slowest
+        # local plan
+        "distributed_setup_s": parts[0], "distributed_query_s": parts[1],
+        "distributed_local_s": parts[3],
+        "distributed_s": None if None in parts else round(sum(parts), 2),
+        "rounds": stats.get("rounds"),
         "seed_projection_s": SEED_PROJECTION_S,
-        "machine": f"{os.cpu_count()} cores, {platform.processor() or platform.machine()}",
-        "date": time.strftime("%Y-%m-%d"),
+        "machine": context.machine(), "load_before": load_before,
+        "load_after": context.load_average(),
     }
     return [record]
 
 
 def format_record(record: Dict[str, Any]) -> str:
     worst = record["worst_alone"] if record["worst_alone"] is not None else "impossible"
-    return (f"{record['teams']} teams x {record['robots_per_team']} robots: global makespan "
-            f"{record['global_makespan']} (worst alone {worst}), {record['transfers']} transfers "
-            f"moving {record['robots_moved']} robots, {record['queries']} questions; "
-            f"T_query {record['t_query_s']:.1f} s, T_coord {record['t_coord_s']:.2f} s, local "
-            f"plans {record['t_local_s']:.1f} s, total {record['seconds']:.1f} s "
-            f"(seed projection {record['seed_projection_s']:.0f} s on 16 computers); "
-            f"plan {'valid' if record['valid'] else 'INVALID'}")
+    lines = [f"{record['teams']} teams x {record['robots_per_team']} robots: global makespan "
+             f"{record['global_makespan']} (worst alone {worst}), {record['transfers']} "
+             f"transfers moving {record['robots_moved']} robots, {record['queries']} questions "
+             f"in {record['rounds']} rounds; plan {'valid' if record['valid'] else 'INVALID'}",
+             f"  one machine ({record['machine']['cores']} cores): T_query "
+             f"{record['t_query_s']:.1f} s, T_coord {record['t_coord_s']:.2f} s, local plans "
+             f"{record['t_local_s']:.1f} s, total {record['seconds']:.1f} s (wall)"]
+    if record["distributed_s"] is not None:
+        lines.append(f"  one computer per team (CPU s of the slowest team per step): grounding "
+                     f"{record['distributed_setup_s']:.1f} s, queries "
+                     f"{record['distributed_query_s']:.1f} s, T_coord {record['t_coord_s']:.2f} "
+                     f"s, local plan {record['distributed_local_s']:.1f} s, total "
+                     f"{record['distributed_s']:.1f} s (seed projection "
+                     f"{record['seed_projection_s']:.0f} s on 16 computers)")
+    if record["all_proven_optimal"]:
+        lines.append(f"  every local plan's cost proven optimal (cap {record['cost_cap_s']:g} s)")
+    else:
+        lines.append(f"  NOT proven optimal within the cap of {record['cost_cap_s']:g} s: "
+                     + ", ".join(f"{team} (lower bound {record['cost_bounds'].get(team)})"
+                                 for team in record["not_proven_optimal"]))
+    lines.append(f"  load average {record['load_before']} before, {record['load_after']} after")
+    return "\n".join(lines)

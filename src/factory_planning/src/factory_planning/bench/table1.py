@@ -19,9 +19,12 @@ borrow time (binary search over Q3) for L in {opt-1, opt-2}, for m in {1, 2} and
 """
 from __future__ import annotations
 
+import multiprocessing
+import sys
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
+from factory_planning.bench import context
 from factory_planning.scenario import Scenario, parse_scenario
 from factory_planning.team_planner import TeamPlanner
 
@@ -40,6 +43,13 @@ SLOTS_FROM: Dict[str, str] = {"5x3": "east", "8x3": "west"}
 TOYS: Dict[Tuple[str, int], int] = {
     ("5x3", 2): 4, ("5x3", 3): 5, ("5x3", 4): 6, ("5x3", 6): 5,
     ("8x3", 3): 5, ("8x3", 6): 4, ("8x3", 9): 4,
+}
+
+# (grid, robots) -> toys of the harder rows (`bench table1 --hard`): optima close to k, where
+# the boundary questions get hard (docs/benchmarks.md)
+HARD_TOYS: Dict[Tuple[str, int], int] = {
+    ("5x3", 2): 5, ("5x3", 3): 7, ("5x3", 4): 8, ("5x3", 6): 8,
+    ("8x3", 3): 7, ("8x3", 6): 7, ("8x3", 9): 7,
 }
 
 # Table I of the seed (16-core server): (grid, robots) -> (queries, seconds)
@@ -93,69 +103,166 @@ def family_scenario(grid: str, robots: int, toys: Optional[int] = None) -> Scena
 
 
 def query_batch(planner: TeamPlanner, opt: int) -> List[Tuple[Any, ...]]:
-    """The earliest-lend / latest-borrow searches of the batch (after the minimum makespan)."""
+    """The earliest-lend / latest-borrow searches of the batch (after the minimum makespan):
+    for every exchangeable type x with a transfer bound m̄_x and m in 1..m̄_x, the earliest lend
+    for L in {opt, opt + 2} (only of robots the team has) and the latest borrow for L in
+    {opt - 1, opt - 2}. On the Table I families (wet and dry workers, m̄ = 2) that is m in
+    {1, 2} and x in {wet_worker, dry_worker}."""
     k = planner.k
+    types = [(x, m) for x, bound in planner.max_borrow.items() for m in range(1, bound + 1)]
     tasks: List[Tuple[Any, ...]] = []
     for horizon in (opt, opt + 2):
         if horizon > k:
             continue
-        for x in (WET, DRY):
-            for m in (1, 2):
-                if planner.lendable.get(x, 0) >= m:
-                    tasks.append(("earliest_lend", horizon, m, x))
+        tasks += [("earliest_lend", horizon, m, x) for x, m in types
+                  if planner.lendable.get(x, 0) >= m]
     for horizon in (opt - 1, opt - 2):
         if horizon < 1:
             continue
-        for x in (WET, DRY):
-            for m in (1, 2):
-                tasks.append(("latest_borrow", horizon, m, x))
+        tasks += [("latest_borrow", horizon, m, x) for x, m in types]
     return tasks
 
 
-def run_family(grid: str, robots: int, jobs: int = 1, toys: Optional[int] = None,
-               log: Callable[[str], None] = lambda s: None) -> Dict[str, Any]:
-    """Answers the whole batch for one family; returns its benchmark record."""
-    scenario = family_scenario(grid, robots, toys)
-    started = time.perf_counter()
-    with TeamPlanner(scenario, "team", jobs=jobs) as planner:
-        opt = planner.min_makespan()
-        log(f"  {grid} {robots} robots: optimum {opt} after "
-            f"{time.perf_counter() - started:.1f} s")
-        results: Dict[str, Any] = {}
-        if opt is not None:
-            tasks = query_batch(planner, opt)
+def run_batch(scenario: Scenario, team: str, jobs: int = 1,
+              log: Callable[[str], None] = lambda s: None,
+              event: Callable[[Dict[str, Any]], None] = lambda e: None) -> Dict[str, Any]:
+    """The mediator's batch for one team of a scenario: its minimum makespan, then
+    `query_batch`. Returns the answers and counts; `event` gets the state after every search
+    (so a capped run keeps what it found)."""
+    started, cpu_started = time.perf_counter(), time.process_time()
+    state: Dict[str, Any] = {"optimum": None, "answers": {}, "queries": 0, "solver_calls": 0}
 
+    def update(planner: TeamPlanner) -> None:
+        state.update(queries=planner.stats.asked, solver_calls=planner.stats.solved,
+                     seconds=round(time.perf_counter() - started, 2),
+                     cpu_s=round(time.process_time() - cpu_started, 2))
+        event(dict(state))
+
+    with TeamPlanner(scenario, team, jobs=jobs) as planner:
+        state["optimum"] = opt = planner.min_makespan()
+        update(planner)
+        log(f"  {scenario.name} {team}: optimum {opt} after {state['seconds']:.1f} s")
+        if opt is not None:
             def done(task: Tuple[Any, ...], value: Any) -> None:
-                results[" ".join(str(v) for v in task)] = value
+                state["answers"][" ".join(str(v) for v in task)] = value
+                update(planner)
                 log(f"    {task[0]} L={task[1]} m={task[2]} {task[3]}: {value} "
-                    f"({time.perf_counter() - started:.1f} s)")
-            planner.run(tasks, done)
-        seconds = time.perf_counter() - started
-        stats = planner.stats
+                    f"({state['seconds']:.1f} s)")
+            planner.run(query_batch(planner, opt), done)
+        update(planner)
+    return state
+
+
+def _batch_child(scenario: Scenario, team: str, jobs: int, connection: Any) -> None:
+    def event(state: Dict[str, Any]) -> None:
+        connection.send(("event", state))
+    try:
+        run_batch(scenario, team, jobs, log=lambda s: print(s, file=sys.stderr, flush=True),
+                  event=event)
+        connection.send(("done", None))
+    except Exception as err:  # noqa: BLE001 - reported to the parent as one line
+        connection.send(("error", f"{type(err).__name__}: {err}".splitlines()[0]))
+    connection.close()
+
+
+def run_capped(scenario: Scenario, team: str, jobs: int, cap_s: Optional[float]
+               ) -> Dict[str, Any]:
+    """`run_batch` in a child process, stopped after `cap_s` seconds (None: no cap). Returns the
+    last state, with capped True if the cap stopped it (its answers are then incomplete)."""
+    fork = multiprocessing.get_context("fork")
+    parent, child = fork.Pipe(duplex=False)
+    process = fork.Process(target=_batch_child, args=(scenario, team, jobs, child), daemon=True)
+    started = time.perf_counter()
+    process.start()
+    child.close()
+    state: Dict[str, Any] = {"optimum": None, "answers": {}, "queries": 0, "solver_calls": 0,
+                             "seconds": 0.0, "cpu_s": 0.0}
+    capped = False
+    try:
+        while True:
+            left = None if cap_s is None else cap_s - (time.perf_counter() - started)
+            if left is not None and (left <= 0 or not parent.poll(left)):
+                capped = True
+                break
+            try:
+                kind, value = parent.recv()
+            except EOFError:
+                raise RuntimeError(f"{scenario.name} {team}: the batch process ended "
+                                   f"(exit code {process.exitcode})") from None
+            if kind == "event":
+                state = value
+            elif kind == "error":
+                raise RuntimeError(f"{scenario.name} {team}: {value}")
+            else:
+                break
+    finally:
+        if process.is_alive():
+            process.terminate()
+        process.join()
+    if capped:
+        state["seconds"] = round(time.perf_counter() - started, 2)
+    state["capped"] = capped
+    return state
+
+
+def team_record(scenario: Scenario, team: str, state: Dict[str, Any], jobs: int,
+                cap_s: Optional[float]) -> Dict[str, Any]:
+    """The benchmark record of one team's batch: Table I's fields for any team."""
+    t = scenario.team(team)
+    ws = t.workspace
+    return {"scenario": scenario.name, "team": team, "grid": f"{ws.width}x{ws.height}",
+            "cells": ws.width * ws.height, "robots": len(t.robots),
+            "k": scenario.max_makespan, "toys": len(t.toys), "optimum": state["optimum"],
+            "queries": state["queries"], "solver_calls": state["solver_calls"],
+            "seconds": state["seconds"], "cpu_s": state.get("cpu_s"), "jobs": jobs,
+            "capped": state["capped"], "cap_s": cap_s, "seed_queries": None,
+            "seed_seconds": None, "answers": state["answers"],
+            "load": context.load_average(), "machine": context.machine()}
+
+
+def run_family(grid: str, robots: int, jobs: int = 1, toys: Optional[int] = None,
+               log: Callable[[str], None] = lambda s: None,
+               cap_s: Optional[float] = None) -> Dict[str, Any]:
+    """Answers the whole batch for one family (in a child process, so that its CPU seconds
+    are its own and a cap can stop it); returns its benchmark record."""
+    scenario = family_scenario(grid, robots, toys)
+    load = context.load_average()
+    state = run_capped(scenario, "team", jobs, cap_s)
+    record = team_record(scenario, "team", state, jobs, cap_s)
     seed_queries, seed_seconds = SEED_TABLE1[(grid, robots)]
-    return {"grid": grid, "cells": GRIDS[grid][0] * GRIDS[grid][1], "robots": robots,
-            "k": GRIDS[grid][2], "toys": toys if toys is not None else TOYS[(grid, robots)],
-            "optimum": opt, "queries": stats.asked, "solver_calls": stats.solved,
-            "seconds": round(seconds, 2), "jobs": jobs, "seed_queries": seed_queries,
-            "seed_seconds": seed_seconds, "answers": results}
+    record.update(grid=grid, k=GRIDS[grid][2], seed_queries=seed_queries,
+                  seed_seconds=seed_seconds, load=load)
+    return record
 
 
 def run_table1(families: Sequence[Tuple[str, int]] = FAMILIES, jobs: int = 1,
-               log: Callable[[str], None] = lambda s: None) -> List[Dict[str, Any]]:
+               log: Callable[[str], None] = lambda s: None, toys: Optional[int] = None,
+               hard: bool = False, cap_s: Optional[float] = None) -> List[Dict[str, Any]]:
+    """Every family's batch. `toys` sets the toy count of every family, `hard` uses HARD_TOYS
+    (optima near k); `cap_s` stops a family after that many seconds (reported as capped)."""
     records = []
     for grid, robots in families:
-        log(f"table1: {grid} grid, {robots} robots, {TOYS[(grid, robots)]} toys")
-        records.append(run_family(grid, robots, jobs=jobs, log=log))
+        count = toys if toys is not None else (HARD_TOYS if hard else TOYS)[(grid, robots)]
+        log(f"table1: {grid} grid, {robots} robots, {count} toys")
+        records.append(run_family(grid, robots, jobs=jobs, toys=count, log=log, cap_s=cap_s))
     return records
 
 
 def format_table(records: Sequence[Dict[str, Any]]) -> str:
-    lines = ["robots  cells  k   toys  opt  queries  solver  seconds | seed: queries  seconds",
-             "------  -----  --  ----  ---  -------  ------  ------- | -------------  -------"]
+    lines = ["robots  cells  k   toys  opt  queries  solver  seconds  cpu s   load | seed: "
+             "queries  seconds",
+             "------  -----  --  ----  ---  -------  ------  -------  -----  ----- | "
+             "-------------  -------"]
     for r in records:
+        seconds = (f"> {r['seconds']:5.1f}" if r.get("capped") else f"{r['seconds']:>7.2f}")
+        cpu = f"{r['cpu_s']:>5.1f}" if r.get("cpu_s") is not None else "    -"
+        seed = (f"{r['seed_queries']:>13}  {r['seed_seconds']:>7.1f}"
+                if r.get("seed_queries") is not None else f"{'-':>13}  {'-':>7}")
         lines.append(f"{r['robots']:>6}  {r['cells']:>5}  {r['k']:>2}  {r['toys']:>4}  "
                      f"{str(r['optimum']):>3}  {r['queries']:>7}  {r['solver_calls']:>6}  "
-                     f"{r['seconds']:>7.2f} | {r['seed_queries']:>13}  {r['seed_seconds']:>7.1f}")
+                     f"{seconds}  {cpu}  {str(r.get('load')):>5} | {seed}")
+    if any(r.get("capped") for r in records):
+        lines.append("(> s: stopped at the cap; the batch is incomplete)")
     return "\n".join(lines)
 
 
@@ -164,7 +271,7 @@ def draw_table1(records: Sequence[Dict[str, Any]], path: str) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    labels = [f"{r['grid']}\n{r['robots']} robots" for r in records]
+    labels = [f"{r['grid']}\n{r['robots']} robots, {r['toys']} toys" for r in records]
     positions = range(len(records))
     figure, axes = plt.subplots(figsize=(8.5, 3.6))
     axes.bar([p - 0.2 for p in positions], [r["seconds"] for r in records], width=0.4,
@@ -173,8 +280,8 @@ def draw_table1(records: Sequence[Dict[str, Any]], path: str) -> None:
     axes.bar([p + 0.2 for p in positions], [r["seed_seconds"] for r in records], width=0.4,
              label="seed, 16-core server", color="#adb5bd")
     for p, r in zip(positions, records):
-        axes.text(p - 0.2, r["seconds"], f"{r['queries']}q", ha="center", va="bottom",
-                  fontsize=7)
+        axes.text(p - 0.2, r["seconds"], f"{'> ' if r.get('capped') else ''}{r['queries']}q",
+                  ha="center", va="bottom", fontsize=7)
     axes.set_xticks(list(positions))
     axes.set_xticklabels(labels, fontsize=8)
     axes.set_ylabel("T_query [s]")

@@ -53,6 +53,7 @@ def global_plan(scenario: Scenario, jobs: int = 1, optimize: Optional[str] = Non
         for team in scenario.team_names:
             clients.append(ProcessTeamClient(scenario, team, jobs=jobs, optimize=optimize,
                                              timeout_s=timeout_s))
+        setup = [client.last_cpu_s for client in clients]     # each team's grounding
         mediator = Mediator(PublicFactory.from_view(public_view(scenario)), clients,
                             progress=progress)
         try:
@@ -63,6 +64,8 @@ def global_plan(scenario: Scenario, jobs: int = 1, optimize: Optional[str] = Non
             summary = mediator.assign_all(coordination)
             plan = assemble(summary, {client.name: client.plan for client in clients})
             plan["stats"]["own_makespans"] = coordination.own
+            plan["stats"]["distributed_setup_s"] = (None if None in setup
+                                                    else round(max(setup), 3))
             return plan
         finally:
             mediator.close()
