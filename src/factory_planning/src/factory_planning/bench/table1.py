@@ -45,11 +45,12 @@ TOYS: Dict[Tuple[str, int], int] = {
     ("8x3", 3): 5, ("8x3", 6): 4, ("8x3", 9): 4,
 }
 
-# (grid, robots) -> toys of the harder rows (`bench table1 --hard`): optima close to k, where
-# the boundary questions get hard (docs/benchmarks.md)
+# (grid, robots) -> toys of the harder rows (`bench table1 --hard`): the toy counts of the
+# calibration experiment of the planner notes, optima 5 to 12 steps below k, where the
+# boundary questions get hard (docs/benchmarks.md)
 HARD_TOYS: Dict[Tuple[str, int], int] = {
-    ("5x3", 2): 5, ("5x3", 3): 7, ("5x3", 4): 8, ("5x3", 6): 8,
-    ("8x3", 3): 7, ("8x3", 6): 7, ("8x3", 9): 7,
+    ("5x3", 2): 5, ("5x3", 3): 14, ("5x3", 4): 10, ("5x3", 6): 10,
+    ("8x3", 3): 8, ("8x3", 6): 11, ("8x3", 9): 8,
 }
 
 # Table I of the seed (16-core server): (grid, robots) -> (queries, seconds)
