@@ -339,22 +339,34 @@ BOUND_CASES = {
 }
 
 
-@pytest.mark.parametrize("case", sorted(BOUND_CASES))
-def test_action_bounds_keep_the_optimum(case):
-    # optimize-actions.lp counts actions per robot with redundant lower bounds; the optimum
-    # must equal that of a plain #minimize over the actions (the bounds cut no optimal plan)
+# the costs as plain #minimize statements over the actions, without the action counts and the
+# bounds of optimize-bounds.lp (what optimize-{actions,fuel}.lp said before they were written
+# over acts/2)
+PLAIN_COSTS = {
+    "actions": "#minimize{ 1,R,T : does(R,A,T), A != lend }.",
+    "fuel": "#minimize{ W,R,T : mv(R,C1,C2,T), fuel_cost(C1,C2,W) ; "
+            "100,R,T : does(R,A,T), A != lend, not moving(R,T) }.",
+}
+
+
+@pytest.mark.parametrize("case, cost", [(c, k) for c in sorted(BOUND_CASES)
+                                        for k in sorted(PLAIN_COSTS)])
+def test_cost_bounds_keep_the_optimum(case, cost):
+    # optimize-bounds.lp counts actions per robot with redundant lower bounds and the costs are
+    # written over those counts; the optimum must equal that of the plain #minimize (the bounds
+    # cut no optimal plan, the rewriting keeps the cost)
     from factory_planning.solver import TeamSolver
     sc = scenario(**BOUND_CASES[case])
     planner = TeamPlanner(sc, "team1")
     commitments = [Commitment("borrow", WET, 1, 2)] if case == "borrow" else []
-    plan = planner.plan(commitments, optimize="actions")
+    plan = planner.plan(commitments, optimize=cost)
     assert plan.optimal
-    plain = "#minimize{ 1,R,T : does(R,A,T), A != lend }.\n"
     instance, extra = planner._plan_instance(commitments, plan.makespan, None,
-                                             planner.time_estimate())
-    best = TeamSolver(instance, extra).optimize(plan.makespan, plain)
+                                             planner.time_estimate(cost))
+    best = TeamSolver(instance, extra).optimize(plan.makespan, PLAIN_COSTS[cost] + "\n")
     assert best is not None and best.optimal
-    assert best.cost == [plan.cost["actions"]]
+    scale = {"actions": 1, "fuel": 100}[cost]
+    assert best.cost == [round(plan.cost[cost] * scale)]
 
 
 def test_capped_cost_search_reports_bound_and_gap():

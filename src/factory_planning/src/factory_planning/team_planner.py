@@ -35,6 +35,9 @@ __all__ = ["TeamPlanner", "Query", "QueryError", "Commitment", "PlanningError", 
            "TeamState", "RobotState"]
 
 DEFAULT_OPTIMIZE_TIMEOUT_S = 60.0
+# costs written over the action counts of optimize-bounds.lp (early weighs each action by its
+# step, which the counts cannot bound; time measured mixed: docs/planner.md)
+BOUNDED_COSTS = ("actions", "fuel")
 
 
 class PlanningError(Exception):
@@ -248,7 +251,9 @@ class TeamPlanner:
         elif timeout_s is not None and timeout_s <= 0:
             model, capped = solver.solve(makespan), True      # a cap of 0: the first plan
         else:
-            program = (team_encoding(f"optimize-{criterion}.lp").read_text()
+            bounds = (team_encoding("optimize-bounds.lp").read_text()
+                      if criterion in BOUNDED_COSTS else "")
+            program = (bounds + team_encoding(f"optimize-{criterion}.lp").read_text()
                        + f"\naction_time({round(TIME_SCALE * NON_MOVE_TIME_S)}).\n")
             model = solver.optimize(makespan, program, timeout_s)
             if model is None:           # the cap came before the first plan: take any plan
