@@ -87,3 +87,13 @@ def test_bench_bad_arguments_are_one_line(argv, message, scenario_file, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+def test_distributed_local_plan_counts_a_capped_search_at_its_cap():
+    # one computer per team: a capped cost search runs until its cap on its own computer, so
+    # the CPU share it got on the shared machine must not stand for that step
+    from factory_planning.bench.scale import distributed_local_s
+    assert distributed_local_s(25.5, capped=True, timeout_s=60.0) == 60.0
+    assert distributed_local_s(25.5, capped=False, timeout_s=60.0) == 25.5
+    assert distributed_local_s(3.0, capped=True, timeout_s=0.0) == 3.0    # cap 0: first plan
+    assert distributed_local_s(None, capped=True, timeout_s=60.0) is None

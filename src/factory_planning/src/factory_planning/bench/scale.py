@@ -78,10 +78,11 @@ def run_scale(teams: int = 16, robots: int = 9, jobs: int = 1, optimize: Optiona
     violations = validate_plan(scenario, plan)
     own = plan["stats"]["own_makespans"]
     stats = plan["stats"]
-    parts = [stats.get("distributed_setup_s"), stats.get("distributed_query_s"),
-             stats.get("t_coord_s"), stats.get("distributed_local_s")]
     not_proven = sorted(team for team, entry in plan["teams"].items()
                         if not entry.get("optimal", True))
+    parts = [stats.get("distributed_setup_s"), stats.get("distributed_query_s"),
+             stats.get("t_coord_s"), distributed_local_s(stats.get("distributed_local_s"),
+                                                         bool(not_proven), timeout_s)]
     record = {
         "teams": teams, "robots_per_team": robots, "types": len(TYPES), "k": HORIZON,
         "optimize": optimize or "each team's own",
@@ -111,6 +112,16 @@ def run_scale(teams: int = 16, robots: int = 9, jobs: int = 1, optimize: Optiona
     return [record]
 
 
+def distributed_local_s(slowest_cpu_s: Optional[float], capped: bool,
+                        timeout_s: float) -> Optional[float]:
+    """The local-plan step on one computer per team: the slowest team's CPU seconds, but a
+    capped cost search runs until its cap on a computer of its own, whatever CPU share it got
+    on this machine, so then at least the cap."""
+    if slowest_cpu_s is None or not capped:
+        return slowest_cpu_s
+    return max(slowest_cpu_s, timeout_s)
+
+
 def format_record(record: Dict[str, Any]) -> str:
     worst = record["worst_alone"] if record["worst_alone"] is not None else "impossible"
     lines = [f"{record['teams']} teams x {record['robots_per_team']} robots: global makespan "
@@ -124,7 +135,9 @@ def format_record(record: Dict[str, Any]) -> str:
         lines.append(f"  one computer per team (CPU s of the slowest team per step): grounding "
                      f"{record['distributed_setup_s']:.1f} s, queries "
                      f"{record['distributed_query_s']:.1f} s, T_coord {record['t_coord_s']:.2f} "
-                     f"s, local plan {record['distributed_local_s']:.1f} s, total "
+                     f"s, local plan {record['distributed_local_s']:.1f} s"
+                     f"{' (a capped search: its cap)' if record['not_proven_optimal'] else ''}"
+                     f", total "
                      f"{record['distributed_s']:.1f} s (seed projection "
                      f"{record['seed_projection_s']:.0f} s on 16 computers)")
     if record["all_proven_optimal"]:
