@@ -17,7 +17,7 @@ import pytest
 from factory_planning.assembly import assemble, bind_transfers
 from factory_planning.mediator import (Assignment, Mediator, MediatorError, NoCollaboration,
                                        PublicFactory, TransferRelay)
-from factory_planning.protocol import LEND, Q1, Q2, Q3, Commitment, Query, implied_answer
+from factory_planning.protocol import LEND, Q1, Q2, Q3, AnswerCache, Commitment, Query
 from factory_planning.scenario import TransferSpec
 from factory_planning.plan_schema import borrowed_arrivals
 
@@ -184,10 +184,11 @@ def test_mediator_asks_no_question_twice_and_uses_monotonicity():
         asked = [q for batch in team.batches for q in batch]
         assert len(asked) == len(set(asked))
         # No question was asked whose answer the answers of earlier batches implied.
-        for n, batch in enumerate(team.batches):
-            for earlier in (q for b in team.batches[:n] for q in b):
-                for query in batch:
-                    assert implied_answer(earlier, team.answer(earlier), query) is None
+        known = AnswerCache()
+        for batch in team.batches:
+            assert all(known.lookup(query) is None for query in batch)
+            for query in batch:
+                known.add(query, team.answer(query))
     assert mediator.stats.inferred > 0
 
 

@@ -198,7 +198,7 @@ class Feasibility:
         if not (grepl_moves or grepl_collisions or repl):
             self._streak = 0
             return False
-        question = (id(solver), tuple(getattr(solver, "_true", ())))
+        question = (id(solver), solver.assumed)
         if question != self._question:            # max_replans counts per question
             self._question, self._streak = question, 0
         self._streak += 1

@@ -79,15 +79,6 @@ def no_implies(known: Query, query: Query) -> bool:
             and known.count >= query.count and known.step <= query.step)
 
 
-def implied_answer(known: Query, answer: bool, query: Query) -> Optional[bool]:
-    """The answer to `query` that follows from answering `known` with `answer`, or None."""
-    if answer and yes_implies(known, query):
-        return True
-    if not answer and no_implies(known, query):
-        return False
-    return None
-
-
 class AnswerCache:
     """Known yes/no answers; `lookup` derives others by monotonicity. Only the strongest known
     answers are kept: a yes (no) implied by another known yes (no) is dropped."""

@@ -59,6 +59,11 @@ class TeamSolver:
         self._true: List[clingo.Symbol] = []
         self._optimizing = False
 
+    @property
+    def assumed(self) -> Tuple[clingo.Symbol, ...]:
+        """The query externals set true for the current question."""
+        return tuple(self._true)
+
     def _set(self, atoms: Sequence[clingo.Symbol]) -> None:
         for atom in self._true:
             self.ctl.assign_external(atom, False)
