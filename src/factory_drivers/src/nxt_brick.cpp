@@ -57,12 +57,6 @@ OutputState NxtBrick::getOutputState(uint8_t port)
   return s;
 }
 
-void NxtBrick::resetMotorPosition(uint8_t port, bool relative)
-{
-  decodeStatusReply(transact(encodeResetMotorPosition(port, relative, true), RESET_MOTOR_POSITION),
-                    RESET_MOTOR_POSITION);
-}
-
 uint16_t NxtBrick::getBatteryLevel()
 {
   return decodeGetBatteryLevel(transact(encodeGetBatteryLevel(), GET_BATTERY_LEVEL));

@@ -151,13 +151,6 @@ bool NxtDriver::odometry(Pose2D& pose, Twist2D& twist) const
   return last_odom_ > -1e8;
 }
 
-bool NxtDriver::isCurrent() const
-{
-  std::lock_guard<std::mutex> lock(io_mutex_);
-  const double window = 2.0 * std::max(nxt_.idle_odometry_period, nxt_.battery_period) + nxt_.reply_timeout;
-  return connected_ && io_.now() - last_reply_ < window;
-}
-
 std::string NxtDriver::health() const
 {
   std::lock_guard<std::mutex> lock(io_mutex_);

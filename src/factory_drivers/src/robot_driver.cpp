@@ -27,7 +27,6 @@ void RobotDriver::TaskContext::check(const std::string& doing) const
 
 void RobotDriver::TaskContext::feedback(double progress, const std::string& state)
 {
-  driver_.setState(state);
   if (!feedback_)
     return;
   TaskFeedback f;
@@ -55,18 +54,6 @@ void RobotDriver::initialize(const DriverSettings& settings, const DriverIo& io,
       !(m.yaw_tolerance > 0))
     throw DriverConfigError("motion: max_speed, max_accel, control_period, xy_tolerance and yaw_tolerance must be > 0");
   onInitialize(params.scoped(backendName()));
-}
-
-std::string RobotDriver::state() const
-{
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  return state_;
-}
-
-void RobotDriver::setState(const std::string& state)
-{
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  state_ = state;
 }
 
 bool RobotDriver::pose(Pose2D& out) const
@@ -134,7 +121,6 @@ TaskResult RobotDriver::execute(const Task& task, const FeedbackFn& feedback, co
     result.code = ResultCode::HARDWARE_ERROR;
     result.reason = settings_.robot + ": " + describeTask(task) + " failed: " + e.what();
   }
-  setState(result.success() ? "idle" : std::string("idle (last task failed: ") + resultCodeName(result.code) + ")");
   busy_ = false;
   return result;
 }

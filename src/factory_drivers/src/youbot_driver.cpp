@@ -117,12 +117,6 @@ void YoubotDriver::onInitialize(const Params& own)
   checkSettings();
 }
 
-bool YoubotDriver::isCurrent() const
-{
-  StampedPose odom;
-  return yio_.latestOdom(odom) && io_.now() - odom.stamp <= yb_.odom_timeout;
-}
-
 std::string YoubotDriver::health() const
 {
   StampedPose odom;

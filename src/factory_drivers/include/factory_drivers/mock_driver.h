@@ -27,7 +27,6 @@ class MockDriver : public RobotDriver
 public:
   explicit MockDriver(const MockSettings& settings = MockSettings()) : mock_(settings) {}
 
-  bool isCurrent() const override { return !mock_.link_down; }
   std::string health() const override;
   std::string backendName() const override { return "mock"; }
   bool odometry(factory_geometry::Pose2D& pose, factory_geometry::Twist2D& twist) const override;

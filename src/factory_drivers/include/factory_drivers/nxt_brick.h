@@ -26,7 +26,6 @@ public:
   void playTone(uint16_t frequency_hz, uint16_t duration_ms);
   void setOutputState(const OutputCommand& command, bool reply = true);
   OutputState getOutputState(uint8_t port);
-  void resetMotorPosition(uint8_t port, bool relative);
   uint16_t getBatteryLevel();  // [mV]
   uint32_t keepAlive();        // [ms] sleep time limit
 

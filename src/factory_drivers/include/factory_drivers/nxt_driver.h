@@ -49,7 +49,6 @@ public:
   explicit NxtDriver(const NxtSettings& settings = NxtSettings(), TransportFactory factory = nxt::makeTransport);
   ~NxtDriver() override;
 
-  bool isCurrent() const override;
   std::string health() const override;
   void update() override;
   std::string backendName() const override { return "nxt"; }

@@ -45,8 +45,6 @@ public:
   // Asks the running execute() to stop (also used on shutdown).
   void cancel() { cancel_requested_ = true; }
 
-  // Fresh data from the hardware (link up, odometry flowing).
-  virtual bool isCurrent() const = 0;
   // Empty if healthy, else why not ("NXT link lost: …").
   virtual std::string health() const = 0;
   // Idle-time housekeeping (battery, keep-alive, reconnect); call it
@@ -55,8 +53,6 @@ public:
   // "mock", "youbot", "nxt": also the namespace of the backend's parameters.
   virtual std::string backendName() const = 0;
 
-  // What the driver is doing ("idle", "moving to (3,2)", …).
-  std::string state() const;
   // Current map pose estimate; false if unknown.
   bool pose(factory_geometry::Pose2D& out) const;
   // Pulls the latest localisation into the estimator (call it while idle,
@@ -116,7 +112,6 @@ protected:
   // The common closed-loop move to a cell centre.
   virtual void moveToCell(TaskContext& ctx);
 
-  void setState(const std::string& state);
   // Current pose or DriverFault(HARDWARE_ERROR) naming what is missing.
   factory_geometry::Pose2D requirePose();
 
@@ -127,10 +122,6 @@ protected:
   std::atomic<bool> cancel_requested_{ false };
   std::atomic<bool> busy_{ false };
   double task_start_ = 0.0;
-
-private:
-  mutable std::mutex state_mutex_;
-  std::string state_ = "idle";
 };
 
 }  // namespace factory_drivers

@@ -64,7 +64,6 @@ public:
   // DriverConfigError for a primitive with the wrong number of joints.
   YoubotDriver(const YoubotSettings& settings, YoubotIo& io);
 
-  bool isCurrent() const override;
   std::string health() const override;
   std::string backendName() const override { return "youbot"; }
 
