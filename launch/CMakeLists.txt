@@ -8,6 +8,7 @@ catkin_package()
 # non-executable so rosrun finds exactly one program of each name.
 catkin_install_python(PROGRAMS
   scripts/generate_launch
+  scripts/launch_guard
   scripts/wait_for_factory
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}

@@ -19,6 +19,7 @@ if(CATKIN_ENABLE_TESTING)
     test/execution_failure_check
     test/execution_obstacles_check
     test/execution_replan_check
+    test/factory_end_check
     test/execution_robot_poses_check
     test/factory_launch_check
     test/factory_record_check
@@ -41,6 +42,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/execution_perception.test)
   add_rostest(test/execution_replan.test)
   add_rostest(test/execution_robot_poses.test)
+  add_rostest(test/factory_end.test)
   add_rostest(test/factory_launch.test)
   add_rostest(test/factory_record.test)
   add_rostest(test/mediator.test)

@@ -32,6 +32,9 @@
        /factory/robot_tf says which. -->
   <arg name="localization" default="ground_truth"/>
   <arg name="cameras" default=""/>        <!-- YAML: team -> camera_pose, camera_info_url, device; empty: mock cameras placed above each workspace (required on real hardware) -->
+  <arg name="stall_timeout" default="600.0"/>  <!-- [s] watchdog: no progress of any team, stop -->
+  <arg name="failed_grace" default="30.0"/>    <!-- [s] watchdog: a team failed and stayed failed, stop -->
+  <arg name="stop_when_completed" default="false"/>  <!-- end the launch once every team is done -->
   <!-- Where the generated launch file goes: in this package, so roslaunch-check finds it
        (launch/generated is ignored by git); a directory per scenario and machines file. -->
   <arg name="launch_dir" default="$(find factory_bringup)/launch/generated"/>
@@ -41,6 +44,12 @@
   <!-- Record first, so early statuses are in the bag as well as the latched plans. -->
   <include if="$(arg record)" file="$(find factory_bringup)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>
+  </include>
+
+  <include file="$(find factory_bringup)/launch/includes/watchdog.launch">
+    <arg name="stall_timeout" value="$(arg stall_timeout)"/>
+    <arg name="failed_grace" value="$(arg failed_grace)"/>
+    <arg name="stop_when_completed" value="$(arg stop_when_completed)"/>
   </include>
 
   <!-- the value is the factory's name and teams; the scenario's path is in the command only -->

@@ -232,7 +232,8 @@ def test_roslaunch_lists_every_node_and_parameter_of_factory_launch(tmp_path):
     result = run_roslaunch(tmp_path, "--nodes", "factory_bringup", "factory.launch",
                        f"scenario:={TINY}", f"machines:={machines}")
     assert result.returncode == 0, result.stderr
-    assert set(result.stdout.split()) == expected_nodes() | {"/factory_recorder"}
+    assert set(result.stdout.split()) == expected_nodes() | {"/factory_recorder",
+                                                            "/factory_watchdog", "/launch_guard"}
     result = run_roslaunch(tmp_path, "--dump-params", "factory_bringup", "factory.launch",
                        f"scenario:={TINY}", f"machines:={machines}")
     assert result.returncode == 0, result.stderr

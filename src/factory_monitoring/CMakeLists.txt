@@ -12,6 +12,7 @@ catkin_install_python(PROGRAMS
   scripts/factory_recorder
   scripts/rviz_config
   scripts/rviz_snapshot
+  nodes/factory_watchdog
   nodes/plan_markers
   nodes/transfer_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -10,6 +10,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph</exec_depend>
+  <exec_depend>rosnode</exec_depend>          <!-- factory_watchdog: the nodes on the master -->
   <exec_depend>roslib</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

@@ -112,13 +112,15 @@ def test_summary_gives_makespans_transfers_and_status_times(tmp_path):
     assert lines[1] == ("recorded: global plan (1), team plans (2); not in the bag: execution "
                         "statuses, transfer events, robot poses, obstacle grids, workspace "
                         "frames, workspace markers")
-    assert lines[2] == "toy_factory: global makespan 12, 1 transfer(s)"
-    assert lines[3] == ("  transfer: team1 lends 1 wet_worker (w2) at step 4, arriving at "
+    assert lines[2] == ("run: no execution recorded (planning only, or the bag was closed "
+                        "before the teams started) and no watchdog verdict")
+    assert lines[3] == "toy_factory: global makespan 12, 1 transfer(s)"
+    assert lines[4] == ("  transfer: team1 lends 1 wet_worker (w2) at step 4, arriving at "
                         "team2 at step 6")
-    assert lines[4] == "  team1: makespan 11, 2 actions, actions 2"
-    assert lines[5] == "  team2: makespan 12, 2 actions, early 9"
-    assert lines[6].startswith("status timeline")
-    assert lines[7].split() == ["0.0", "mediator:", "coordinating"]
+    assert lines[5] == "  team1: makespan 11, 2 actions, actions 2"
+    assert lines[6] == "  team2: makespan 12, 2 actions, early 9"
+    assert lines[7].startswith("status timeline")
+    assert lines[8].split() == ["0.0", "mediator:", "coordinating"]
     assert lines[-1].split()[:3] == ["3.1", "mediator:", "done:"]
 
 
@@ -380,3 +382,32 @@ def test_typed_global_plan_without_the_teams_plan_is_named(tmp_path):
     bag = write_bag(str(tmp_path / "f.bag"), [(2.0, "/mediator/plan", global_plan_msg(T0))])
     with pytest.raises(ReportError, match=r"no plan of team solo on /solo/plan"):
         require_plan(read_bag(bag))
+
+
+def status(team, state, step, makespan=12, detail=""):
+    return ExecutionStatus(team=team, state=state, step=step, makespan=makespan, detail=detail)
+
+
+@pytest.mark.parametrize("extra, expected", [
+    # the watchdog's verdict, whatever the statuses say
+    ([(4.0, "/team1/execution/status", status("team1", "running", 3)),
+      (5.0, "/factory/run", String(data="running: teams team1, team2")),
+      (9.0, "/factory/run", String(data="stopped by watchdog: no progress of any team for 60 s"))],
+     "run: stopped by watchdog: no progress of any team for 60 s (at 9.0 s of the bag)"),
+    ([(4.0, "/factory/run", String(data="aborted by SIGINT: the launch was stopped"))],
+     "run: aborted by SIGINT: the launch was stopped (at 4.0 s of the bag)"),
+    # no verdict: what the statuses show
+    ([(4.0, "/team1/execution/status", status("team1", "done", 12)),
+      (4.5, "/team2/execution/status", status("team2", "done", 12))],
+     "run: completed (every team done; no watchdog verdict recorded)"),
+    ([(4.0, "/team1/execution/status", status("team1", "failed", 3, detail="x")),
+      (4.5, "/team2/execution/status", status("team2", "running", 3))],
+     "run: ended with team1 failed and no watchdog verdict recorded (the bag was closed "
+     "before the watchdog decided)"),
+    ([(4.0, "/team1/execution/status", status("team1", "running", 3))],
+     "run: aborted: the bag was closed while the run was still going and no watchdog verdict "
+     "was recorded (stopped from outside: SIGINT, Ctrl-C or a killed launch)"),
+])
+def test_summary_says_how_the_run_ended(tmp_path, extra, expected):
+    report = read_bag(factory_bag(str(tmp_path / "f.bag"), extra=extra))
+    assert summary(report, require_plan(report)).splitlines()[2] == expected

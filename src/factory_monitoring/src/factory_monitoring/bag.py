@@ -175,6 +175,7 @@ class BagReport:
     # each team's pit stop centre [m] in its workspace frame (tf <team>/pit_stop)
     pit_stops: Dict[str, Tuple[float, float]] = field(default_factory=dict)
     problems: List[LogRecord] = field(default_factory=list)         # WARN and worse
+    run_states: List[Tuple[float, str]] = field(default_factory=list)  # /factory/run (watchdog)
     step_duration_s: Optional[float] = None              # the scenario's, when given
 
     @property
@@ -224,7 +225,7 @@ def _team_of(topic: str, msg_team: str) -> str:
 def _wanted(topic: str, msg_type: str) -> bool:
     if topic == topics.MEDIATOR_PLAN and msg_type in (GLOBAL_PLAN_TYPE, STRING_TYPE):
         return True
-    if topic == topics.MEDIATOR_STATUS and msg_type == STRING_TYPE:
+    if topic in (topics.MEDIATOR_STATUS, topics.FACTORY_RUN) and msg_type == STRING_TYPE:
         return True
     if msg_type in (PLAN_TYPE, EXECUTION_TYPE, OBSTACLES_TYPE, TRANSFER_TYPE):
         return True
@@ -278,6 +279,8 @@ class _Reader:
             self.global_plan(msg, time_s)
         elif topic == topics.MEDIATOR_STATUS and msg_type == STRING_TYPE:
             self.report.events.append(Event(time_s, "mediator", msg.data))
+        elif topic == topics.FACTORY_RUN and msg_type == STRING_TYPE:
+            self.report.run_states.append((time_s, msg.data))
         elif msg_type == PLAN_TYPE:
             self.plan(topic, msg, time_s)
         elif msg_type == EXECUTION_TYPE:

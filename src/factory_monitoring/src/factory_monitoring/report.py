@@ -18,6 +18,7 @@ from factory_monitoring.bag import (LOG_ERROR, BagReport, ReportError, Throttled
                                     change_text, read_bag, require_plan)
 from factory_monitoring.execution import (TeamExecution, TransferOutcome, team_executions,
                                           transfer_outcomes)
+from factory_monitoring.watchdog import END_KINDS, parse_run_status
 
 __all__ = ["ReportError", "ThrottledProgress", "read_bag", "require_plan", "summary",
            "write_report", "full_plan"]
@@ -72,6 +73,31 @@ def recorded_line(report: BagReport) -> str:
         (f"; not in the bag: {', '.join(missing)}" if missing else "")
 
 
+def run_ending(report: BagReport) -> str:
+    """How the run ended, one line: the watchdog's verdict on /factory/run (completed, stopped
+    by watchdog, fatal fault, aborted by SIGINT), or, in a bag without one, what the statuses
+    show (a bag closed while teams were still executing was stopped from outside)."""
+    ends = [(t, text) for t, text in report.run_states if parse_run_status(text)[0] in END_KINDS]
+    if ends:
+        time_s, text = ends[0]
+        return f"run: {text} (at {time_s:.1f} s of the bag)"
+    if report.last_mediator_status.startswith("error"):
+        return (f"run: fatal fault: the mediator: {report.last_mediator_status} "
+                "(no verdict recorded)")
+    states = {team: record.state for team, record in report.executions.items()}
+    if not states:
+        return ("run: no execution recorded (planning only, or the bag was closed before the "
+                "teams started) and no watchdog verdict")
+    if all(state == "done" for state in states.values()):
+        return "run: completed (every team done; no watchdog verdict recorded)"
+    failed = sorted(team for team, state in states.items() if state == "failed")
+    if failed:
+        return (f"run: ended with {', '.join(failed)} failed and no watchdog verdict recorded "
+                "(the bag was closed before the watchdog decided)")
+    return ("run: aborted: the bag was closed while the run was still going and no watchdog "
+            "verdict was recorded (stopped from outside: SIGINT, Ctrl-C or a killed launch)")
+
+
 def summary(report: BagReport, plan: Dict[str, Any],
             executions: Optional[Dict[str, TeamExecution]] = None,
             step_s: Optional[float] = None) -> str:
@@ -82,7 +108,7 @@ def summary(report: BagReport, plan: Dict[str, Any],
     if executions is None:
         executions, step_s = team_executions(report)
     lines = [f"factory report: {report.path} ({report.duration_s:.1f} s, "
-             f"{report.messages} messages)", recorded_line(report),
+             f"{report.messages} messages)", recorded_line(report), run_ending(report),
              f"{plan.get('scenario', '?')}: global makespan {plan['makespan']}, "
              f"{len(plan.get('transfers', []))} transfer(s)"]
     for t in plan.get("transfers", []):

@@ -11,6 +11,7 @@ from typing import List, Tuple
 # factory-wide
 MEDIATOR_PLAN = "/mediator/plan"              # global plan (latched)
 MEDIATOR_STATUS = "/mediator/status"          # coordinating | done: ... | error: ... (latched)
+FACTORY_RUN = "/factory/run"                  # the watchdog: running | how the run ended (latched)
 TRANSFER_EVENTS = "/transfer_events"          # factory_msgs/TransferEvent
 FACTORY_MARKERS = "/factory/markers"          # every team's markers, one namespace per team
 TF = "/tf"
@@ -54,6 +55,7 @@ TEAM_RECORDED = (PLAN, OBSTACLES, OBSTACLE_GRID, OBSTACLE_MARKERS, EXECUTION_STA
 RECORD: Tuple[Recorded, ...] = (
     Recorded(MEDIATOR_PLAN, "the global plan: makespans and transfers (report: planned side)"),
     Recorded(MEDIATOR_STATUS, "coordination result and errors (report: timeline)"),
+    Recorded(FACTORY_RUN, "how the run ended, naming what failed, where and when (report)"),
     Recorded(TRANSFER_EVENTS, "transfers as they happen (report: actual transfer steps; "
                               "replay: transfers in flight)"),
     Recorded(f"/{TEAM_NAME}/({'|'.join(re.escape(t) for t in TEAM_RECORDED)})",

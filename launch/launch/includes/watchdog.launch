@@ -1,0 +1,23 @@
+<launch>
+  <!-- The run's end (docs/reliability.md): the factory watchdog follows every team and the
+       mediator and publishes how the run ended on /factory/run (latched: completed | stopped
+       by watchdog | fatal fault | aborted by SIGINT, naming what failed, where and when). On a
+       stall or a fatal fault it exits, and being the one `required` node it stops the launch,
+       so the recorder closes the bag. The launch guard stops every process of the launch when
+       roslaunch itself is killed (SIGKILL), so none is left behind. Both run where roslaunch
+       runs. -->
+  <arg name="stall_timeout" default="600.0"/>   <!-- [s] no progress of any team: stop -->
+  <arg name="coordination_timeout" default="1800.0"/>  <!-- [s] the mediator not done: stop -->
+  <arg name="failed_grace" default="30.0"/>     <!-- [s] a team failed and not recovered: stop -->
+  <arg name="stop_when_completed" default="false"/>  <!-- end the launch once every team is done -->
+  <node name="factory_watchdog" clear_params="true" pkg="factory_monitoring" type="factory_watchdog"
+        output="screen" required="true">
+    <param name="stall_timeout" value="$(arg stall_timeout)"/>
+    <param name="coordination_timeout" value="$(arg coordination_timeout)"/>
+    <param name="failed_grace" value="$(arg failed_grace)"/>
+    <param name="stop_when_completed" value="$(arg stop_when_completed)"/>
+    <remap from="run" to="/factory/run"/>
+  </node>
+  <node name="launch_guard" clear_params="true" pkg="factory_bringup" type="launch_guard"
+        output="log"/>
+</launch>

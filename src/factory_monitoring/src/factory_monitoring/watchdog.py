@@ -1,0 +1,181 @@
+"""The factory's run watchdog, ROS-free: it follows the mediator's status, every team's
+execution status, the transfer events and the nodes on the master, and decides how the run
+ends. A run ends exactly one way (RunEnd): `completed` (every team done), `stopped by
+watchdog` (no progress of any team for `stall_timeout_s`, or coordination not done within
+`coordination_timeout_s`), `fatal fault` (the mediator reported an error, or a team failed
+and stayed failed for `failed_grace_s`) or `aborted by SIGINT` (the operator stopped the
+launch). Each verdict names what failed, where and when (seconds into the run).
+
+The node (`factory_watchdog`) feeds it and publishes its verdict latched on /factory/run;
+the report reads it back from the bag (factory_monitoring.bag)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence, Set, Tuple
+
+COMPLETED = "completed"
+STOPPED = "stopped by watchdog"
+FATAL = "fatal fault"
+ABORTED = "aborted by SIGINT"
+RUNNING = "running"
+END_KINDS = (COMPLETED, STOPPED, FATAL, ABORTED)
+
+
+@dataclass(frozen=True)
+class WatchdogSettings:
+    stall_timeout_s: float = 600.0         # [s] no team progress for this long: stop
+    coordination_timeout_s: float = 1800.0  # [s] the mediator not done by then: stop
+    failed_grace_s: float = 30.0           # [s] a team failed and still failed after this: stop
+
+    def validate(self) -> None:
+        for name in ("stall_timeout_s", "coordination_timeout_s", "failed_grace_s"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+                    0.0 < value <= 86400.0):
+                raise ValueError(f"{name} = {value!r}: use a number of seconds in (0, 86400]")
+
+
+@dataclass(frozen=True)
+class RunEnd:
+    kind: str          # one of END_KINDS
+    what: str          # one line: what failed (or what completed), where and when
+
+    def text(self) -> str:
+        """The /factory/run message: `<kind>: <what>`."""
+        return f"{self.kind}: {self.what}"
+
+
+def parse_run_status(text: str) -> Tuple[str, str]:
+    """`<kind>: <what>` -> (kind, what); an unknown kind is returned as it is."""
+    for kind in END_KINDS + (RUNNING,):
+        if text == kind or text.startswith(kind + ":"):
+            return kind, text[len(kind):].lstrip(":").strip()
+    return text, ""
+
+
+@dataclass
+class TeamView:
+    state: str = ""
+    step: int = -1
+    makespan: int = -1
+    detail: str = ""
+    failed_since: Optional[float] = None
+
+
+@dataclass
+class RunWatchdog:
+    """Feed it with `on_*` (times are seconds on one monotonic clock) and ask `check(now)`."""
+    settings: WatchdogSettings
+    started_at: float
+    teams: Dict[str, TeamView] = field(default_factory=dict)
+    mediator_status: str = ""
+    coordinated_at: Optional[float] = None
+    last_progress: float = 0.0
+    last_progress_what: str = "launch"
+    nodes_at_start: Set[str] = field(default_factory=set)
+    nodes_now: Set[str] = field(default_factory=set)
+    gone_since: Dict[str, float] = field(default_factory=dict)
+    ended: Optional[RunEnd] = None
+
+    def __post_init__(self) -> None:
+        self.settings.validate()
+        self.last_progress = self.started_at
+
+    def when(self, now: float) -> str:
+        return f"{now - self.started_at:.1f} s into the run"
+
+    def progress(self, now: float, what: str) -> None:
+        self.last_progress, self.last_progress_what = now, what
+
+    # -- inputs ------------------------------------------------------------------------------
+
+    def on_mediator_status(self, text: str, now: float) -> None:
+        if text != self.mediator_status:
+            self.mediator_status = text
+            self.progress(now, f"mediator: {text}")
+            if text.startswith("done") and self.coordinated_at is None:
+                self.coordinated_at = now
+
+    def on_team_status(self, team: str, state: str, step: int, makespan: int, detail: str,
+                       now: float) -> None:
+        view = self.teams.setdefault(team, TeamView())
+        if (state, step, makespan) != (view.state, view.step, view.makespan):
+            self.progress(now, f"{team}: {state} at step {step}")
+        view.state, view.step, view.makespan, view.detail = state, step, makespan, detail
+        if state == "failed":
+            if view.failed_since is None:
+                view.failed_since = now
+        else:
+            view.failed_since = None
+
+    def on_transfer_event(self, what: str, now: float) -> None:
+        self.progress(now, what)
+
+    def on_nodes(self, names: Sequence[str], now: float) -> None:
+        """The nodes on the master now. The set seen when coordination ended is the factory;
+        a node of it that is not there is gone (a respawned node comes back)."""
+        self.nodes_now = set(names)
+        if self.coordinated_at is not None and not self.nodes_at_start:
+            self.nodes_at_start = set(names)
+        for name in self.nodes_at_start:
+            if name in self.nodes_now:
+                self.gone_since.pop(name, None)
+            else:
+                self.gone_since.setdefault(name, now)
+
+    def gone(self, now: float) -> List[str]:
+        return [f"{name} (gone for {now - since:.0f} s)"
+                for name, since in sorted(self.gone_since.items())]
+
+    # -- verdict -----------------------------------------------------------------------------
+
+    def check(self, now: float, expected_teams: Sequence[str]) -> Optional[RunEnd]:
+        """The run's end if it has ended (the first verdict stays)."""
+        if self.ended is None:
+            self.ended = self.decide(now, expected_teams)
+        return self.ended
+
+    def abort(self, now: float, why: str) -> RunEnd:
+        if self.ended is None:
+            self.ended = RunEnd(ABORTED, f"{why} {self.when(now)}; {self.team_summary()}")
+        return self.ended
+
+    def team_summary(self) -> str:
+        if not self.teams:
+            return "no team had started"
+        return ", ".join(f"{team} {v.state} at step {v.step}/{v.makespan}"
+                         for team, v in sorted(self.teams.items()))
+
+    def decide(self, now: float, expected_teams: Sequence[str]) -> Optional[RunEnd]:
+        s = self.settings
+        if self.mediator_status.startswith("error"):
+            return RunEnd(FATAL, f"the mediator: {self.mediator_status} ({self.when(now)})")
+        teams = list(expected_teams) or sorted(self.teams)
+        if teams and all(self.teams.get(t, TeamView()).state == "done" for t in teams):
+            return RunEnd(COMPLETED, f"every team done ({self.team_summary()}), "
+                                     f"{self.when(now)}")
+        for team in teams:
+            view = self.teams.get(team)
+            if view and view.failed_since is not None and now - view.failed_since >= \
+                    s.failed_grace_s:
+                return RunEnd(FATAL, f"team {team} failed at step {view.step} "
+                                     f"{view.failed_since - self.started_at:.1f} s into the "
+                                     f"run and did not recover within {s.failed_grace_s:g} s "
+                                     f"(failed_grace): {view.detail}")
+        if self.coordinated_at is None:
+            if now - self.started_at >= s.coordination_timeout_s:
+                return RunEnd(STOPPED, f"the mediator did not finish coordinating within "
+                                       f"{s.coordination_timeout_s:g} s "
+                                       f"(coordination_timeout; last status "
+                                       f"'{self.mediator_status or 'none'}'){self.gone_text(now)}")
+            return None
+        if now - self.last_progress >= s.stall_timeout_s:
+            return RunEnd(STOPPED, f"no progress of any team for {now - self.last_progress:.0f} s "
+                                   f"(stall_timeout {s.stall_timeout_s:g} s), {self.when(now)}; "
+                                   f"last progress: {self.last_progress_what}; "
+                                   f"{self.team_summary()}{self.gone_text(now)}")
+        return None
+
+    def gone_text(self, now: float) -> str:
+        gone = self.gone(now)
+        return f"; nodes gone: {', '.join(gone)}" if gone else ""

@@ -1,0 +1,106 @@
+"""factory_monitoring.watchdog: how a run ends, decided from statuses on a fake clock (no ROS)."""
+import pytest
+
+from factory_monitoring.watchdog import (ABORTED, COMPLETED, FATAL, STOPPED, RunWatchdog,
+                                         WatchdogSettings, parse_run_status)
+
+TEAMS = ("team1", "team2")
+
+
+SETTINGS = WatchdogSettings(stall_timeout_s=60.0, failed_grace_s=10.0)
+
+
+def coordinated():
+    w = RunWatchdog(SETTINGS, started_at=100.0)
+    w.on_mediator_status("coordinating", 101.0)
+    w.on_mediator_status("done: global makespan 12, 1 transfer(s)", 130.0)
+    w.on_nodes(["/team1/executor", "/team2/executor", "/team1/team_planner"], 131.0)
+    for team in TEAMS:
+        w.on_team_status(team, "running", 0, 12, "", 132.0)
+    return w
+
+
+def test_every_team_done_is_completed():
+    w = coordinated()
+    w.on_team_status("team1", "done", 12, 12, "all 12 step(s)", 150.0)
+    assert w.check(150.0, TEAMS) is None
+    w.on_team_status("team2", "done", 12, 12, "all 12 step(s)", 151.0)
+    end = w.check(151.0, TEAMS)
+    assert end.kind == COMPLETED and "51.0 s into the run" in end.what
+
+
+def test_no_progress_for_the_stall_timeout_stops_and_names_the_gone_node():
+    w = coordinated()
+    w.on_team_status("team1", "running", 3, 12, "", 140.0)
+    w.on_nodes(["/team2/executor", "/team1/team_planner"], 150.0)     # team1's executor died
+    # the same status again is no progress
+    w.on_team_status("team1", "running", 3, 12, "", 190.0)
+    assert w.check(199.9, TEAMS) is None
+    end = w.check(200.0, TEAMS)
+    assert end.kind == STOPPED
+    assert "no progress of any team for 60 s" in end.what
+    assert "last progress: team1: running at step 3" in end.what
+    assert "/team1/executor (gone for 50 s)" in end.what
+    assert "team1 running at step 3/12" in end.what
+
+
+def test_a_respawned_node_is_not_gone_and_transfers_are_progress():
+    w = coordinated()
+    w.on_nodes(["/team2/executor", "/team1/team_planner"], 140.0)
+    w.on_nodes(["/team1/executor", "/team2/executor", "/team1/team_planner"], 145.0)
+    w.on_transfer_event("robot_arrived of w2", 180.0)
+    assert w.check(239.0, TEAMS) is None
+    assert "nodes gone" not in w.check(240.0, TEAMS).what
+
+
+def test_a_failed_team_that_stays_failed_is_a_fatal_fault():
+    w = coordinated()
+    w.on_team_status("team1", "failed", 4, 12, "step 4: w1: STALLED; no replan left", 150.0)
+    assert w.check(159.0, TEAMS) is None
+    end = w.check(160.0, TEAMS)
+    assert end.kind == FATAL
+    assert end.what.startswith("team team1 failed at step 4 50.0 s into the run")
+    assert end.what.endswith("step 4: w1: STALLED; no replan left")
+
+
+def test_a_failure_that_recovers_within_the_grace_is_not_an_end():
+    w = coordinated()
+    w.on_team_status("team1", "failed", 4, 12, "x", 150.0)
+    w.on_team_status("team1", "running", 4, 14, "", 155.0)
+    assert w.check(175.0, TEAMS) is None
+
+
+def test_a_mediator_error_is_a_fatal_fault_and_the_first_verdict_stays():
+    w = RunWatchdog(WatchdogSettings(), started_at=0.0)
+    w.on_mediator_status("error: team busy does not answer", 5.0)
+    end = w.check(5.0, TEAMS)
+    assert end.kind == FATAL and "team busy does not answer" in end.what
+    assert w.abort(6.0, "SIGINT") is end
+
+
+def test_coordination_that_never_ends_is_stopped():
+    w = RunWatchdog(WatchdogSettings(coordination_timeout_s=100.0), started_at=0.0)
+    w.on_mediator_status("coordinating", 1.0)
+    assert w.check(99.0, TEAMS) is None           # no stall while the mediator coordinates
+    end = w.check(100.0, TEAMS)
+    assert end.kind == STOPPED and "'coordinating'" in end.what
+
+
+def test_abort_says_where_the_teams_were():
+    w = coordinated()
+    end = w.abort(140.0, "the launch was stopped (SIGINT, Ctrl-C)")
+    assert end.kind == ABORTED
+    assert end.text().startswith("aborted by SIGINT: the launch was stopped (SIGINT, Ctrl-C) "
+                                 "40.0 s into the run; team1 running at step 0/12")
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), True, "10", 1e9])
+def test_settings_are_checked(bad):
+    with pytest.raises(ValueError, match="stall_timeout_s"):
+        RunWatchdog(WatchdogSettings(stall_timeout_s=bad), started_at=0.0)
+
+
+def test_run_status_text_round_trips():
+    assert parse_run_status("stopped by watchdog: no progress") == (STOPPED, "no progress")
+    assert parse_run_status("completed: every team done") == (COMPLETED, "every team done")
+    assert parse_run_status("something else") == ("something else", "")
