@@ -3,7 +3,7 @@ project(factory_tests)
 find_package(catkin REQUIRED)
 catkin_package()
 
-install(PROGRAMS scripts/lint scripts/run_all_tests scripts/summarize_results
+install(PROGRAMS scripts/fault_matrix scripts/lint scripts/run_all_tests scripts/summarize_results
         DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -23,6 +23,7 @@ if(CATKIN_ENABLE_TESTING)
     test/execution_robot_poses_check
     test/factory_launch_check
     test/factory_record_check
+    test/factory_restarts_check
     test/mediator_check
     test/mediator_unreachable_check
     test/obstacle_detection_check
@@ -45,6 +46,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/factory_end.test)
   add_rostest(test/factory_launch.test)
   add_rostest(test/factory_record.test)
+  add_rostest(test/factory_restarts.test)
   add_rostest(test/mediator.test)
   add_rostest(test/mediator_unreachable.test)
   add_rostest(test/obstacle_detection.test)

@@ -145,21 +145,25 @@ def test_each_team_node_is_given_only_its_own_team(default_launch):
 def test_respawn_output_and_launch_prefix_are_set_from_the_top(optioned_launch,
                                                                default_launch):
     nodes = by_name(optioned_launch)
-    for name in ("/bw1/driver", "/iw2/driver", "/transfer_markers"):
+    # each keeps what a restart needs in its run store (docs/reliability.md); none is required
+    for name in ("/bw1/driver", "/iw2/driver", "/transfer_markers", "/busy/team_planner",
+                 "/busy/workspace_publisher", "/busy/plan_markers", "/mediator",
+                 "/mock_transport"):
         assert nodes[name].respawn and nodes[name].respawn_delay == 2.0, name
-    # they delete their share of the scenario once read (a restart would have none), and a
-    # restarted mediator would coordinate again: required, never respawned
-    for name in ("/busy/team_planner", "/busy/workspace_publisher", "/mediator"):
-        assert nodes[name].required and not nodes[name].respawn, name
+        assert not nodes[name].required, name
     # a restarted executor would run its plan from step 0 again
-    assert not nodes["/busy/plan_markers"].respawn and not nodes["/busy/executor"].respawn
+    assert not nodes["/busy/executor"].respawn
     assert not nodes["/bw1/mock_youbot"].respawn          # a mock stands for hardware
     for name in ("/busy/team_planner", "/busy/executor", "/bw1/driver", "/mediator"):
         # "--" in the prefix: the generated file's comments stay valid XML
         assert nodes[name].launch_prefix == "gdb -ex run --args", name
     assert {n.output for n in optioned_launch.nodes} == {"log"}
     defaults = by_name(default_launch[1])
-    assert defaults["/busy/team_planner"].required and not defaults["/busy/team_planner"].respawn
+    # respawn is on by default; with respawn:=false nothing restarts and nothing is required
+    # either (the factory watchdog ends a run that cannot go on)
+    assert defaults["/busy/team_planner"].respawn and not defaults["/busy/team_planner"].required
+    off = by_name(load(os.path.join(default_launch[0], "generated.launch"), "respawn:=false"))
+    assert not [n for n in off.values() if n.respawn or n.required]
     assert defaults["/busy/team_planner"].output == "screen"
     assert defaults["/bw1/driver"].output == "log" and not defaults["/bw1/driver"].launch_prefix
 

@@ -10,6 +10,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>factory_msgs</exec_depend>
   <exec_depend>factory_encodings</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>   <!-- ROS_HOME: the nodes' run store -->
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

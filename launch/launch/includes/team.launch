@@ -13,9 +13,10 @@
   <arg name="step_duration" default="2.0"/>  <!-- [s] scenario factory.step_duration -->
   <arg name="workspaces" default=""/>    <!-- generated workspaces.yaml; empty: no deviation checks -->
   <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- taken like every include's, unused here: the planner and the markers delete their share
-       of the scenario once read (a restart would have none; the planner stays required), and a
-       restarted executor would run its plan from step 0 again -->
+  <!-- restart the planner and the markers when they die (2 s later): they keep their share of
+       the scenario, and the planner its commitments and plan, in their run store
+       (factory_planning.run_store, docs/reliability.md). Not the executor: a restarted one would
+       run its plan from step 0 again (the factory watchdog stops the run with a report) -->
   <arg name="respawn" default="false"/>
   <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" or "valgrind" -->
@@ -60,7 +61,7 @@
   <group ns="$(arg team)">
     <node name="team_planner" clear_params="true" pkg="factory_planning" type="team_planner"
           machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
-          required="true">
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <param name="jobs" value="$(arg jobs)"/>
@@ -68,7 +69,8 @@
     </node>
     <!-- One latched topic for every team's markers, so rviz needs one display. -->
     <node if="$(arg markers)" name="plan_markers" clear_params="true" pkg="factory_monitoring" type="plan_markers"
-          machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)">
+          machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <remap from="markers" to="/factory/markers"/>

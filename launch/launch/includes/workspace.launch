@@ -7,15 +7,14 @@
        the static ones move aside so the topic has one latched publisher -->
   <arg name="perception" default="false"/>
   <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- taken like every include's, unused: the publisher deletes its share of the scenario once
-       read, so a restarted one would have none; it stays required -->
+  <!-- restart the publisher when it dies (2 s later; its share is in its run store) -->
   <arg name="respawn" default="false"/>
   <arg name="output" default=""/>        <!-- screen | log; empty: screen -->
   <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" -->
   <group ns="$(arg team)">
     <node name="workspace_publisher" clear_params="true" pkg="factory_planning" type="workspace_publisher"
           machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
-          required="true">
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <remap if="$(arg perception)" from="obstacles" to="static_obstacles"/>
