@@ -30,6 +30,7 @@ if(CATKIN_ENABLE_TESTING)
     test/obstacle_detector_tf_check
     test/privacy_check
     test/team_planner_check
+    test/transport_loss_check
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   add_rostest(test/camera_faults.test)
@@ -53,5 +54,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/obstacle_detector_tf.test)
   add_rostest(test/privacy.test)
   add_rostest(test/team_planner.test)
+  add_rostest(test/transport_loss.test)
   add_rostest(test/workspace_publisher.test)
 endif()

@@ -31,7 +31,8 @@ class ProcInfo:
 
 
 def read_proc(pid: int, proc: str = "/proc") -> Optional[ProcInfo]:
-    """A process's parent, group, session and start time from /proc/<pid>/stat, or None."""
+    """A process's parent, group, session and start time from /proc/<pid>/stat, or None (no
+    such process, or a zombie)."""
     try:
         with open(f"{proc}/{pid}/stat", "rb") as f:
             text = f.read().decode("ascii", "replace")
@@ -39,6 +40,8 @@ def read_proc(pid: int, proc: str = "/proc") -> Optional[ProcInfo]:
         return None
     # the command name is in parentheses and may hold anything; the rest follows its last ')'
     fields = text[text.rfind(")") + 2:].split()
+    if fields and fields[0] in ("Z", "X"):
+        return None          # a zombie is gone: only its parent's wait is left
     try:
         return ProcInfo(pid=pid, ppid=int(fields[1]), pgid=int(fields[2]), sid=int(fields[3]),
                         start=int(fields[19]))

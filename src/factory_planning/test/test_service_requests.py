@@ -164,3 +164,36 @@ def test_messages_are_checked_on_conversion():
         done=["i1:paint"], extra_obstacles=[Cell(3, 2)]))
     assert (step, robots, done, cells) == (2, [ReplanRobot("iw1", (1, 2), "none", None)],
                                            ["i1:paint"], [(3, 2)])
+
+
+class RecordingPlanner:
+    """Stands in for TeamPlanner where only the state a replan is given matters."""
+
+    def __init__(self, *_):
+        self.states = []
+
+    def replan(self, from_step, state, commitments, timeout_s=None):
+        self.states.append(state)
+        return TeamPlan(team="team1", makespan=from_step, actions=[], cost={})
+
+    def check_commitments(self, *_):
+        pass
+
+    def close(self):
+        pass
+
+
+def test_an_unknown_battery_is_planned_as_full_and_a_wrong_one_refused():
+    # the executor sends -1 (None) unless it is given the robot's capacity (docs/execution.md);
+    # toy_factory's robots have batteries of 12: this used to refuse every replan there
+    toy = load_scenario(str(REPO / "config" / "scenarios" / "toy_factory.yaml"))
+    host = TeamPlannerHost(parse_scenario_text(yaml.safe_dump(team_view(toy, "team1")), "t1"),
+                           make_planner=RecordingPlanner)
+    robots = [ReplanRobot("w1", (1, 2)), ReplanRobot("d1", (2, 1), battery=7),
+              ReplanRobot("c1", (5, 1))]
+    reply = host.handle_replan(3, robots, [], [])
+    assert reply.ok, reply.error
+    batteries = {name: rs.battery for name, rs in host.planner.states[-1].robots.items()}
+    assert batteries == {"w1": 12, "d1": 7, "c1": None}
+    reply = host.handle_replan(3, [ReplanRobot("w1", (1, 2), battery=13)] + robots[1:], [], [])
+    assert not reply.ok and "battery 13 is outside 0..12" in reply.error

@@ -317,10 +317,17 @@ class TeamPlannerHost:
             if full is None and item.battery is not None:
                 raise RequestError(f"robot {name}: battery {item.battery} given, but the robot "
                                    "has no battery model (send -1)")
-            if full is not None and (item.battery is None or not 0 <= item.battery <= full):
-                raise RequestError(f"robot {name}: battery {describe(item.battery)} is outside "
+            battery = item.battery
+            if full is not None and battery is None:
+                # the executor tracks a battery only when given its capacity (~batteries); an
+                # unknown level is planned as full, as docs/execution.md says
+                _log.warning("%s: replan: battery of %s unknown (-1); planned as full (%d)",
+                             team.name, name, full)
+                battery = full
+            if full is not None and not 0 <= battery <= full:
+                raise RequestError(f"robot {name}: battery {describe(battery)} is outside "
                                    f"0..{full} (its capacity)")
-            states[name] = RobotState(cell=item.cell, tool=item.tool, battery=item.battery)
+            states[name] = RobotState(cell=item.cell, tool=item.tool, battery=battery)
         toys = {t.id for t in team.toys}
         if len(done) > len(toys) * len(team.stages):
             raise RequestError(f"{len(done)} done stages; the team has {len(toys)} toys of "
