@@ -97,3 +97,19 @@ def test_distributed_local_plan_counts_a_capped_search_at_its_cap():
     assert distributed_local_s(25.5, capped=False, timeout_s=60.0) == 25.5
     assert distributed_local_s(3.0, capped=True, timeout_s=0.0) == 3.0    # cap 0: first plan
     assert distributed_local_s(None, capped=True, timeout_s=60.0) is None
+
+
+def test_scale_chart_draws_both_deployments(tmp_path):
+    from PIL import Image
+
+    from factory_planning.bench.scale import draw_scale
+    record = {"teams": 16, "optimize": "makespan", "t_query_s": 38.8, "t_coord_s": 0.02,
+              "t_local_s": 8.2, "seconds": 51.6, "distributed_setup_s": 0.0,
+              "distributed_query_s": 10.0, "distributed_local_s": 2.6, "distributed_s": 12.6,
+              "seed_projection_s": 57.0}
+    alone = dict(record, distributed_s=None)
+    both, one = tmp_path / "both.png", tmp_path / "one.png"
+    draw_scale([record], str(both), target_s=30.0)
+    draw_scale([alone], str(one), target_s=30.0)
+    # a bar per deployment: the chart without the per-team figures is one bar shorter
+    assert Image.open(both).size[1] > Image.open(one).size[1]

@@ -11,7 +11,7 @@ figure plus its Table II 16-team figure); here all 16 teams share this machine.
 from __future__ import annotations
 
 import time
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from factory_planning.bench import context
 from factory_planning.scenario import Scenario, parse_scenario
@@ -148,3 +148,48 @@ def format_record(record: Dict[str, Any]) -> str:
                                  for team in record["not_proven_optimal"]))
     lines.append(f"  load average {record['load_before']} before, {record['load_after']} after")
     return "\n".join(lines)
+
+
+def draw_scale(records: Sequence[Dict[str, Any]], path: str, target_s: float = 60.0) -> None:
+    """Stacked bars per record: the pipeline's steps on one machine and on one computer per
+    team, beside the seed's projection and the target."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    steps = (("grounding and the rest", "#adb5bd"), ("queries", "#219ebc"),
+             ("coordination", "#8ecae6"), ("local plans", "#ffb703"))
+    bars: List[Tuple[str, Sequence[float]]] = []
+    for r in records:
+        label = f"{r['optimize']}"
+        timed = r["t_query_s"] + r["t_coord_s"] + r["t_local_s"]
+        bars.append((f"one machine\n{label}", (max(0.0, r["seconds"] - timed), r["t_query_s"],
+                                                 r["t_coord_s"], r["t_local_s"])))
+        if r.get("distributed_s") is not None:
+            bars.append((f"one computer per team\n{label}",
+                         (r["distributed_setup_s"], r["distributed_query_s"], r["t_coord_s"],
+                          r["distributed_local_s"])))
+    figure, axes = plt.subplots(figsize=(10.0, 1.6 + 0.7 * len(bars)))
+    for row, (_, parts) in enumerate(bars):
+        left = 0.0
+        for (name, colour), width in zip(steps, parts):
+            axes.barh(row, width, left=left, color=colour, label=name if row == 0 else None)
+            left += width
+        axes.text(left, row, f" {left:.1f} s", va="center", fontsize=8)
+    if records:
+        axes.axvline(records[0]["seed_projection_s"], color="#6c757d", linestyle=":",
+                     label="seed's projection (16 computers)")
+    axes.axvline(target_s, color="#d62828", linestyle="--", label=f"target {target_s:g} s")
+    ends = [sum(parts) for _, parts in bars] + [target_s]
+    ends += [r["seed_projection_s"] for r in records[:1]]
+    axes.set_xlim(0, 1.15 * max(ends))         # room for the totals' labels
+    axes.set_yticks(range(len(bars)))
+    axes.set_yticklabels([name for name, _ in bars], fontsize=8)
+    axes.invert_yaxis()
+    axes.set_xlabel("seconds")
+    teams = records[0]["teams"] if records else 0
+    axes.set_title(f"Scale: {teams} teams, whole pipeline "
+                   "(capped cost searches count at their cap)", fontsize=9)
+    axes.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)

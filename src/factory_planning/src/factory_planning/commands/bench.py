@@ -93,6 +93,11 @@ def run_scale(args: argparse.Namespace) -> List[Dict[str, Any]]:
     print("Scale (16 teams x 9 robots of 4 types, whole pipeline)")
     for record in records:
         print(scale.format_record(record))
+    if args.json:      # the chart goes next to the JSON
+        png = os.path.splitext(args.json)[0] + (".png" if args.kind == "scale" else "-scale.png")
+        # the product's targets (docs/benchmarks.md): 30 s makespan only, 60 s with own costs
+        scale.draw_scale(records, png, target_s=30.0 if args.optimize == "makespan" else 60.0)
+        _log(f"scale: chart written to {png}")
     return records
 
 
