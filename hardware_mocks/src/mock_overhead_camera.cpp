@@ -27,6 +27,7 @@
 #include <sensor_msgs/Image.h>
 #include <tf2/utils.h>
 
+#include "factory_perception/camera_info_msg.h"
 #include "factory_perception/node_util.h"
 #include "factory_perception/synthetic_camera.h"
 #include "factory_perception/tag_config.h"
@@ -84,13 +85,7 @@ private:
                          "': no calibration loaded; the mock renders through the "
                          "calibrated model (e.g. package://factory_config/perception/overhead_camera_640x480.yaml)");
     info_ = manager_->getCameraInfo();
-    fp::CameraModel camera;
-    camera.width = static_cast<int>(info_.width);
-    camera.height = static_cast<int>(info_.height);
-    for (int i = 0; i < 9; ++i)
-      camera.K.val[i] = info_.K[i];
-    camera.D = info_.D;
-    camera.distortion_model = info_.distortion_model;
+    const fp::CameraModel camera = fp::cameraModelOf(info_);
     std::vector<double> pose;
     if (!pnh_.getParam("camera_pose", pose) || pose.size() != 6)
       throw fp::TagError(pnh_.resolveName("camera_pose") + " must be [x, y, z, roll, pitch, yaw] in map");

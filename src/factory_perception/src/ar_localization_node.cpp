@@ -40,6 +40,7 @@
 
 #include "factory_perception/ar_view.h"
 #include "factory_perception/camera_image.h"
+#include "factory_perception/camera_info_msg.h"
 #include "factory_perception/node_util.h"
 #include "factory_perception/tag_config.h"
 #include "factory_perception/tag_detector.h"
@@ -286,13 +287,9 @@ private:
   // --- inputs -------------------------------------------------------------------------------
   void onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info)
   {
-    CameraModel c;
-    c.width = static_cast<int>(info->width);
-    c.height = static_cast<int>(info->height);
-    for (int i = 0; i < 9; ++i)
-      c.K.val[i] = info->K[i];
-    c.D = info->D;
-    c.distortion_model = info->distortion_model.empty() ? "plumb_bob" : info->distortion_model;
+    CameraModel c = cameraModelOf(*info);
+    if (c.distortion_model.empty())
+      c.distortion_model = "plumb_bob";
     const std::string problem = checkCameraModel(c);
     if (!problem.empty())
     {

@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sensor_msgs/CameraInfo.h>
 
+#include "factory_perception/camera_info_msg.h"
 #include "factory_perception/tag_config.h"
 #include "factory_perception/tag_detector.h"
 #include "factory_perception/tag_localizer.h"
@@ -98,12 +99,7 @@ int main(int argc, char** argv)
                  info_file.c_str());
     return 2;
   }
-  camera.width = static_cast<int>(info.width);
-  camera.height = static_cast<int>(info.height);
-  for (int k = 0; k < 9; ++k)
-    camera.K.val[k] = info.K[k];
-  camera.D = info.D;
-  camera.distortion_model = info.distortion_model;
+  camera = fp::cameraModelOf(info);
   const std::string bad_camera = fp::checkCameraModel(camera);
   if (!bad_camera.empty())
   {
