@@ -13,7 +13,7 @@ from factory_planning.cli import main
 from factory_planning.plan_io import team_plan_from_json, team_plan_to_json
 from factory_planning.scenario import Scenario, parse_scenario
 from factory_planning.team_planner import (Commitment, PlanningError, Query, QueryError,
-                                           RobotState, TeamPlanner, TeamState)
+                                           RobotState, TeamPlanner, TeamState, lower_bound)
 from factory_planning.validator import validate_team_plan
 from scenario_builder import tiny_document
 
@@ -159,6 +159,30 @@ def test_no_plan_within_the_horizon():
     assert planner.answer(Query("Q3", 12, WET, 1, 0))  # a borrowed wet worker can
     with pytest.raises(PlanningError, match="no plan within 12 steps"):
         planner.plan()
+
+
+def test_work_bound_refutes_an_overloaded_team_without_search():
+    # one wet worker, four toys on four slots: 8 processes, 6 moves between cells, a second
+    # tool session (back to the pit stop, change, out again) after its first process at step 2
+    overloaded = dict(width=4, height=2, robots=[{"name": "w1", "type": WET, "start": [1, 1]}],
+                      toys=[{"id": f"t{i}", "slot": i} for i in range(1, 5)])
+    sc = scenario(max_makespan=30, **overloaded)
+    bound = lower_bound(sc.teams[0], sc)
+    assert bound == 19                   # the per-toy and per-slot bounds alone give 6
+    exact = TeamPlanner(sc, "team1")
+    exact.engine.lower_bound = 0         # the plain search, no bound
+    assert bound <= exact.min_makespan() == 21
+    short = scenario(max_makespan=bound - 1, **overloaded)
+    planner = TeamPlanner(short, "team1")
+    assert planner.min_makespan() is None
+    assert not planner.answer(Query("Q2", bound - 1, WET, 1, 3))
+    assert planner.stats.solved == 0     # refuted by the bound, not by a search
+
+
+@pytest.mark.parametrize("case", sorted(BFS_CASES))
+def test_lower_bound_is_below_the_breadth_first_optimum(case):
+    sc = scenario(**BFS_CASES[case])
+    assert lower_bound(sc.teams[0], sc) <= bfs_makespan(sc)
 
 
 # ---------------------------------------------------------------------------------------------

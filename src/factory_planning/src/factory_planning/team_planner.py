@@ -12,6 +12,7 @@ a Control is grounded for.
 """
 from __future__ import annotations
 
+import itertools
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
@@ -27,7 +28,7 @@ from factory_planning.plan_io import TeamPlan
 from factory_planning.plan_schema import borrowed_arrivals, parse_borrowed
 from factory_planning.protocol import Commitment, Query
 from factory_planning.query_engine import EngineStats, QueryEngine, QueryError
-from factory_planning.scenario import SECONDARY_COSTS, Scenario, Team
+from factory_planning.scenario import SECONDARY_COSTS, Cell, Scenario, Team
 from factory_planning.solver import DEFAULT_OPTIONS, TeamSolver
 
 __all__ = ["TeamPlanner", "Query", "QueryError", "Commitment", "PlanningError", "NoPlanError",
@@ -397,4 +398,66 @@ def lower_bound(team: Team, scenario: Scenario) -> int:
             continue
         first = min(ready(s, cell) for s in team.stages)
         bound = max(bound, first + work)
-    return bound
+    return max(bound, work_bound(team, scenario, dist))
+
+
+def work_bound(team: Team, scenario: Scenario, dist: Dict[Cell, Dict[Cell, int]]) -> int:
+    """A lower bound on the makespan from the work of the robots that can do a set of stages
+    (a relaxation without collisions, stage order or batteries; docs/planner.md).
+
+    For every set S of the team's stages, let the robots able to do some stage of S be the
+    only ones that process S. A robot r cannot process before e_r (the earliest step it stands
+    at a cell with S-work holding a tool of S, `ready`), and does one action per step, so u
+    robots do at most sum (L - e_r) actions at steps e_r..L-1. Those actions include: every
+    process of S (P); a move between two processes at different cells of one tool session (a
+    session = a stretch holding one tool), so at least D - sigma moves, D the distinct (cell,
+    stage) pairs with work, sigma >= max(|S|, u) the sessions; and for every session after a
+    robot's first, a way back to the pit stop, a change and a way out (>= 2 d + 1 actions, d
+    the pit stop's distance to the nearest cell with S-work). L is below the bound if no u
+    robots (those with the smallest e_r) have enough steps for that work."""
+    ws = team.workspace
+    pit = ws.pit_stop
+    inf = 10 ** 6
+    cells = {toy.id: ws.line_cell(toy.slot) for toy in team.toys}
+    best = 0
+    for size in range(1, len(team.stages) + 1):
+        for subset in itertools.combinations(team.stages, size):
+            pairs = {(cells[toy.id], stage) for toy in team.toys for stage in subset}
+            if not pairs:
+                continue
+            work_cells = {cell for cell, _stage in pairs}
+            processes = len(team.toys) * len(subset)
+            reach = min(dist[pit].get(cell, inf) for cell in work_cells)
+            ready = []
+            for robot in team.robots:
+                usable = [s for s in subset if s in scenario.robot_types[robot.type].stages]
+                if not usable or robot.start not in dist:
+                    continue
+                ready.append(min(dist[robot.start].get(cell, inf) if robot.tool == s else
+                                 dist[robot.start].get(pit, inf) + 1 + dist[pit].get(cell, inf)
+                                 for s in usable for cell in work_cells))
+            ready.sort()
+            if not ready or ready[0] >= inf or reach >= inf:
+                continue        # a stage only borrowed robots can do: no bound from this set
+            horizon = best        # k + 1 when even k does not fit: no plan within k
+            while horizon <= scenario.max_makespan and not _work_fits(
+                    horizon, ready, processes, len(pairs), len(subset), reach):
+                horizon += 1
+            best = horizon
+    return best
+
+
+def _work_fits(horizon: int, ready: Sequence[int], processes: int, pairs: int, tools: int,
+               reach: int) -> bool:
+    """Whether some u of the robots (earliest first) can do the work of `work_bound` by
+    `horizon`."""
+    steps = 0
+    for used, first in enumerate(ready, start=1):
+        if horizon - first < 1:
+            break
+        steps += horizon - first
+        sessions = max(tools, used)
+        need = processes + max(0, pairs - sessions) + (sessions - used) * (2 * reach + 1)
+        if steps >= need:
+            return True
+    return False
