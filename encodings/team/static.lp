@@ -1,13 +1,10 @@
-% = STATIC: ONE ACTION PER STEP, COLLISIONS ===================================================
-% in:  does/3, charged/2, at/3, mv/4, cell/1, pit/1, edge/2, step/1
-% out: act/2
-
-% act(R,T): R does an action at T.
-act(R,T) :- does(R,_,T).
+% = STATIC: COLLISIONS ========================================================================
+% in:  act/2, at/3, mv/4, cell/1, pit/1, edge/2, step/1, own/1, worker/1, type/2, arrived/1,
+%      capacity/2, holds/3
+% out: same/3
+% Left out of relaxation.lp, whose optimum bounds a local plan's cost from below.
 
 % - Constraints -------------------------------------------------------------------------------
-% DESIGN §4: each robot does at most one action per step; a charged worker does nothing.
-:- robot(R), step(T), #count{ A : does(R,A,T) ; charged : charged(R,T) } > 1.
 % DESIGN §4: no two robots in one cell, except at the pit stop.
 :- cell(C), not pit(C), step(T), #count{ R : at(R,C,T) } > 1.
 % DESIGN §4: no swap across one edge (two robots on one edge in one step always violate a rule).

@@ -10,6 +10,7 @@
 #include "action-process.lp".      % processing toys along the line
 #include "action-charge.lp".       % chargers recharge workers
 #include "battery.lp".             % battery levels where set
-#include "static.lp".              % one action per step, collisions
+#include "step.lp".                % one action per step
+#include "static.lp".              % collisions
 #include "goal.lp".                % every toy done by the limit, nothing after it
 #include "show.lp".                % the plan's actions
