@@ -393,6 +393,63 @@ def test_cost_bounds_keep_the_optimum(case, cost):
     assert best.cost == [round(plan.cost[cost] * scale)]
 
 
+@pytest.mark.parametrize("case, cost", [(c, k) for c in sorted(BOUND_CASES)
+                                        for k in ("actions", "early", "fuel")])
+def test_relaxation_bounds_the_optimum_from_below(case, cost):
+    # relaxation.lp drops the collisions: its optimum can only be lower (never above the
+    # team's optimum; equal where no robot is in another's way)
+    sc = scenario(**BOUND_CASES[case])
+    planner = TeamPlanner(sc, "team1")
+    commitments = [Commitment("borrow", WET, 1, 2)] if case == "borrow" else []
+    plan = planner.plan(commitments, optimize=cost)
+    assert plan.optimal
+    instance, extra = planner._plan_instance(commitments, plan.makespan, None,
+                                             planner.time_estimate(cost))
+    relaxed = planner._relaxed_bound(cost, instance, extra, plan.makespan, 60.0)
+    assert relaxed is not None and relaxed <= plan.cost[cost]
+
+
+def test_relaxation_is_below_when_robots_are_in_the_way():
+    # w2 holds the way out of the dead end (3,2): without collisions w1 walks through it
+    sc = scenario(width=3, height=2, obstacles=[[2, 1]], stages=("cut",),
+                  robots=[{"name": "w1", "type": WET, "start": [1, 1]},
+                          {"name": "w2", "type": WET, "start": [2, 2]}],
+                  toys=[{"id": "t1", "slot": 3}])
+    planner = TeamPlanner(sc, "team1")
+    plan = planner.plan(optimize="actions", horizon=12)
+    instance, extra = planner._plan_instance([], plan.makespan, None, planner.time_estimate())
+    assert plan.optimal
+    assert planner._relaxed_bound("actions", instance, extra, plan.makespan,
+                                  60.0) < plan.cost["actions"]
+
+
+def test_capped_cost_search_reports_the_relaxation_bound(monkeypatch):
+    # as if the cap had stopped the team's cost search after its best plan: the reported bound
+    # is the relaxation's proven optimum (above the structural bound), and a plan that meets
+    # it is proven optimal by it
+    from factory_planning.solver import TeamSolver
+    sc = scenario(**SLACK)
+    planner = TeamPlanner(sc, "team1")
+    best = planner.plan(optimize="actions")
+    structural = planner.plan(optimize="actions", timeout_s=0).cost_bound["actions"]
+    original = TeamSolver.optimize
+
+    def stopped(self, limit, program, timeout_s=None):
+        model = original(self, limit, program, timeout_s)
+        if self.program == "team.lp":
+            model.optimal = False
+        return model
+
+    monkeypatch.setattr(TeamSolver, "optimize", stopped)
+    instance, extra = planner._plan_instance([], best.makespan, None, planner.time_estimate())
+    relaxed = planner._relaxed_bound("actions", instance, extra, best.makespan, 60.0)
+    assert structural < relaxed <= best.cost["actions"]
+    plan = planner.plan(optimize="actions", timeout_s=30)
+    assert plan.cost == best.cost
+    assert plan.optimal == (relaxed == best.cost["actions"])
+    assert plan.cost_bound == ({} if plan.optimal else {"actions": relaxed})
+
+
 def test_capped_cost_search_reports_bound_and_gap():
     # a cap of 0 s stops the cost search before it starts (deterministic): the first plan is
     # returned, not claimed optimal, with a proven lower bound below its cost

@@ -40,13 +40,15 @@ class TeamSolver:
     """A clingo Control with the team encoding, the instance and the query externals."""
 
     def __init__(self, instance: Instance, extra_facts: str = "",
-                 options: Sequence[str] = DEFAULT_OPTIONS, threads: int = 1):
+                 options: Sequence[str] = DEFAULT_OPTIONS, threads: int = 1,
+                 program: str = "team.lp"):
         self.instance = instance
+        self.program = program
         self.stats = SolverStats()
         started = time.perf_counter()
         self.ctl = clingo.Control([*options, f"--parallel-mode={threads}"],
                                   logger=lambda code, msg: None)
-        self.ctl.load(str(team_encoding("team.lp")))
+        self.ctl.load(str(team_encoding(program)))    # team.lp, or relaxation.lp for bounds
         self.ctl.load(str(team_encoding("query.lp")))
         self.ctl.add("base", [], instance.text + extra_facts)
         self.ctl.ground([("base", [])])

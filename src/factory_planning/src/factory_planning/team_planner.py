@@ -17,8 +17,8 @@ import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from factory_planning import hybrid, limits
-from factory_planning.costs import (NON_MOVE_TIME_S, TIME_SCALE, MoveTimeEstimate, plan_costs,
-                                    structural_bound, trapezoid_time_s)
+from factory_planning.costs import (FUEL_SCALE, NON_MOVE_TIME_S, TIME_SCALE, MoveTimeEstimate,
+                                    plan_costs, structural_bound, trapezoid_time_s)
 from factory_planning.engine_pool import EnginePool
 from factory_planning.instance import (Instance, RobotState, TeamState, allowed_moves,
                                        borrowed_term, shortest_paths, team_facts)
@@ -36,6 +36,9 @@ __all__ = ["TeamPlanner", "Query", "QueryError", "Commitment", "PlanningError", 
            "TeamState", "RobotState"]
 
 DEFAULT_OPTIMIZE_TIMEOUT_S = 60.0
+# when the cap stops a cost search, the collision-free relaxation gets this share of the cap
+# to prove its optimum, a lower bound far tighter than the structural one (docs/planner.md)
+RELAXATION_CAP_SHARE = 0.25
 # costs written over the action counts of optimize-bounds.lp (early weighs each action by its
 # step, which the counts cannot bound; time measured mixed: docs/planner.md)
 BOUNDED_COSTS = ("actions", "fuel")
@@ -252,10 +255,7 @@ class TeamPlanner:
         elif timeout_s is not None and timeout_s <= 0:
             model, capped = solver.solve(makespan), True      # a cap of 0: the first plan
         else:
-            bounds = (team_encoding("optimize-bounds.lp").read_text()
-                      if criterion in BOUNDED_COSTS else "")
-            program = (bounds + team_encoding(f"optimize-{criterion}.lp").read_text()
-                       + f"\naction_time({round(TIME_SCALE * NON_MOVE_TIME_S)}).\n")
+            program = self._cost_program(criterion)
             model = solver.optimize(makespan, program, timeout_s)
             if model is None:           # the cap came before the first plan: take any plan
                 model, capped = solver.solve(makespan), True
@@ -275,6 +275,13 @@ class TeamPlanner:
         optimal, bound = criterion == "makespan" or not capped, {}
         if not optimal:
             bound = {shown: self._cost_bound(shown, commitments, state, estimate)}
+            # (not with hybrid reasoning: its checks attach to one Control per plan)
+            if (criterion != "makespan" and timeout_s is not None and timeout_s > 0
+                    and self.hybrid is None):
+                relaxed = self._relaxed_bound(criterion, instance, extra, makespan,
+                                              RELAXATION_CAP_SHARE * timeout_s)
+                if relaxed is not None:
+                    bound[shown] = max(bound[shown], relaxed)
             optimal = costs[shown] <= bound[shown]       # the bound itself proves the plan
             self.progress(f"{self.team.name}: {shown} {costs[shown]:g} "
                           + ("meets its lower bound" if optimal else
@@ -289,6 +296,39 @@ class TeamPlanner:
                                "seconds": round(time.perf_counter() - started, 3),
                                "optimize_s": round(time.perf_counter() - optimise_started, 3),
                                **({"feasibility": self.hybrid.report()} if self.hybrid else {})})
+
+    @staticmethod
+    def _cost_program(criterion: str) -> str:
+        """The optimisation part for `criterion`: optimize-<criterion>.lp, after
+        optimize-bounds.lp for the costs written over the action counts."""
+        bounds = (team_encoding("optimize-bounds.lp").read_text()
+                  if criterion in BOUNDED_COSTS else "")
+        return (bounds + team_encoding(f"optimize-{criterion}.lp").read_text()
+                + f"\naction_time({round(TIME_SCALE * NON_MOVE_TIME_S)}).\n")
+
+    def _relaxed_bound(self, criterion: str, instance: Instance, extra: str, makespan: int,
+                       cap_s: float) -> Optional[float]:
+        """A lower bound of `criterion` from the team problem without collisions
+        (relaxation.lp), in the plan's units: every plan is a plan of the relaxation, so none
+        costs less than the relaxation's optimum, nor than a lower bound of it. Core-guided
+        (usc) so that a search stopped by cap_s still leaves a proven lower bound; None if it
+        proved none."""
+        solver = TeamSolver(instance, extra, (*self.options, "--opt-strategy=usc"),
+                            program="relaxation.lp")
+        model = solver.optimize(makespan, self._cost_program(criterion), cap_s)
+        if model is not None and model.optimal and model.cost:
+            value = model.cost[0]
+        else:
+            lower = solver.ctl.statistics.get("summary", {}).get("lower") or [0]
+            value = lower[0]
+        if value <= 0:
+            return None
+        # integer hundredths (fuel) or milliseconds (time), as plan_costs rounds the plan's
+        if criterion == "fuel":
+            return round(int(value) / FUEL_SCALE, 2)
+        if criterion == "time":
+            return round(int(value) / TIME_SCALE, 3)
+        return int(value)
 
     def _cost_bound(self, criterion: str, commitments: Sequence[Commitment],
                     state: Optional[TeamState], estimate: MoveTimeEstimate) -> float:
