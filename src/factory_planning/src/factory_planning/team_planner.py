@@ -36,9 +36,10 @@ __all__ = ["TeamPlanner", "Query", "QueryError", "Commitment", "PlanningError", 
            "TeamState", "RobotState"]
 
 DEFAULT_OPTIMIZE_TIMEOUT_S = 60.0
-# when the cap stops a cost search, the collision-free relaxation gets this share of the cap
-# to prove its optimum, a lower bound far tighter than the structural one (docs/planner.md)
-RELAXATION_CAP_SHARE = 0.25
+# the share of a cost search's cap kept for the collision-free relaxation, whose lower bound
+# is reported (far tighter than the structural one) if the search is stopped (docs/planner.md);
+# the search gets the rest, so a capped plan stays within its cap
+RELAXATION_CAP_SHARE = 0.2
 # costs written over the action counts of optimize-bounds.lp (early weighs each action by its
 # step, which the counts cannot bound; time measured mixed: docs/planner.md)
 BOUNDED_COSTS = ("actions", "fuel")
@@ -256,7 +257,10 @@ class TeamPlanner:
             model, capped = solver.solve(makespan), True      # a cap of 0: the first plan
         else:
             program = self._cost_program(criterion)
-            model = solver.optimize(makespan, program, timeout_s)
+            search_s = timeout_s
+            if timeout_s is not None and self.hybrid is None:
+                search_s = (1.0 - RELAXATION_CAP_SHARE) * timeout_s
+            model = solver.optimize(makespan, program, search_s)
             if model is None:           # the cap came before the first plan: take any plan
                 model, capped = solver.solve(makespan), True
             else:
@@ -275,11 +279,11 @@ class TeamPlanner:
         optimal, bound = criterion == "makespan" or not capped, {}
         if not optimal:
             bound = {shown: self._cost_bound(shown, commitments, state, estimate)}
-            # (not with hybrid reasoning: its checks attach to one Control per plan)
-            if (criterion != "makespan" and timeout_s is not None and timeout_s > 0
-                    and self.hybrid is None):
-                relaxed = self._relaxed_bound(criterion, instance, extra, makespan,
-                                              RELAXATION_CAP_SHARE * timeout_s)
+            # the rest of the cap (not with hybrid reasoning: its checks belong to one Control)
+            left_s = (timeout_s - (time.perf_counter() - optimise_started)
+                      if timeout_s is not None else 0.0)
+            if criterion != "makespan" and left_s > 0.05 and self.hybrid is None:
+                relaxed = self._relaxed_bound(criterion, instance, extra, makespan, left_s)
                 if relaxed is not None:
                     bound[shown] = max(bound[shown], relaxed)
             optimal = costs[shown] <= bound[shown]       # the bound itself proves the plan
