@@ -5,20 +5,23 @@ set(CMAKE_CXX_STANDARD 14)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS actionlib actionlib_msgs factory_geometry factory_msgs roscpp std_msgs tf2_ros)
+find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS actionlib actionlib_msgs factory_geometry factory_msgs roscpp std_msgs tf2_ros
+  DEPENDS YAML_CPP
 )
 
-include_directories(include ${catkin_INCLUDE_DIRS})
+include_directories(include ${catkin_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 
 # ROS-free core: the Executor control loop behind ExecutorIo, and its building blocks (step
-# schedule and checks, step barrier, binding of borrowed robots, tracked state). Only
-# factory_geometry, no ROS.
-add_library(${PROJECT_NAME}_core src/execution_core.cpp src/executor.cpp)
-target_link_libraries(${PROJECT_NAME}_core ${factory_geometry_LIBRARIES})
+# schedule and checks, step barrier, binding of borrowed robots, tracked state) and the progress
+# it keeps in its run store for a restart (YAML). Only factory_geometry and yaml-cpp (private,
+# executor_progress.cpp), no ROS.
+add_library(${PROJECT_NAME}_core src/execution_core.cpp src/executor.cpp src/executor_progress.cpp)
+target_link_libraries(${PROJECT_NAME}_core ${factory_geometry_LIBRARIES} ${YAML_CPP_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 # The thin node, one per team: <team>/executor.

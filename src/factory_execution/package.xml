@@ -21,6 +21,7 @@
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>tf2_ros</depend>
+  <depend>yaml-cpp</depend>
 
   <test_depend>rosunit</test_depend>
 </package>

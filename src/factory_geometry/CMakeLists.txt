@@ -13,7 +13,7 @@ catkin_package(
 
 include_directories(include)
 
-add_library(${PROJECT_NAME} src/workspace_geometry.cpp)
+add_library(${PROJECT_NAME} src/workspace_geometry.cpp src/run_store.cpp)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra)
 set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -26,4 +26,6 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_workspace_geometry test/test_workspace_geometry.cpp)
   target_link_libraries(test_workspace_geometry ${PROJECT_NAME})
+  catkin_add_gtest(test_run_store test/test_run_store.cpp)
+  target_link_libraries(test_run_store ${PROJECT_NAME})
 endif()

@@ -6,7 +6,9 @@
     ROS-free geometry of the cognitive factory's team workspaces (DESIGN section 3):
     grid cells, the workspace frame in map, planar poses. The one home of the cell
     to workspace-frame to map conversions that drivers, execution, feasibility and
-    perception share.
+    perception share; and RunStore, the C++ run store of a node's state for a
+    restart (the twin of factory_planning.run_store), which every C++ node links
+    from here.
   </description>
   <maintainer email="dev@cogfactory.example">Cognitive Factory developers</maintainer>
   <license>BSD-3-Clause</license>

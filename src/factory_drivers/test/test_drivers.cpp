@@ -195,6 +195,17 @@ TEST_F(NxtFixture, MovesToCellCentre)
   EXPECT_TRUE(driver->health().empty()) << driver->health();
 }
 
+// A restarted executor re-issues the move in flight (docs/reliability.md): when the robot got there
+// before the restart, the move to the cell it stands on must succeed at once.
+TEST_F(NxtFixture, AMoveToTheCellItStandsOnSucceeds)
+{
+  ASSERT_TRUE(run(moveTask(3, 2)).success());
+  const double before = clock.t;
+  const TaskResult again = run(moveTask(3, 2));
+  EXPECT_TRUE(again.success()) << again.reason;
+  EXPECT_LT(clock.t - before, 1.0) << "it drove about instead of succeeding where it is";
+}
+
 TEST_F(NxtFixture, StallAborts)
 {
   brick->stall = true;
@@ -418,6 +429,17 @@ TEST_F(YoubotFixture, MovesAndRunsPrimitives)
   EXPECT_EQ(driver->execute(t, nullptr, nullptr).code, ResultCode::INVALID_GOAL);
 }
 
+TEST_F(YoubotFixture, AMoveToTheCellItStandsOnSucceeds)
+{
+  ASSERT_TRUE(driver->execute(moveTask(4, 3), nullptr, nullptr).success());
+  const TaskResult again = driver->execute(moveTask(4, 3), nullptr, nullptr);
+  EXPECT_TRUE(again.success()) << again.reason;
+  Pose2D p;
+  driver->pose(p);
+  EXPECT_NEAR(p.x, 1.75, 0.03);
+  EXPECT_NEAR(p.y, 1.25, 0.03);
+}
+
 TEST_F(YoubotFixture, Faults)
 {
   io.stall = true;
@@ -465,6 +487,17 @@ TEST(MockDriver, MovesAndFails)
   auto stuck = makeDriver("mock", b);
   stuck->initialize(driverSettings(), simIo(clock));
   EXPECT_EQ(stuck->execute(moveTask(5, 3), nullptr, nullptr).code, ResultCode::STALLED);
+}
+
+TEST(MockDriver, AMoveToTheCellItStandsOnSucceeds)
+{
+  SimClock clock;
+  BackendSettings b;
+  auto d = makeDriver("mock", b);
+  d->initialize(driverSettings(), simIo(clock));
+  ASSERT_TRUE(d->execute(moveTask(5, 3), nullptr, nullptr).success());
+  const TaskResult again = d->execute(moveTask(5, 3), nullptr, nullptr);
+  EXPECT_TRUE(again.success()) << again.reason;
 }
 
 TEST(MockDriver, ParksOnItsOwnSpotOfThePitStop)

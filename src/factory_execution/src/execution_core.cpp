@@ -427,6 +427,14 @@ std::string BindingTable::planName(const std::string& robot) const
   return robot;
 }
 
+void BindingTable::restore(const std::map<std::string, std::string>& bindings)
+{
+  real_ = bindings;
+  robots_.clear();
+  for (const auto& kv : real_)
+    robots_.insert(kv.second);
+}
+
 // ---------------------------------------------------------------- StepBarrier
 
 void StepBarrier::start(int step, const std::vector<std::string>& robots)
@@ -543,6 +551,12 @@ std::vector<RobotSnapshot> StateTracker::robots() const
     out.push_back(s);
   }
   return out;
+}
+
+void StateTracker::restore(const std::map<std::string, Entry>& entries, const std::vector<std::string>& done)
+{
+  robots_ = entries;
+  done_ = done;
 }
 
 std::map<std::string, Cell> StateTracker::cells() const

@@ -124,6 +124,8 @@ void Executor::fail(int step, const std::string& detail, bool with_step)
   failed_detail_ = (with_step ? "step " + std::to_string(step) + ": " : std::string()) + detail + " (" +
                    secs(elapsed()) + " into the run)";
   publish(state::FAILED, step, {}, failed_detail_);
+  ended_ = state::FAILED;
+  keep(step);  // a restarted executor reports the same failure instead of running again
 }
 
 bool Executor::pause(double seconds)
@@ -181,36 +183,76 @@ RunOutcome Executor::run()
     return out;
   };
   PlanData first;
-  if (!waitForStart(first) || !adoptFirstPlan(first) || !waitForServersAtStart())
+  if (!waitForStart(first))
+    return ended();
+  int t = 0;
+  Next pending = Next::GO;  // a restart that does not match goes to a replan at once
+  ExecutorProgress stored;
+  switch (readProgress(stored))
+  {
+    case Stored::UNUSABLE:
+      return ended();
+    case Stored::FOUND:
+      if (!stored.ended.empty())
+      {
+        // The run had ended before the restart: say so again, run nothing.
+        adopt(stored.plan, StepSchedule(stored.plan.actions, stored.plan.makespan));
+        RunOutcome out;
+        out.state = stored.ended;
+        out.step = stored.step;
+        out.detail = stored.end_detail;
+        out.replans = stored.replans;
+        failed_ = stored.ended == state::FAILED;
+        failed_step_ = stored.step;
+        failed_detail_ = stored.end_detail;
+        io_.log(LogLevel::WARN, settings_.team + ": restarted after the run ended (" + stored.ended + "); nothing to run");
+        publish(stored.ended, stored.step, {}, stored.end_detail);
+        return out;
+      }
+      if (!resume(stored, first, t, pending))
+        return ended();
+      break;
+    case Stored::NONE:
+      if (!adoptFirstPlan(first))
+        return ended();
+      break;
+  }
+  if (!waitForServersAtStart())
     return ended();
   seedCellsFromPoses();
+  keep(t);
   char line[200];
   std::snprintf(line, sizeof(line), "%s: executing plan: makespan %d, %zu robot(s), step %.2f s, up to %d replan(s)",
                 settings_.team.c_str(), schedule_.makespan(), tracker_.robots().size(), settings_.step_duration_s,
                 settings_.max_replans);
   io_.log(LogLevel::INFO, line);
   const double started = io_.now();
-  int t = 0;
   while (t < schedule_.makespan())
   {
     if (io_.shuttingDown())
       return ended();
-    Next next = boundary(t);
+    Next next = pending != Next::GO ? pending : boundary(t);
+    pending = Next::GO;
     if (next == Next::GO)
     {
+      keep(t);  // step t reached: a restart from here re-issues its tasks
       const double step_start = io_.now();
       next = runStep(t);
       if (next == Next::GO)
       {
         ++steps_done_;
         ++t;
+        keep(t);
         if (!pause(settings_.step_duration_s - (io_.now() - step_start)))
           return ended();
         continue;
       }
     }
     if (next == Next::REPLAN && replan(t))
+    {
+      keep(t);
       continue;
+    }
     return ended();
   }
   RunOutcome out;
@@ -222,6 +264,9 @@ RunOutcome Executor::run()
     out.detail += ", after " + std::to_string(replans_) + " replan(s)";
   out.detail += history_;
   publish(state::DONE, schedule_.makespan(), {}, out.detail);
+  ended_ = state::DONE;
+  failed_detail_ = out.detail;  // kept as the end's detail
+  keep(schedule_.makespan());
   return out;
 }
 
@@ -295,8 +340,8 @@ bool Executor::waitForServersAtStart()
 {
   for (const auto& r : schedule_.taskRobots())
   {
-    if (isBorrowedName(r))
-      continue;  // checked when it arrives
+    if (isBorrowedName(r) || !tracker_.present(r))
+      continue;  // checked when it arrives; or (a restart) lent or out of the plan already
     const double deadline = io_.now() + settings_.server_timeout_s;
     while (!healthy(io_.server(r)))
     {
@@ -337,6 +382,219 @@ void Executor::adopt(const PlanData& plan, const StepSchedule& s)
 {
   plan_ = plan;
   schedule_ = s;
+}
+
+// ---------------------------------------------------------------- run store (restarts)
+
+void Executor::keep(int t)
+{
+  ExecutorProgress p;
+  p.run_id = settings_.run_id;
+  p.team = settings_.team;
+  p.plan = plan_;
+  p.step = t;
+  p.steps_done = steps_done_;
+  p.replans = replans_;
+  p.ended = ended_;
+  p.end_detail = ended_.empty() ? std::string() : failed_detail_;
+  p.commitments = commitments_;
+  p.robot_types = robot_types_;
+  p.robots = tracker_.entries();
+  p.done = tracker_.done();
+  p.bindings = bindings_.bindings();
+  p.lends = lends_done_;
+  p.on_the_way = on_the_way_;
+  p.given_up = given_up_;
+  p.dropped = dropped_;
+  p.blocked = blocked_;
+  p.dropped_cells = dropped_cells_;
+  p.history = history_;
+  std::string error;
+  if (io_.saveProgress(formatProgress(p), error))
+  {
+    if (keep_failed_)
+      io_.log(LogLevel::INFO, settings_.team + ": run store written again (step " + std::to_string(t) + ")");
+    keep_failed_ = false;
+    return;
+  }
+  if (!keep_failed_)
+    io_.log(LogLevel::ERROR, settings_.team + ": " + error + "; a restart of this executor would resume from " +
+                                 "the last progress kept, or from step 0");
+  keep_failed_ = true;
+}
+
+Executor::Stored Executor::readProgress(ExecutorProgress& p)
+{
+  std::string text, error;
+  if (!io_.loadProgress(text, error))
+  {
+    if (error.empty())
+      return Stored::NONE;
+    // Unreadable: starting from step 0 would run steps (and lends) again, so stop clearly.
+    fail(0, "restarted, but its run store cannot be read: " + error +
+                "; not resumed (a restart from step 0 would run steps and lends again)",
+         false);
+    return Stored::UNUSABLE;
+  }
+  error = parseProgress(text, "the run store", p);
+  if (!error.empty())
+  {
+    fail(0, "restarted, but " + error + " (a restart from step 0 would run steps and lends again)", false);
+    return Stored::UNUSABLE;
+  }
+  if (p.run_id != settings_.run_id || p.team != settings_.team)
+  {
+    // Another run's (or team's) progress is never resumed; the host keys its store by run, so
+    // this is a misplaced file.
+    io_.log(LogLevel::WARN, settings_.team + ": the run store holds the progress of run '" + p.run_id + "', team '" +
+                                p.team + "', not of this one (run '" + settings_.run_id +
+                                "'); it is ignored and the plan starts at step 0");
+    return Stored::NONE;
+  }
+  return Stored::FOUND;
+}
+
+bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t, Next& next)
+{
+  const StepSchedule stored(p.plan.actions, p.plan.makespan);
+  std::string invalid = stored.validate();
+  if (invalid.empty() && (p.step > p.plan.makespan))
+    invalid = "step " + std::to_string(p.step) + " is past the plan's makespan " + std::to_string(p.plan.makespan);
+  if (!invalid.empty())
+  {
+    schedule_ = stored;
+    fail(p.step, "restarted, but the plan in its run store is not executable: " + invalid);
+    return false;
+  }
+  t = p.step;
+  steps_done_ = p.steps_done;
+  replans_ = p.replans;
+  commitments_ = p.commitments;
+  robot_types_ = p.robot_types;
+  tracker_.restore(p.robots, p.done);
+  for (const auto& kv : capacities_)
+    tracker_.setCapacity(kv.first, kv.second);
+  bindings_.restore(p.bindings);
+  lends_done_ = p.lends;
+  on_the_way_ = p.on_the_way;
+  given_up_ = p.given_up;
+  dropped_ = p.dropped;
+  blocked_ = p.blocked;
+  dropped_cells_ = p.dropped_cells;
+  history_ = p.history + "; restarted at step " + std::to_string(t);
+  adopt(p.plan, stored);
+  const std::string at = settings_.team + ": restarted: resuming at step " + std::to_string(t) + " of " +
+                         std::to_string(p.plan.makespan) + " (" + std::to_string(p.done.size()) + " stage(s) done, " +
+                         std::to_string(p.replans) + " replan(s) used)";
+  if (samePlan(latched, p.plan))
+    io_.log(LogLevel::WARN, at + ": the latched plan is the one it ran");
+  else if (latched.stamp_ns > p.plan.stamp_ns)
+  {
+    // A plan newer than the one it ran (a replan answered, or a new plan, while it was down):
+    // taken if it fits the tracked state at t, as a new plan at a boundary would be.
+    const StepSchedule s(latched.actions, latched.makespan);
+    const std::string problem = checkPlan(latched, s, t, latched.commitments);
+    if (problem.empty())
+    {
+      const std::string changed = compareCommitments(commitments_, latched.commitments);
+      if (!changed.empty())
+        io_.log(LogLevel::WARN, settings_.team + ": the later plan changes the team's commitments: " + changed);
+      commitments_ = latched.commitments;
+      if (!latched.robot_types.empty())
+        robot_types_ = latched.robot_types;
+      adopt(latched, s);
+      history_ += " with a later plan";
+      io_.log(LogLevel::WARN, at + ": took the later latched plan, makespan " + std::to_string(latched.makespan));
+    }
+    else
+    {
+      io_.log(LogLevel::WARN, at + ": the later latched plan does not fit the tracked state (" + problem + ")");
+      why_ = "restarted at step " + std::to_string(t) + " with a later plan that does not fit the tracked state (" +
+             problem + ")";
+      next = Next::REPLAN;
+    }
+  }
+  else
+    // Older than the one it ran (a planner that lost its last plan): the executor's own copy is
+    // the plan it checked and ran.
+    io_.log(LogLevel::WARN, at + ": the latched plan is older than the one it ran; resuming that one (kept in the "
+                                 "run store)");
+  const std::string plan_why = why_;
+  if (checkResumedPoses(t, next == Next::REPLAN) == Next::REPLAN)
+  {
+    why_ = plan_why.empty() ? why_ : plan_why + "; " + why_.substr(why_.find(" and the robots") + 5);
+    next = Next::REPLAN;
+  }
+  else
+    why_ = plan_why;
+  return true;
+}
+
+Executor::Next Executor::checkResumedPoses(int t, bool replanning)
+{
+  if (!have_geometry_)
+    return Next::GO;  // no workspace: the poses cannot be compared (documented)
+  std::map<std::string, Cell> targets;  // moves of step t: the old executor may have finished them
+  for (const auto& a : schedule_.actionsAt(t))
+    if (a.action == "move")
+      targets[a.robot] = a.to;
+  std::string mismatches;
+  for (const auto& snap : tracker_.robots())
+  {
+    if (!snap.cell_known)
+      continue;
+    PoseSample pose;
+    if (!freshPose(snap.robot, pose))
+    {
+      io_.log(LogLevel::WARN, settings_.team + ": restarted: no pose of " + realName(snap.robot) +
+                                  " yet; its cell is checked at the next boundaries");
+      continue;
+    }
+    const Cell c = geometry_.cellAt(pose.x, pose.y);
+    factory_geometry::Point2D measured;
+    measured.x = pose.x;
+    measured.y = pose.y;
+    if (c == snap.cell)
+      continue;
+    const auto target = targets.find(snap.robot);
+    if (target != targets.end() && c == target->second && replanning)
+    {
+      tracker_.setCell(snap.robot, c);  // the replan starts from where its move took it
+      reference_.erase(snap.robot);
+      continue;
+    }
+    if (target != targets.end() && c == target->second)
+    {
+      // Its move of step t was done before the restart: the move is re-issued and the driver
+      // succeeds at once (it is already there); until then it stands where it is, no deviation.
+      reference_[snap.robot] = measured;
+      io_.log(LogLevel::INFO, settings_.team + ": restarted: " + realName(snap.robot) + " is already on " +
+                                  formatCell(c) + ", the target of its move of step " + std::to_string(t));
+      continue;
+    }
+    mismatches += (mismatches.empty() ? "" : "; ") + realName(snap.robot) + " is on " + formatCell(c) +
+                  ", the tracked state has " + formatCell(snap.cell) +
+                  (target != targets.end() ? " (its move of step " + std::to_string(t) + " goes to " +
+                                                 formatCell(target->second) + ")"
+                                           : std::string());
+    if (geometry_.contains(c))
+      tracker_.setCell(snap.robot, c);
+    reference_[snap.robot] = measured;
+  }
+  if (mismatches.empty())
+    return Next::GO;
+  why_ = "restarted at step " + std::to_string(t) + " and the robots are not where the tracked state has them: " +
+         mismatches;
+  return Next::REPLAN;
+}
+
+std::string Executor::describeMissing(const std::string& borrowed) const
+{
+  const auto it = on_the_way_.find(borrowed);
+  if (it == on_the_way_.end())
+    return borrowed;
+  return borrowed + " (" + it->second.robot + " of " + it->second.from_team + ", released at step " +
+         std::to_string(it->second.step) + ")";
 }
 
 // ---------------------------------------------------------------- step boundary
@@ -512,6 +770,25 @@ bool Executor::processArrivals(int t)
   for (const auto& b : names)
     if (!given_up_.count(b))
       expected.push_back(b);
+  for (const auto& d : io_.takeDepartures())
+  {
+    // The lender's transfer_out as the mediator relayed it: the real robot on its way.
+    std::string as = d.borrowed_as;
+    if (as.empty())
+      for (const auto& b : expected)
+        if (as.empty() && !bindings_.isBound(b) && !on_the_way_.count(b) && borrowedType(b) == d.robot_type)
+          as = b;
+    if (as.empty())
+      continue;
+    if (!on_the_way_.count(as))
+      io_.log(LogLevel::INFO, settings_.team + ": " + d.robot + " of " + d.from_team + " is on its way as " + as +
+                                  " (transfer_out at step " + std::to_string(d.step) + ")");
+    OnTheWay w;
+    w.robot = d.robot;
+    w.from_team = d.from_team;
+    w.step = d.step;
+    on_the_way_[as] = w;
+  }
   for (const auto& e : io_.takeArrivals())
   {
     if (given_up_.count(e.borrowed_as))
@@ -545,6 +822,7 @@ bool Executor::processArrivals(int t)
     Cell c;
     if (poseCell(name, c))
       tracker_.setCell(name, c);
+    keep(t);  // a restart knows the binding (robot_arrived is not latched)
   }
   return true;
 }
@@ -585,7 +863,7 @@ Executor::Next Executor::waitForArrivals(int t)
       if (io_.now() > deadline)
       {
         given_up_.insert(a.robot);
-        why_ = a.robot + " did not arrive within " + param(settings_.arrival_timeout_s) +
+        why_ = describeMissing(a.robot) + " did not arrive within " + param(settings_.arrival_timeout_s) +
                " (~arrival_timeout; no robot_arrived for team " + settings_.team + ")";
         return Next::REPLAN;
       }
@@ -715,7 +993,15 @@ Executor::Next Executor::runStep(int t)
     const std::string r = realName(a.robot);
     if (a.action == "lend")
     {
+      if (lends_done_.count({ r, t }))
+      {
+        io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": " + r +
+                                    " was lent before the restart; its transfer_out is not sent again");
+        continue;
+      }
       io_.publishTransferOut(r, a.team, t);
+      lends_done_.insert({ r, t });
+      keep(t);
       io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": " + r + " lent (transfer_out)");
       continue;
     }

@@ -1,8 +1,9 @@
 // executor: the per-team executor node (<team>/executor). Wiring only: params -> ExecutorSettings,
 // messages <-> core types, actionlib clients for /<robot>/execute, poses from tf or robot_poses,
-// the team planner's `replan` service, and the latched `execution/status`. The control loop and
-// every decision about failures live in the ROS-free Executor (executor.h). See
-// docs/execution.md.
+// the team planner's `replan` service, the latched `execution/status`, and the executor's run
+// store (factory_geometry::RunStore under $ROS_HOME/cogfactory/run_state/<run_id>/, for a
+// restart). The control loop and every decision about failures and restarts live in the ROS-free
+// Executor (executor.h). See docs/execution.md and docs/reliability.md.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -30,6 +31,7 @@
 #include <xmlrpcpp/XmlRpcException.h>
 
 #include "factory_execution/executor.h"
+#include "factory_geometry/run_store.h"
 
 namespace factory_execution
 {
@@ -83,6 +85,7 @@ PlanData toPlanData(const factory_msgs::Plan& msg, std::string& warning)
 {
   PlanData p;
   p.makespan = msg.makespan;
+  p.stamp_ns = static_cast<long long>(msg.header.stamp.toNSec());
   for (const auto& m : msg.actions)
   {
     PlanAction a;
@@ -140,6 +143,8 @@ public:
   }
 
   void stop() { stopping_ = true; }
+  // The executor's run store; without one a restarted executor starts its plan from step 0.
+  void setStore(std::unique_ptr<factory_geometry::RunStore> store) { store_ = std::move(store); }
 
   // --- clock ---
   double now() override { return steadyNow(); }
@@ -169,6 +174,13 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<Arrival> out;
     out.swap(arrivals_);
+    return out;
+  }
+  std::vector<Arrival> takeDepartures() override
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Arrival> out;
+    out.swap(departures_);
     return out;
   }
   bool takeObstacles(ObstacleSnapshot& obstacles) override
@@ -377,6 +389,37 @@ public:
     }
   }
 
+  // --- run store ---
+  bool loadProgress(std::string& text, std::string& error) override
+  {
+    if (!store_)
+      return false;
+    try
+    {
+      return store_->load(text);
+    }
+    catch (const factory_geometry::RunStoreError& e)
+    {
+      error = e.what();
+      return false;
+    }
+  }
+  bool saveProgress(const std::string& text, std::string& error) override
+  {
+    if (!store_)
+      return true;  // no store (warned at the start)
+    try
+    {
+      store_->save(text);
+      return true;
+    }
+    catch (const factory_geometry::RunStoreError& e)
+    {
+      error = e.what();
+      return false;
+    }
+  }
+
 private:
   Client* client(const std::string& robot)
   {
@@ -412,15 +455,19 @@ private:
   }
   void onTransfer(const factory_msgs::TransferEvent::ConstPtr& msg)
   {
-    if (msg->event != factory_msgs::TransferEvent::ROBOT_ARRIVED || msg->to_team != team_)
+    using E = factory_msgs::TransferEvent;
+    const bool arrived = msg->event == E::ROBOT_ARRIVED;
+    // transfer_out addressed to this team: the mediator's relay of a lender's release
+    if ((!arrived && msg->event != E::TRANSFER_OUT) || msg->to_team != team_)
       return;
     Arrival a;
     a.robot = msg->robot;
     a.robot_type = msg->robot_type;
     a.from_team = msg->from_team;
     a.borrowed_as = msg->borrowed_as;
+    a.step = msg->step;
     std::lock_guard<std::mutex> lock(mutex_);
-    arrivals_.push_back(a);
+    (arrived ? arrivals_ : departures_).push_back(a);
   }
   void onObstacles(const factory_msgs::ObstacleGrid::ConstPtr& msg)
   {
@@ -478,7 +525,7 @@ private:
   PlanData plan_;
   bool new_plan_ = false;
   std::string mediator_status_;
-  std::vector<Arrival> arrivals_;
+  std::vector<Arrival> arrivals_, departures_;
   ObstacleSnapshot obstacles_;
   bool new_obstacles_ = false;
   std::map<std::string, std::pair<PoseSample, ros::Time>> poses_;
@@ -486,6 +533,7 @@ private:
   std::mutex clients_mutex_;
   std::map<std::string, std::unique_ptr<Client>> clients_;
   std::set<std::string> sent_;  // robots that were sent a goal (the executor's thread only)
+  std::unique_ptr<factory_geometry::RunStore> store_;  // the executor's thread only
   std::atomic<bool> stopping_{ false };
 };
 
@@ -651,7 +699,18 @@ int main(int argc, char** argv)
   ROS_INFO("%s: robot poses from %s", settings.team.c_str(),
            pose_source == "tf" ? ("tf " + map_frame + " -> <robot>/base_link").c_str() : "robot_poses");
 
+  settings.run_id = nh.param<std::string>("/run_id", "");
   RosExecutorIo io(nh, settings.team, map_frame, pose_source == "robot_poses");
+  try
+  {
+    io.setStore(std::unique_ptr<factory_geometry::RunStore>(new factory_geometry::RunStore(
+        factory_geometry::defaultRunStoreRoot(), settings.run_id, ros::this_node::getName())));
+  }
+  catch (const factory_geometry::RunStoreError& e)
+  {
+    ROS_WARN("%s: no progress kept for a restart (a restarted executor would start at step 0): %s",
+             settings.team.c_str(), e.what());
+  }
   Executor executor(settings, io);
   if (have_geometry)
     executor.setGeometry(geometry);

@@ -91,6 +91,13 @@ public:
   void at(double t, std::function<void()> fn) { events_.push_back({ t, std::move(fn) }); }
   void offerPlan(const PlanData& p) { plans_.push_back(p); }
   void arrive(const Arrival& a) { arrivals_.push_back(a); }
+  void depart(const Arrival& a) { departures_.push_back(a); }
+  // The run store: what a previous process kept (`stored` unset: none), or a read error.
+  bool has_store = false;
+  std::string stored;
+  std::string store_error;  // loadProgress fails with it
+  bool store_writable = true;
+  int saves = 0;
   void grid(const ObstacleSnapshot& g) { grids_.push_back(g); }
   void killDriver(const std::string& name)
   {
@@ -173,6 +180,32 @@ public:
     std::vector<Arrival> out;
     out.swap(arrivals_);
     return out;
+  }
+  std::vector<Arrival> takeDepartures() override
+  {
+    std::vector<Arrival> out;
+    out.swap(departures_);
+    return out;
+  }
+  bool loadProgress(std::string& text, std::string& error) override
+  {
+    error = store_error;
+    if (!error.empty() || !has_store)
+      return false;
+    text = stored;
+    return true;
+  }
+  bool saveProgress(const std::string& text, std::string& error) override
+  {
+    if (!store_writable)
+    {
+      error = "/tmp/run_state/r1/team1_executor.yaml: cannot write the node's state (Read-only file system)";
+      return false;
+    }
+    ++saves;
+    stored = text;
+    has_store = true;
+    return true;
   }
   bool takeObstacles(ObstacleSnapshot& obstacles) override
   {
@@ -337,7 +370,7 @@ private:
   std::map<std::string, FakeRobot> robots_;
   std::vector<std::pair<double, std::function<void()>>> events_;
   std::vector<PlanData> plans_;
-  std::vector<Arrival> arrivals_;
+  std::vector<Arrival> arrivals_, departures_;
   std::vector<ObstacleSnapshot> grids_;
 };
 

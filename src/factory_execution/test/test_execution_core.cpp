@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "factory_execution/execution_core.h"
+#include "factory_execution/executor_progress.h"
 
 using namespace factory_execution;
 
@@ -341,6 +342,101 @@ TEST(Plans, SameContentIsTheSamePlan)
   b = a;
   b.commitments.clear();
   EXPECT_FALSE(samePlan(a, b));
+}
+
+// ---------------------------------------------------------------- the executor's progress (run store)
+
+namespace
+{
+ExecutorProgress sampleProgress()
+{
+  ExecutorProgress p;
+  p.run_id = "e3b0c442-run";
+  p.team = "team1";
+  p.plan.stamp_ns = 1765790000123456789LL;
+  p.plan.makespan = 6;
+  PlanAction lend = act(2, "w2", "lend");
+  lend.team = "team2";
+  PlanAction proc = act(3, "borrowed:wet_worker:1", "process");
+  proc.toy = "t1";
+  proc.stage = "cut: \"quoted\"";
+  p.plan.actions = { act(0, "w1", "move", 2, 1), lend, proc };
+  p.plan.commitments = { { "lend", "wet_worker", 1, 2 } };
+  p.plan.robot_types = { { "w1", "dry_worker" }, { "w2", "wet_worker" } };
+  p.step = 3;
+  p.steps_done = 3;
+  p.replans = 1;
+  p.commitments = p.plan.commitments;
+  p.robot_types = p.plan.robot_types;
+  StateTracker::Entry e;
+  e.cell = makeCell(2, 1);
+  e.cell_known = true;
+  e.tool = "cut";
+  e.used = 4;
+  e.capacity = 20;
+  e.added = true;
+  p.robots["w1"] = e;
+  e.lent = true;
+  p.robots["w2"] = e;
+  p.done = { "t1:cut" };
+  p.bindings = { { "borrowed:wet_worker:1", "iw3" } };
+  p.lends = { { "w2", 2 } };
+  p.on_the_way["borrowed:wet_worker:1"] = OnTheWay{ "iw3", "team2", 2 };
+  p.given_up = { "borrowed:dry_worker:1" };
+  p.dropped = { { "w5", "robot lost: w5 not seen for 3.2 s" } };
+  p.blocked = { makeCell(4, 2) };
+  p.dropped_cells = { makeCell(5, 1) };
+  p.history = "; replanned at step 1 (w1: blocked)";
+  return p;
+}
+}  // namespace
+
+TEST(ExecutorProgress, RoundTripsEveryField)
+{
+  const ExecutorProgress p = sampleProgress();
+  const std::string text = formatProgress(p);
+  ExecutorProgress back;
+  ASSERT_EQ(parseProgress(text, "store", back), "");
+  EXPECT_EQ(formatProgress(back), text);
+  EXPECT_EQ(back.plan.stamp_ns, p.plan.stamp_ns);
+  EXPECT_TRUE(samePlan(back.plan, p.plan));
+  EXPECT_EQ(back.plan.actions[2].stage, "cut: \"quoted\"");
+  EXPECT_EQ(back.robots.at("w2").lent, true);
+  EXPECT_EQ(back.robots.at("w1").used, 4);
+  EXPECT_EQ(back.bindings, p.bindings);
+  EXPECT_EQ(back.lends, p.lends);
+  EXPECT_EQ(back.on_the_way.at("borrowed:wet_worker:1").robot, "iw3");
+  EXPECT_EQ(back.dropped, p.dropped);
+  EXPECT_EQ(back.blocked, p.blocked);
+  EXPECT_EQ(back.history, p.history);
+}
+
+TEST(ExecutorProgress, EveryTruncationIsRefusedWithOneLine)
+{
+  const std::string text = formatProgress(sampleProgress());
+  for (size_t n = 0; n + 1 < text.size(); ++n)
+  {
+    ExecutorProgress out;
+    const std::string error = parseProgress(text.substr(0, n), "f.yaml", out);
+    ASSERT_FALSE(error.empty()) << "cut at " << n << " of " << text.size() << " was accepted";
+    ASSERT_EQ(error.rfind("f.yaml: ", 0), 0u) << error;
+    ASSERT_EQ(error.find('\n'), std::string::npos) << error;
+  }
+}
+
+TEST(ExecutorProgress, ADamagedOrForeignFileIsRefusedByName)
+{
+  std::string text = formatProgress(sampleProgress());
+  ExecutorProgress out;
+  std::string damaged = text;
+  damaged[damaged.find("step: 3")] = 'x';
+  EXPECT_NE(parseProgress(damaged, "f.yaml", out).find("does not match its content"), std::string::npos);
+  EXPECT_NE(parseProgress("{}", "f.yaml", out).find("no checksum line"), std::string::npos);
+  // A whole file with a valid checksum but a wrong field is refused naming the field.
+  ExecutorProgress bad = sampleProgress();
+  bad.ended = "exploded";
+  EXPECT_NE(parseProgress(formatProgress(bad), "f.yaml", out).find("ended 'exploded' is not one of done, failed"),
+            std::string::npos);
 }
 
 int main(int argc, char** argv)

@@ -1038,6 +1038,273 @@ TEST_F(ObstacleTest, AReplannedPlanNotFromTheTrackedStateIsRejected)
       << io->last().detail;
 }
 
+// ---------------------------------------------------------------- restarts (run store)
+
+namespace
+{
+// A plan with its stamp [ns] (the planner's header stamp).
+PlanData stamped(PlanData p, long long stamp_ns)
+{
+  p.stamp_ns = stamp_ns;
+  return p;
+}
+
+// The executor's process dies when `robot` is sent its `n`-th task (1-based): the fake shuts it
+// down 0.2 s later, in the middle of that step, without anything written after.
+void killOnTask(FakeExecutorIo& io, const std::string& robot, size_t n)
+{
+  FakeRobot& r = io.robot(robot);
+  while (r.script.size() < n)
+    r.script.push_back(r.usual);
+  FakeExecutorIo* fake = &io;
+  r.script[n - 1].on_send = [fake] {
+    if (fake->limit_s > fake->clock() + 0.2)
+      fake->limit_s = fake->clock() + 0.2;
+  };
+}
+}  // namespace
+
+class RestartTest : public ExecutorTest
+{
+protected:
+  void SetUp() override
+  {
+    ExecutorTest::SetUp();
+    s.run_id = "run-1";
+  }
+  // The first process runs until the kill; the drivers go on while the executor is down (3 s,
+  // longer than roslaunch's respawn_delay of 2 s); the latched plan is there for the new one.
+  RunOutcome killed(const PlanData& latched_after)
+  {
+    Executor first(s, *io);
+    first.setGeometry(ws);
+    const RunOutcome out = first.run();
+    EXPECT_EQ(out.state, "stopped") << "the first process was not killed mid-run: " << out.detail;
+    io->limit_s = 20000.0;
+    io->sleep(3.0);
+    io->offerPlan(latched_after);
+    return out;
+  }
+  ExecutorProgress kept() const
+  {
+    ExecutorProgress p;
+    EXPECT_EQ(parseProgress(io->stored, "store", p), "");
+    return p;
+  }
+};
+
+TEST_F(RestartTest, AKilledExecutorResumesAtTheBoundaryOfTheStepInFlight)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  const PlanData p = stamped(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), proc(1, "w2", "t1", "cut"),
+                                       mv(2, "w1", 4, 1), tool(2, "w2", "paint"), mv(3, "w1", 5, 2) }),
+                             100);
+  io->offerPlan(p);
+  killOnTask(*io, "w1", 3);  // during step 2
+  killed(p);
+  EXPECT_EQ(kept().step, 2);
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(io->last().step, 4);
+  // steps 0 and 1 are not run again; step 2's tasks are re-issued (w1's move was finished by its
+  // driver while the executor was down: the move to where it stands succeeds again)
+  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "2:move to (4,1)",
+                                                                 "2:move to (4,1)", "3:move to (5,2)" }));
+  EXPECT_EQ(actions(io->robot("w2")),
+            (std::vector<std::string>{ "1:process t1/cut", "2:change_tool to paint", "2:change_tool to paint" }));
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "restarted: resuming at step 2 of 4 (1 stage(s) done"));
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "w1 is already on (4,1), the target of its move of step 2"));
+  EXPECT_TRUE(io->replans.empty()) << "no deviation: it stands where its move of step 2 goes";
+  EXPECT_TRUE(contains(io->last().detail, "restarted at step 2")) << io->last().detail;
+  EXPECT_EQ(kept().done, (std::vector<std::string>{ "t1:cut" }));
+  EXPECT_EQ(kept().ended, "done");
+}
+
+TEST_F(RestartTest, ALendDoneBeforeTheRestartIsNotSentAgain)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 1, 1);
+  const PlanData p = stamped(plan(3, { mv(0, "w1", 2, 1), lendAct(1, "w2"), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) },
+                                  { commit("lend", "wet_worker", 1, 1) }),
+                             100);
+  io->offerPlan(p);
+  killOnTask(*io, "w1", 2);  // step 1: w2's transfer_out is out, w1's move runs
+  killed(p);
+  ASSERT_EQ(io->transfers.size(), 1u);
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  ASSERT_EQ(io->transfers.size(), 1u) << "the lend was published again";
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "w2 was lent before the restart"));
+}
+
+TEST_F(RestartTest, AStoreFromAnOlderPlanTakesTheLaterLatchedPlanWhenItFits)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(stamped(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }), 100));
+  killOnTask(*io, "w1", 2);
+  // while it was down, the planner latched a later plan (from step 1, from the tracked state)
+  killed(stamped(plan(4, { mv(1, "w1", 3, 1), mv(2, "w1", 3, 2), mv(3, "w1", 4, 2) }), 200));
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "1:move to (3,1)",
+                                                                 "2:move to (3,2)", "3:move to (4,2)" }));
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "took the later latched plan, makespan 4"));
+  EXPECT_EQ(io->last().step, 4);
+  EXPECT_EQ(kept().plan.stamp_ns, 200);
+}
+
+TEST_F(RestartTest, ALaterPlanThatDoesNotFitTheTrackedStateIsReplannedFromTheStepInFlight)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(stamped(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }), 100));
+  killOnTask(*io, "w1", 2);
+  killed(stamped(plan(3, { mv(1, "w1", 5, 3), mv(2, "w1", 5, 2) }), 200));  // (2,1) -> (5,3): not a move
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(3, { mv(1, "w1", 3, 2), mv(2, "w1", 4, 2) })); };
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(io->replans[0].from_step, 1);
+  // the old executor's move of step 1 was finished: the replan starts from where w1 is
+  ASSERT_NE(inRequest(io->replans[0], "w1"), nullptr);
+  EXPECT_EQ(inRequest(io->replans[0], "w1")->cell, makeCell(3, 1));
+  EXPECT_TRUE(contains(io->last().detail, "later plan that does not fit the tracked state")) << io->last().detail;
+}
+
+TEST_F(RestartTest, ALatchedPlanOlderThanTheOneRunIsNotTaken)
+{
+  io->addRobot("w1", 1, 1);
+  const PlanData older = stamped(plan(3, { mv(0, "w1", 1, 2), mv(1, "w1", 1, 3), mv(2, "w1", 2, 3) }), 50);
+  io->offerPlan(stamped(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }), 100));
+  killOnTask(*io, "w1", 2);
+  killed(older);
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_EQ(actions(io->robot("w1")).back(), "2:move to (4,1)");
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "the latched plan is older than the one it ran"));
+}
+
+TEST_F(RestartTest, RobotsNotWhereTheStoreHasThemMeanAReplanFromThere)
+{
+  io->addRobot("w1", 1, 1);
+  const PlanData p = stamped(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }), 100);
+  io->offerPlan(p);
+  killOnTask(*io, "w1", 2);
+  killed(p);
+  io->placeOn("w1", makeCell(2, 3));  // pushed while nobody watched
+  io->on_replan = [](const ReplanRequest&) { return answer(plan(3, { mv(1, "w1", 3, 3), mv(2, "w1", 4, 2) })); };
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  ASSERT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(io->replans[0].from_step, 1);
+  EXPECT_EQ(inRequest(io->replans[0], "w1")->cell, makeCell(2, 3));
+  EXPECT_TRUE(contains(io->last().detail, "w1 is on (2,3), the tracked state has (2,1) (its move of step 1 goes to (3,1))"))
+      << io->last().detail;
+}
+
+TEST_F(RestartTest, ATruncatedOrDamagedStoreFailsClearlyAndRunsNothing)
+{
+  for (const std::string damage : { "truncated", "flipped" })
+  {
+    SetUp();
+    io->addRobot("w1", 1, 1);
+    const PlanData p = stamped(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }), 100);
+    io->offerPlan(p);
+    killOnTask(*io, "w1", 2);
+    killed(p);
+    if (damage == "truncated")
+      io->stored = io->stored.substr(0, io->stored.size() / 2);
+    else
+      io->stored[io->stored.find("step: 1")] = 'x';
+    const size_t sent = io->robot("w1").sent.size();
+    const RunOutcome out = run();
+    EXPECT_EQ(out.state, "failed") << damage;
+    EXPECT_EQ(io->robot("w1").sent.size(), sent) << damage << ": a task was sent";
+    EXPECT_TRUE(contains(io->last().detail, "restarted, but the run store: ")) << io->last().detail;
+    EXPECT_TRUE(contains(io->last().detail, damage == "truncated" ? "no checksum line" : "does not match its content"))
+        << io->last().detail;
+    EXPECT_TRUE(contains(io->last().detail, "a restart from step 0 would run steps and lends again"));
+    EXPECT_EQ(io->last().detail.find('\n'), std::string::npos);
+  }
+}
+
+TEST_F(RestartTest, AnUnreadableStoreFailsClearly)
+{
+  io->addRobot("w1", 1, 1);
+  io->store_error = "/r/team1_executor.yaml: unreadable state (Permission denied); remove it";
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "failed");
+  EXPECT_TRUE(io->robot("w1").sent.empty());
+  EXPECT_TRUE(contains(io->last().detail, "its run store cannot be read: /r/team1_executor.yaml: unreadable state"))
+      << io->last().detail;
+}
+
+TEST_F(RestartTest, TheProgressOfAnotherRunIsNeverResumed)
+{
+  io->addRobot("w1", 1, 1);
+  const PlanData p = stamped(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }), 100);
+  io->offerPlan(p);
+  killOnTask(*io, "w1", 2);
+  killed(p);
+  s.run_id = "run-2";
+  io->placeOn("w1", makeCell(1, 1));
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "0:move to (2,1)",
+                                                                 "1:move to (3,1)", "2:move to (4,1)" }));
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "holds the progress of run 'run-1', team 'team1', not of this one"));
+}
+
+TEST_F(RestartTest, ARestartAfterTheEndReportsTheEndAgainAndRunsNothing)
+{
+  io->addRobot("w1", 1, 1);
+  const PlanData p = stamped(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }), 100);
+  io->offerPlan(p);
+  ASSERT_EQ(run().state, "done");
+  const std::string detail = io->last().detail;
+  io->offerPlan(p);
+  const RunOutcome again = run();
+  EXPECT_EQ(again.state, "done");
+  EXPECT_EQ(io->last().state, state::DONE);
+  EXPECT_EQ(io->last().detail, detail);
+  EXPECT_EQ(io->robot("w1").sent.size(), 2u);
+}
+
+TEST_F(RestartTest, AStoreThatCannotBeWrittenIsLoggedOnceAndTheRunGoesOn)
+{
+  io->addRobot("w1", 1, 1);
+  io->store_writable = false;
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  EXPECT_EQ(run().state, "done");
+  int errors = 0;
+  for (const auto& l : io->logs)
+    errors += l.first == LogLevel::ERROR && contains(l.second, "cannot write the node's state");
+  EXPECT_EQ(errors, 1);
+}
+
+TEST_F(ExecutorTest, ABorrowedRobotThatNeverArrivesIsNamedByTheLendersRelayedTransferOut)
+{
+  s.arrival_timeout_s = 20.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
+                     { commit("borrow", "wet_worker", 1, 2) }));
+  io->at(1.0, [&] {
+    Arrival d;  // the mediator relays team2's transfer_out of iw3 to this team
+    d.robot = "iw3";
+    d.robot_type = "wet_worker";
+    d.from_team = "team2";
+    d.borrowed_as = "borrowed:wet_worker:1";
+    d.step = 1;
+    io->depart(d);
+  });
+  io->on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "no plan keeps the commitments";
+    return r;
+  };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 2);
+  EXPECT_TRUE(contains(io->last().detail, "borrowed:wet_worker:1 (iw3 of team2, released at step 1) did not arrive "
+                                          "within 20 s"))
+      << io->last().detail;
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "iw3 of team2 is on its way as borrowed:wet_worker:1"));
+}
+
 // ---------------------------------------------------------------- shutdown
 
 TEST_F(ExecutorTest, ShutdownStopsWithoutAFailure)

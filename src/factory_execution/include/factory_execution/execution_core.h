@@ -54,6 +54,7 @@ struct PlanData
   std::vector<PlanAction> actions;
   std::vector<Commitment> commitments;             // the commitments the plan keeps
   std::map<std::string, std::string> robot_types;  // the team's own robots -> type; may be empty
+  long long stamp_ns = 0;                          // [ns] header stamp: when the planner computed it; 0 unknown
 };
 // Same makespan, actions and commitments (the planner's latched echo of a replan answer).
 bool samePlan(const PlanData& a, const PlanData& b);
@@ -151,6 +152,8 @@ public:
   // The plan name of a real robot (its borrowed name when bound), `robot` itself otherwise.
   std::string planName(const std::string& robot) const;
   const std::map<std::string, std::string>& bindings() const { return real_; }
+  // Bindings kept by a previous process of the executor (its run store); replaces all.
+  void restore(const std::map<std::string, std::string>& bindings);
 
 private:
   std::map<std::string, std::string> real_;
@@ -197,6 +200,19 @@ struct RobotSnapshot
 class StateTracker
 {
 public:
+  // What is tracked of one robot (kept in the executor's run store for a restart).
+  struct Entry
+  {
+    Cell cell;
+    bool cell_known = false;
+    std::string tool = "none";
+    int used = 0;       // battery units used since the last charge
+    int capacity = -1;  // -1: not modelled
+    bool added = false;
+    bool lent = false;
+    bool removed = false;
+  };
+
   // A robot of the team (own robot in the plan, or a borrowed robot that arrived).
   void addRobot(const std::string& robot);
   // Cell from localisation or the start; an executed move overrides it.
@@ -217,19 +233,11 @@ public:
   std::map<std::string, Cell> cells() const;
   // `<toy>:<stage>` in the order they were done.
   const std::vector<std::string>& done() const { return done_; }
+  // Everything tracked, by plan name, and its restore (a restarted executor's run store).
+  const std::map<std::string, Entry>& entries() const { return robots_; }
+  void restore(const std::map<std::string, Entry>& entries, const std::vector<std::string>& done);
 
 private:
-  struct Entry
-  {
-    Cell cell;
-    bool cell_known = false;
-    std::string tool = "none";
-    int used = 0;
-    int capacity = -1;
-    bool added = false;
-    bool lent = false;
-    bool removed = false;
-  };
   Entry& entry(const std::string& robot) { return robots_[robot]; }
   std::map<std::string, Entry> robots_;
   std::vector<std::string> done_;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "factory_execution/execution_core.h"
+#include "factory_execution/executor_progress.h"
 
 namespace factory_execution
 {
@@ -24,6 +25,7 @@ namespace factory_execution
 struct ExecutorSettings
 {
   std::string team;                        // team whose plan is executed
+  std::string run_id;                      // the master's /run_id: progress kept under another is never resumed
   std::string start_mode = "mediator";     // mediator: start on the mediator's "done…"; plan: on the first plan
   double settle_s = 1.0;                   // [s] wait after the start signal (the assigned plan is the one taken)
   double start_timeout_s = 1800.0;         // [s] plan and start signal by then, else failed
@@ -103,10 +105,12 @@ struct PoseSample
   double age_s = 0.0;                  // [s] now - stamp
 };
 
-// A robot_arrived event addressed to this team.
+// A robot_arrived event addressed to this team; or (takeDepartures) a lender's transfer_out the
+// mediator relayed to this team (a robot on its way).
 struct Arrival
 {
   std::string robot, robot_type, from_team, borrowed_as;
+  int step = 0;  // the event's plan step (transfer_out: the lender's step)
 };
 
 // The team's occupied cells (factory_msgs/ObstacleGrid).
@@ -176,6 +180,9 @@ public:
   virtual std::string mediatorStatus() = 0;
   // robot_arrived events for this team since the last call.
   virtual std::vector<Arrival> takeArrivals() = 0;
+  // transfer_out events relayed to this team (to_team = this team) since the last call: which
+  // real robot of which lender comes as which borrowed robot.
+  virtual std::vector<Arrival> takeDepartures() = 0;
   // The newest obstacle grid received since the last call; false if none.
   virtual bool takeObstacles(ObstacleSnapshot& obstacles) = 0;
   // The latest pose of a robot (real name); false if it was never seen.
@@ -197,6 +204,13 @@ public:
   // for the answer. Never longer.
   virtual ReplanReply replan(const ReplanRequest& request, double wait_s, double timeout_s) = 0;
   virtual void log(LogLevel level, const std::string& text) = 0;
+
+  // --- run store (docs/reliability.md): the executor's progress, kept for a restart ---
+  // The text a previous process of this executor saved in this run: false if there is none, or
+  // (with `error` set) if the store cannot be read.
+  virtual bool loadProgress(std::string& text, std::string& error) = 0;
+  // Replaces the saved text atomically; false with `error` set if it cannot be written.
+  virtual bool saveProgress(const std::string& text, std::string& error) = 0;
 };
 
 // How a run ended.
@@ -234,6 +248,27 @@ private:
   };
 
   bool waitForStart(PlanData& plan);
+  // The progress a previous process of this executor kept in this run.
+  enum class Stored
+  {
+    NONE,      // none (first start, or another run's): start from step 0
+    FOUND,     // resume from it
+    UNUSABLE,  // unreadable, truncated or damaged: failed (status says why)
+  };
+  Stored readProgress(ExecutorProgress& p);
+  // Takes the stored progress back and decides where to go on: the same plan at step `t`, a
+  // later latched plan that fits the tracked state, or a replan from `t` (next = REPLAN, why in
+  // why_) when the plan or the robots' poses do not match. False: failed (status says why).
+  bool resume(const ExecutorProgress& p, const PlanData& latched, int& t, Next& next);
+  // After resume(): robots not where the tracked state has them at step t (nor at the target of
+  // their move of step t) mean a replan from t. With `replanning` (a replan is due anyway) every
+  // robot seen is placed where it is, those on their move's target too.
+  Next checkResumedPoses(int t, bool replanning);
+  // The progress as it stands at step `t` into the run store (logs a write failure once).
+  void keep(int t);
+  // "borrowed:wet_worker:1 (w3 of team2, released at step 4)", or the name alone when no
+  // relayed transfer_out named its real robot.
+  std::string describeMissing(const std::string& borrowed) const;
   bool adoptFirstPlan(const PlanData& plan);
   bool waitForServersAtStart();
   void seedCellsFromPoses();
@@ -296,6 +331,10 @@ private:
   // Where a robot should be when not on its cell centre: its measured pose after a deviation,
   // until its next move succeeds (so one deviation is not reported again at every boundary).
   std::map<std::string, factory_geometry::Point2D> reference_;
+  std::set<std::pair<std::string, int>> lends_done_;  // (robot, step) whose transfer_out was published
+  std::map<std::string, OnTheWay> on_the_way_;         // borrowed name -> the relayed transfer_out naming it
+  std::string ended_;                                  // done | failed once the run ended (kept)
+  bool keep_failed_ = false;                           // a write of the run store failed (logged once)
   int steps_done_ = 0;
   int replans_ = 0;
   std::string history_;  // "; replanned at step 1 (fw1: …)"
