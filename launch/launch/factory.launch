@@ -23,7 +23,7 @@
   <arg name="execute" default="true"/>    <!-- run the plan on the robots (false: plan only) -->
   <arg name="transport_delay" default="1.0"/>  <!-- [s] mock transport, pit stop to pit stop -->
   <arg name="perception" default="false"/>  <!-- Kinect obstacle detection per team (docs/perception.md) -->
-  <arg name="respawn" default="true"/>    <!-- restart nodes that die (planners, workspace publishers, markers, drivers, mediator, transport, kinect_node; not executors, robot mocks) -->
+  <arg name="respawn" default="true"/>    <!-- restart nodes that die (planners, executors, workspace publishers, markers, drivers, mediator, transport, kinect_node; not robot mocks) -->
   <arg name="output" default=""/>         <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/>  <!-- prefixed to every factory node, e.g. "nice -n 5" -->
   <!-- Who publishes tf map -> <robot>/base_link: ground_truth = the mocks (nothing on real

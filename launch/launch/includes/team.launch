@@ -13,10 +13,10 @@
   <arg name="step_duration" default="2.0"/>  <!-- [s] scenario factory.step_duration -->
   <arg name="workspaces" default=""/>    <!-- generated workspaces.yaml; empty: no deviation checks -->
   <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- restart the planner and the markers when they die (2 s later): they keep their share of
-       the scenario, and the planner its commitments and plan, in their run store
-       (factory_planning.run_store, docs/reliability.md). Not the executor: a restarted one would
-       run its plan from step 0 again (the factory watchdog stops the run with a report) -->
+  <!-- restart the planner, the markers and the executor when they die (2 s later): they keep
+       their share of the scenario, the planner its commitments and plan, the executor its
+       progress (step, tracked state, bindings, lends, replans, the plan it runs) in their run
+       store (docs/reliability.md); a restarted executor resumes at the step in flight -->
   <arg name="respawn" default="false"/>
   <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" or "valgrind" -->
@@ -76,7 +76,8 @@
       <remap from="markers" to="/factory/markers"/>
     </node>
     <node if="$(arg execute)" name="executor" clear_params="true" pkg="factory_execution" type="executor"
-          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)">
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <rosparam command="load" file="$(find factory_execution)/config/executor.yaml"/>
       <rosparam if="$(eval workspaces != '')" command="load" file="$(arg workspaces)"/>
       <param name="step_duration" value="$(arg step_duration)"/>

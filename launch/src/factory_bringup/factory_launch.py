@@ -83,7 +83,7 @@ class LaunchSettings:
     execute: bool = True              # run the plan on robots (false: plan only)
     transport_delay: float = 1.0      # [s] mock transport, pit stop to pit stop
     wait_for_teams: float = 60.0      # [s] the mediator waits for every team's services
-    respawn: bool = True              # restart the nodes that die (not executors, mocks)
+    respawn: bool = True              # restart the nodes that die (not the robot mocks)
     output: str = ""                  # screen | log for every node; empty: each node's own
     launch_prefix: str = ""           # e.g. "nice -n 5"; prefixed to every factory node
     markers: bool = True              # rviz markers (plan_markers, transfer_markers)
@@ -283,8 +283,9 @@ ARGS = (
     ("execute", "run the plan on the robots (false: plan only, no robots)"),
     ("transport_delay", "[s] mock transport, pit stop to pit stop"),
     ("wait_for_teams", "[s] the mediator waits for every team's services"),
-    ("respawn", "restart nodes that die: planners, workspace publishers, markers, drivers, the "
-                "mediator, the transport, kinect_node (not the executors and robot mocks)"),
+    ("respawn", "restart nodes that die: planners, executors, workspace publishers, markers, "
+                "drivers, the mediator, the transport, obstacle detectors, cameras (not the robot "
+                "mocks)"),
     ("output", "screen | log for every node; empty: each node's own"),
     ("launch_prefix", "prefixed to every factory node, e.g. nice -n 5"),
     ("markers", "rviz markers (plan_markers per team, transfer_markers)"),

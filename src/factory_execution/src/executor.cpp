@@ -519,6 +519,7 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
     // the plan it checked and ran.
     io_.log(LogLevel::WARN, at + ": the latched plan is older than the one it ran; resuming that one (kept in the "
                                  "run store)");
+  bindArrivedWhileDown();
   const std::string plan_why = why_;
   if (checkResumedPoses(t, next == Next::REPLAN) == Next::REPLAN)
   {
@@ -528,6 +529,36 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
   else
     why_ = plan_why;
   return true;
+}
+
+void Executor::bindArrivedWhileDown()
+{
+  if (!have_geometry_)
+    return;
+  for (const auto& kv : on_the_way_)
+  {
+    const std::string& borrowed = kv.first;
+    const std::string& robot = kv.second.robot;
+    if (bindings_.isBound(borrowed) || given_up_.count(borrowed))
+      continue;
+    PoseSample pose;
+    if (!io_.robotPose(robot, pose) || pose.age_s > settings_.pose_timeout_s)
+      continue;
+    const Cell c = geometry_.cellAt(pose.x, pose.y);
+    if (!geometry_.contains(c))
+      continue;  // still on its way (or elsewhere): its robot_arrived is waited for as usual
+    std::string error;
+    if (bindings_.bind({ borrowed }, borrowed, borrowedType(borrowed), robot, error).empty())
+      continue;
+    tracker_.addRobot(borrowed);
+    tracker_.setCell(borrowed, c);
+    noteSeen(borrowed);
+    io_.server(robot);
+    io_.log(LogLevel::WARN, settings_.team + ": restarted: " + robot + " of " + kv.second.from_team +
+                                " (released for " + borrowed + ") stands on " + formatCell(c) +
+                                " of this workspace: bound as arrived (its robot_arrived may have come while the "
+                                "executor was down)");
+  }
 }
 
 Executor::Next Executor::checkResumedPoses(int t, bool replanning)

@@ -145,6 +145,44 @@ public:
   void stop() { stopping_ = true; }
   // The executor's run store; without one a restarted executor starts its plan from step 0.
   void setStore(std::unique_ptr<factory_geometry::RunStore> store) { store_ = std::move(store); }
+  // Beside it, the transfer events addressed to the team (robot_arrived is not latched): those a
+  // previous process received are replayed now (before advertise), and every new one is kept as
+  // it comes, so an arrival received but not yet bound when the executor died is not lost.
+  void setEventStore(std::unique_ptr<factory_geometry::RunStore> store)
+  {
+    events_store_ = std::move(store);
+    std::string text;
+    try
+    {
+      if (!events_store_->load(text))
+        return;
+    }
+    catch (const factory_geometry::RunStoreError& e)
+    {
+      ROS_ERROR("%s: %s; transfer events received before the restart are not replayed", team_.c_str(), e.what());
+      return;
+    }
+    const std::string error = parseTransferNotes(text, events_store_->path(), notes_);
+    if (!error.empty())
+    {
+      ROS_ERROR("%s: %s; transfer events received before the restart are not replayed", team_.c_str(), error.c_str());
+      notes_.clear();
+      return;
+    }
+    for (const auto& n : notes_)
+    {
+      Arrival a;
+      a.robot = n.robot;
+      a.robot_type = n.robot_type;
+      a.from_team = n.from_team;
+      a.borrowed_as = n.borrowed_as;
+      a.step = n.step;
+      (n.arrived ? arrivals_ : departures_).push_back(a);
+    }
+    if (!notes_.empty())
+      ROS_INFO("%s: restarted: %zu transfer event(s) of this run replayed from %s", team_.c_str(), notes_.size(),
+               events_store_->path().c_str());
+  }
 
   // --- clock ---
   double now() override { return steadyNow(); }
@@ -468,6 +506,24 @@ private:
     a.step = msg->step;
     std::lock_guard<std::mutex> lock(mutex_);
     (arrived ? arrivals_ : departures_).push_back(a);
+    if (!events_store_)
+      return;
+    TransferNote n;
+    n.arrived = arrived;
+    n.robot = a.robot;
+    n.robot_type = a.robot_type;
+    n.from_team = a.from_team;
+    n.borrowed_as = a.borrowed_as;
+    n.step = a.step;
+    notes_.push_back(n);
+    try
+    {
+      events_store_->save(formatTransferNotes(notes_));
+    }
+    catch (const factory_geometry::RunStoreError& e)
+    {
+      ROS_WARN_THROTTLE(60.0, "%s: %s (a restart would not replay this event)", team_.c_str(), e.what());
+    }
   }
   void onObstacles(const factory_msgs::ObstacleGrid::ConstPtr& msg)
   {
@@ -534,6 +590,8 @@ private:
   std::map<std::string, std::unique_ptr<Client>> clients_;
   std::set<std::string> sent_;  // robots that were sent a goal (the executor's thread only)
   std::unique_ptr<factory_geometry::RunStore> store_;  // the executor's thread only
+  std::unique_ptr<factory_geometry::RunStore> events_store_;  // under mutex_
+  std::vector<TransferNote> notes_;                           // under mutex_
   std::atomic<bool> stopping_{ false };
 };
 
@@ -703,8 +761,11 @@ int main(int argc, char** argv)
   RosExecutorIo io(nh, settings.team, map_frame, pose_source == "robot_poses");
   try
   {
-    io.setStore(std::unique_ptr<factory_geometry::RunStore>(new factory_geometry::RunStore(
-        factory_geometry::defaultRunStoreRoot(), settings.run_id, ros::this_node::getName())));
+    const std::string root = factory_geometry::defaultRunStoreRoot();
+    io.setStore(std::unique_ptr<factory_geometry::RunStore>(
+        new factory_geometry::RunStore(root, settings.run_id, ros::this_node::getName())));
+    io.setEventStore(std::unique_ptr<factory_geometry::RunStore>(
+        new factory_geometry::RunStore(root, settings.run_id, ros::this_node::getName() + "_transfer_events")));
   }
   catch (const factory_geometry::RunStoreError& e)
   {

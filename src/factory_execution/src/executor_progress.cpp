@@ -144,6 +144,87 @@ public:
 };
 }  // namespace
 
+namespace
+{
+std::string withChecksum(const std::string& yaml)
+{
+  const std::string body = yaml + "\n";
+  return body + kChecksumKey + checksum(body) + "\n";
+}
+
+// The YAML before the checksum line, or an error.
+std::string checkedBody(const std::string& text, const std::string& where, std::string& body)
+{
+  const std::string key = std::string("\n") + kChecksumKey;
+  const size_t at = text.rfind(key);
+  if (at == std::string::npos)
+    return where + ": no checksum line at the end (truncated?); not resumed from it";
+  body = text.substr(0, at + 1);
+  std::string sum = text.substr(at + key.size());
+  while (!sum.empty() && (sum.back() == '\n' || sum.back() == '\r' || sum.back() == ' '))
+    sum.pop_back();
+  if (sum != checksum(body))
+    return where + ": checksum " + sum.substr(0, 16) + " does not match its content (" + checksum(body) +
+           "): damaged or cut short; not resumed from it";
+  return "";
+}
+}  // namespace
+
+std::string formatTransferNotes(const std::vector<TransferNote>& notes)
+{
+  YAML::Emitter y;
+  y << YAML::BeginSeq;
+  for (const auto& n : notes)
+    y << YAML::Flow << YAML::BeginMap << YAML::Key << "event" << YAML::Value
+      << (n.arrived ? "robot_arrived" : "transfer_out") << YAML::Key << "robot" << YAML::Value << n.robot
+      << YAML::Key << "robot_type" << YAML::Value << YAML::DoubleQuoted << n.robot_type << YAML::Key << "from_team"
+      << YAML::Value << YAML::DoubleQuoted << n.from_team << YAML::Key << "borrowed_as" << YAML::Value
+      << YAML::DoubleQuoted << n.borrowed_as << YAML::Key << "step" << YAML::Value << n.step << YAML::EndMap;
+  y << YAML::EndSeq;
+  return withChecksum(y.c_str());
+}
+
+std::string parseTransferNotes(const std::string& text, const std::string& where, std::vector<TransferNote>& out)
+{
+  std::string body;
+  std::string error = checkedBody(text, where, body);
+  if (!error.empty())
+    return error;
+  const Reader r{};
+  std::vector<TransferNote> notes;
+  try
+  {
+    const YAML::Node root = YAML::Load(body);
+    if (!root.IsSequence())
+      return where + ": not a list of transfer events";
+    for (size_t i = 0; i < root.size(); ++i)
+    {
+      const std::string path = "[" + std::to_string(i) + "].";
+      TransferNote n;
+      const std::string event = r.get<std::string>(root[i], "event", path);
+      if (event != "robot_arrived" && event != "transfer_out")
+        return where + ": " + path + "event '" + event + "' is not one of robot_arrived, transfer_out";
+      n.arrived = event == "robot_arrived";
+      n.robot = r.get<std::string>(root[i], "robot", path);
+      n.robot_type = r.get<std::string>(root[i], "robot_type", path);
+      n.from_team = r.get<std::string>(root[i], "from_team", path);
+      n.borrowed_as = r.get<std::string>(root[i], "borrowed_as", path);
+      n.step = r.get<int>(root[i], "step", path);
+      notes.push_back(n);
+    }
+  }
+  catch (const YAML::Exception& e)
+  {
+    return where + ": " + e.msg;
+  }
+  catch (const std::runtime_error& e)
+  {
+    return where + ": " + e.what();
+  }
+  out = notes;
+  return "";
+}
+
 std::string formatProgress(const ExecutorProgress& p)
 {
   YAML::Emitter y;
@@ -223,25 +304,16 @@ std::string formatProgress(const ExecutorProgress& p)
   emitCells(y, p.dropped_cells);
   y << YAML::Key << "history" << YAML::Value << YAML::DoubleQuoted << p.history;
   y << YAML::EndMap;
-  std::string body = y.c_str();
-  body += "\n";
-  return body + kChecksumKey + checksum(body) + "\n";
+  return withChecksum(y.c_str());
 }
 
 std::string parseProgress(const std::string& text, const std::string& where, ExecutorProgress& out)
 {
   // The checksum line is the last thing written: without it the file was cut short.
-  const std::string key = std::string("\n") + kChecksumKey;
-  const size_t at = text.rfind(key);
-  if (at == std::string::npos)
-    return where + ": no checksum line at the end (truncated?); not resumed from it";
-  const std::string body = text.substr(0, at + 1);
-  std::string sum = text.substr(at + key.size());
-  while (!sum.empty() && (sum.back() == '\n' || sum.back() == '\r' || sum.back() == ' '))
-    sum.pop_back();
-  if (sum != checksum(body))
-    return where + ": checksum " + sum.substr(0, 16) + " does not match its content (" + checksum(body) +
-           "): damaged or cut short; not resumed from it";
+  std::string body;
+  const std::string bad = checkedBody(text, where, body);
+  if (!bad.empty())
+    return bad;
   YAML::Node root;
   try
   {

@@ -439,6 +439,32 @@ TEST(ExecutorProgress, ADamagedOrForeignFileIsRefusedByName)
             std::string::npos);
 }
 
+TEST(TransferNotes, RoundTripAndRefuseACutFile)
+{
+  TransferNote out_note;
+  out_note.robot = "iw3";
+  out_note.robot_type = "wet_worker";
+  out_note.from_team = "team2";
+  out_note.borrowed_as = "borrowed:wet_worker:1";
+  out_note.step = 4;
+  TransferNote arrived = out_note;
+  arrived.arrived = true;
+  arrived.step = 6;
+  const std::string text = formatTransferNotes({ out_note, arrived });
+  std::vector<TransferNote> back;
+  ASSERT_EQ(parseTransferNotes(text, "events.yaml", back), "");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_FALSE(back[0].arrived);
+  EXPECT_TRUE(back[1].arrived);
+  EXPECT_EQ(back[1].robot, "iw3");
+  EXPECT_EQ(back[1].borrowed_as, "borrowed:wet_worker:1");
+  EXPECT_EQ(back[1].step, 6);
+  EXPECT_NE(parseTransferNotes(text.substr(0, text.size() - 20), "events.yaml", back).find("events.yaml: "),
+            std::string::npos);
+  ASSERT_EQ(parseTransferNotes(formatTransferNotes({}), "events.yaml", back), "");
+  EXPECT_TRUE(back.empty());
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);

@@ -1277,6 +1277,34 @@ TEST_F(RestartTest, AStoreThatCannotBeWrittenIsLoggedOnceAndTheRunGoesOn)
   EXPECT_EQ(errors, 1);
 }
 
+TEST_F(RestartTest, ABorrowedRobotThatArrivedWhileTheExecutorWasDownIsBoundFromItsPose)
+{
+  s.arrival_timeout_s = 20.0;
+  io->addRobot("w1", 1, 1);
+  const PlanData p =
+      stamped(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 4, 1) },
+                   { commit("borrow", "wet_worker", 1, 2) }),
+              100);
+  io->offerPlan(p);
+  io->at(0.5, [&] {
+    Arrival d;  // the relayed transfer_out: iw3 of team2 comes as borrowed:wet_worker:1
+    d.robot = "iw3";
+    d.robot_type = "wet_worker";
+    d.from_team = "team2";
+    d.borrowed_as = "borrowed:wet_worker:1";
+    d.step = 1;
+    io->depart(d);
+  });
+  killOnTask(*io, "w1", 2);  // during step 1
+  killed(p);
+  io->addRobot("iw3", 1, 1);  // it arrived at the pit stop while the executor was down: no event
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty()) << "it waited for an arrival that had happened";
+  EXPECT_EQ(actions(io->robot("iw3")), (std::vector<std::string>{ "2:move to (1,2)" }));
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "iw3 of team2 (released for borrowed:wet_worker:1) stands on (1,1)"));
+}
+
 TEST_F(ExecutorTest, ABorrowedRobotThatNeverArrivesIsNamedByTheLendersRelayedTransferOut)
 {
   s.arrival_timeout_s = 20.0;

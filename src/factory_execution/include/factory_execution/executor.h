@@ -264,6 +264,10 @@ private:
   // their move of step t) mean a replan from t. With `replanning` (a replan is due anyway) every
   // robot seen is placed where it is, those on their move's target too.
   Next checkResumedPoses(int t, bool replanning);
+  // After resume(): a borrowed robot whose release was relayed (on_the_way_) but that is not
+  // bound, and whose pose is in the team's workspace, arrived while the executor was down
+  // (robot_arrived is not latched): bound from its pose.
+  void bindArrivedWhileDown();
   // The progress as it stands at step `t` into the run store (logs a write failure once).
   void keep(int t);
   // "borrowed:wet_worker:1 (w3 of team2, released at step 4)", or the name alone when no

@@ -47,6 +47,19 @@ struct ExecutorProgress
   std::string history;
 };
 
+// A transfer event addressed to the team (robot_arrived, or a relayed transfer_out), as the node
+// keeps them beside the progress: robot_arrived is not latched, so an event the executor had
+// received but not yet bound when it died would be lost; a restarted executor replays them
+// (binding is idempotent).
+struct TransferNote
+{
+  bool arrived = false;  // robot_arrived; false: transfer_out relayed to the team
+  std::string robot, robot_type, from_team, borrowed_as;
+  int step = 0;
+};
+std::string formatTransferNotes(const std::vector<TransferNote>& notes);
+std::string parseTransferNotes(const std::string& text, const std::string& where, std::vector<TransferNote>& out);
+
 // The progress as text (YAML, then `checksum: <16 hex>` over everything before it).
 std::string formatProgress(const ExecutorProgress& p);
 // Parses `text` (from `where`, for messages); empty on success, else one line: a missing or
