@@ -19,8 +19,10 @@
   <arg name="camera_faults" default="{}"/>  <!-- mock camera fault injection, e.g. {publish_camera_info: false} -->
   <arg name="mock_robot_tags" default="$(arg robot_tags)"/>  <!-- the robots the mock draws: every robot of the floor -->
   <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- restart camera_node (real) when it dies; ar_localization deletes its share of the
-       scenario once read and the mock stands for hardware, so neither is restarted -->
+  <!-- restart the camera (camera_node, or the mock that stands for it and reads only its params)
+       and ar_localization when they die (2 s later); ar_localization deletes its share of the
+       scenario from the parameter server once read and keeps it in its run store, where the
+       restarted node finds it (docs/reliability.md). No node here is `required` -->
   <arg name="respawn" default="false"/>
   <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/>
@@ -29,7 +31,7 @@
     <group ns="overhead_camera">
       <node if="$(eval hardware == 'mock')" pkg="factory_hardware_mocks" type="mock_overhead_camera"
             name="mock_overhead_camera" clear_params="true" machine="$(arg machine)"
-            output="$(eval output or 'log')" required="true">
+            output="$(eval output or 'log')" respawn="$(arg respawn)" respawn_delay="2.0">
         <rosparam command="load" file="$(arg mock_params)"/>
         <rosparam command="load" file="$(arg camera)"/>
         <rosparam command="load" file="$(arg mock_robot_tags)"/>
@@ -41,14 +43,14 @@
       <node if="$(eval hardware == 'real')" pkg="factory_perception" type="camera_node"
             name="camera_node" clear_params="true" machine="$(arg machine)"
             output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
-            required="$(eval not respawn)" respawn="$(arg respawn)" respawn_delay="2.0">
+            respawn="$(arg respawn)" respawn_delay="2.0">
         <rosparam command="load" file="$(arg camera)"/>
         <param name="frame_id" value="$(arg team)/overhead_camera_optical"/>
       </node>
     </group>
     <node pkg="factory_perception" type="ar_localization" name="ar_localization" clear_params="true"
-          machine="$(arg machine)" output="$(eval output or 'screen')" required="true"
-          launch-prefix="$(arg launch_prefix)">
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <rosparam command="load" file="$(arg params)"/>
       <rosparam command="load" file="$(arg camera)"/>
       <rosparam command="load" file="$(arg robot_tags)"/>

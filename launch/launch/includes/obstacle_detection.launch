@@ -16,8 +16,10 @@
   <arg name="rate" default="10.0"/>                      <!-- [Hz] mock Kinect frames -->
   <arg name="seed" default="1"/>                         <!-- mock Kinect noise seed -->
   <arg name="machine" default=""/>        <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- restart kinect_node when it dies; the detector deletes its share of the scenario once
-       read and the mock stands for hardware, so neither is restarted -->
+  <!-- restart kinect_node and the obstacle detector when they die (2 s later): the detector
+       deletes its share of the scenario from the parameter server once read and keeps it in its
+       run store, where the restarted detector finds it (docs/reliability.md); its perceived map
+       is rebuilt from the next clouds. mock_kinect stands for hardware: not restarted -->
   <arg name="respawn" default="false"/>
   <arg name="output" default=""/>         <!-- screen | log for every node; empty: each node's own -->
   <arg name="launch_prefix" default=""/>
@@ -45,7 +47,8 @@
 
   <group ns="$(arg team)">
     <node name="obstacle_detector" pkg="factory_perception" type="obstacle_detector" clear_params="true"
-          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)">
+          machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <rosparam command="load" file="$(find factory_perception)/config/obstacle_detector.yaml"/>
       <param name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>

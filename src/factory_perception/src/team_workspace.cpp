@@ -236,4 +236,42 @@ TeamWorkspace loadTeamWorkspace(const std::string& path, const std::string& team
   return parseTeamWorkspace(text.str(), path, team);
 }
 
+KeptShare keepShare(const std::string* given, const factory_geometry::RunStore* store, const std::string& param)
+{
+  KeptShare out;
+  if (given)
+  {
+    out.text = *given;
+    if (store)
+    {
+      try
+      {
+        store->save(*given);
+      }
+      catch (const factory_geometry::RunStoreError& e)
+      {
+        out.warning = std::string(e.what()) + "; a restart of this node would find no share";
+      }
+    }
+    return out;
+  }
+  std::string stored;
+  try
+  {
+    if (store && store->load(stored))
+    {
+      out.text = stored;
+      out.from_store = true;
+      return out;
+    }
+  }
+  catch (const factory_geometry::RunStoreError& e)
+  {
+    throw WorkspaceError(param + " is not set and the share kept for a restart cannot be read: " + e.what());
+  }
+  throw WorkspaceError(param + " is not set" +
+                       (store ? " and no share is kept in " + store->path() + " for this run" : std::string()) +
+                       "; give the team's share: `cogfactory view SCENARIO --team TEAM`");
+}
+
 }  // namespace factory_perception

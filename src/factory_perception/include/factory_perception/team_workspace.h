@@ -6,6 +6,7 @@
 #ifndef FACTORY_PERCEPTION_TEAM_WORKSPACE_H
 #define FACTORY_PERCEPTION_TEAM_WORKSPACE_H
 
+#include <factory_geometry/run_store.h>
 #include <factory_geometry/workspace_geometry.h>
 
 #include <stdexcept>
@@ -57,6 +58,21 @@ struct TeamWorkspace
 // `source` names the text in errors (a file name or "~scenario_yaml"). An empty `team` takes
 // the only team of a share. Throws WorkspaceError.
 TeamWorkspace parseTeamWorkspace(const std::string& yaml_text, const std::string& source, const std::string& team);
+
+// The team's share for a node that deletes its `~scenario_yaml` once read (docs/security.md) and
+// is restarted by launch `respawn`, which does not set the parameter again. `given`: the
+// parameter's text, null when it is not set. With it, the text is kept in the node's run store
+// (0600, keyed by the run: docs/reliability.md) and returned; without it, the text a previous
+// process of this node kept in this run is returned and `from_store` set. `warning`: the store
+// could not be written (a restart would then find no share). Throws WorkspaceError naming the
+// parameter and the store when there is neither.
+struct KeptShare
+{
+  std::string text;
+  bool from_store = false;
+  std::string warning;
+};
+KeptShare keepShare(const std::string* given, const factory_geometry::RunStore* store, const std::string& param);
 TeamWorkspace loadTeamWorkspace(const std::string& path, const std::string& team);
 
 }  // namespace factory_perception
