@@ -28,6 +28,7 @@ if(CATKIN_ENABLE_TESTING)
     test/mediator_unreachable_check
     test/obstacle_detection_check
     test/obstacle_detector_tf_check
+    test/obstacle_detector_restart_check
     test/privacy_check
     test/team_planner_check
     test/transport_loss_check
@@ -51,6 +52,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/mediator.test)
   add_rostest(test/mediator_unreachable.test)
   add_rostest(test/obstacle_detection.test)
+  add_rostest(test/obstacle_detector_restart.test)
   add_rostest(test/obstacle_detector_tf.test)
   add_rostest(test/privacy.test)
   add_rostest(test/team_planner.test)
