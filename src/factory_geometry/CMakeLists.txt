@@ -13,7 +13,7 @@ catkin_package(
 
 include_directories(include)
 
-add_library(${PROJECT_NAME} src/workspace_geometry.cpp src/run_store.cpp)
+add_library(${PROJECT_NAME} src/run_store.cpp src/workspace_geometry.cpp)
 target_compile_options(${PROJECT_NAME} PRIVATE -Wall -Wextra)
 set_target_properties(${PROJECT_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

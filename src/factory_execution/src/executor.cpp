@@ -190,8 +190,7 @@ RunOutcome Executor::run()
   ExecutorProgress stored;
   switch (readProgress(stored))
   {
-    case Stored::UNUSABLE:
-      return ended();
+    case Stored::UNUSABLE: return ended();
     case Stored::FOUND:
       if (!stored.ended.empty())
       {
@@ -205,7 +204,8 @@ RunOutcome Executor::run()
         failed_ = stored.ended == state::FAILED;
         failed_step_ = stored.step;
         failed_detail_ = stored.end_detail;
-        io_.log(LogLevel::WARN, settings_.team + ": restarted after the run ended (" + stored.ended + "); nothing to run");
+        io_.log(LogLevel::WARN,
+                settings_.team + ": restarted after the run ended (" + stored.ended + "); nothing to run");
         publish(stored.ended, stored.step, {}, stored.end_detail);
         return out;
       }
@@ -431,8 +431,9 @@ Executor::Stored Executor::readProgress(ExecutorProgress& p)
     if (error.empty())
       return Stored::NONE;
     // Unreadable: starting from step 0 would run steps (and lends) again, so stop clearly.
-    fail(0, "restarted, but its run store cannot be read: " + error +
-                "; not resumed (a restart from step 0 would run steps and lends again)",
+    fail(0,
+         "restarted, but its run store cannot be read: " + error +
+             "; not resumed (a restart from step 0 would run steps and lends again)",
          false);
     return Stored::UNUSABLE;
   }
@@ -564,7 +565,7 @@ void Executor::bindArrivedWhileDown()
 Executor::Next Executor::checkResumedPoses(int t, bool replanning)
 {
   if (!have_geometry_)
-    return Next::GO;  // no workspace: the poses cannot be compared (documented)
+    return Next::GO;                    // no workspace: the poses cannot be compared (documented)
   std::map<std::string, Cell> targets;  // moves of step t: the old executor may have finished them
   for (const auto& a : schedule_.actionsAt(t))
     if (a.action == "move")
@@ -605,17 +606,17 @@ Executor::Next Executor::checkResumedPoses(int t, bool replanning)
     }
     mismatches += (mismatches.empty() ? "" : "; ") + realName(snap.robot) + " is on " + formatCell(c) +
                   ", the tracked state has " + formatCell(snap.cell) +
-                  (target != targets.end() ? " (its move of step " + std::to_string(t) + " goes to " +
-                                                 formatCell(target->second) + ")"
-                                           : std::string());
+                  (target != targets.end()
+                       ? " (its move of step " + std::to_string(t) + " goes to " + formatCell(target->second) + ")"
+                       : std::string());
     if (geometry_.contains(c))
       tracker_.setCell(snap.robot, c);
     reference_[snap.robot] = measured;
   }
   if (mismatches.empty())
     return Next::GO;
-  why_ = "restarted at step " + std::to_string(t) + " and the robots are not where the tracked state has them: " +
-         mismatches;
+  why_ = "restarted at step " + std::to_string(t) +
+         " and the robots are not where the tracked state has them: " + mismatches;
   return Next::REPLAN;
 }
 

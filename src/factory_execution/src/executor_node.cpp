@@ -588,7 +588,7 @@ private:
   std::map<std::string, double> status_seen_;
   std::mutex clients_mutex_;
   std::map<std::string, std::unique_ptr<Client>> clients_;
-  std::set<std::string> sent_;  // robots that were sent a goal (the executor's thread only)
+  std::set<std::string> sent_;                         // robots that were sent a goal (the executor's thread only)
   std::unique_ptr<factory_geometry::RunStore> store_;  // the executor's thread only
   std::unique_ptr<factory_geometry::RunStore> events_store_;  // under mutex_
   std::vector<TransferNote> notes_;                           // under mutex_

@@ -176,10 +176,10 @@ std::string formatTransferNotes(const std::vector<TransferNote>& notes)
   y << YAML::BeginSeq;
   for (const auto& n : notes)
     y << YAML::Flow << YAML::BeginMap << YAML::Key << "event" << YAML::Value
-      << (n.arrived ? "robot_arrived" : "transfer_out") << YAML::Key << "robot" << YAML::Value << n.robot
-      << YAML::Key << "robot_type" << YAML::Value << YAML::DoubleQuoted << n.robot_type << YAML::Key << "from_team"
-      << YAML::Value << YAML::DoubleQuoted << n.from_team << YAML::Key << "borrowed_as" << YAML::Value
-      << YAML::DoubleQuoted << n.borrowed_as << YAML::Key << "step" << YAML::Value << n.step << YAML::EndMap;
+      << (n.arrived ? "robot_arrived" : "transfer_out") << YAML::Key << "robot" << YAML::Value << n.robot << YAML::Key
+      << "robot_type" << YAML::Value << YAML::DoubleQuoted << n.robot_type << YAML::Key << "from_team" << YAML::Value
+      << YAML::DoubleQuoted << n.from_team << YAML::Key << "borrowed_as" << YAML::Value << YAML::DoubleQuoted
+      << n.borrowed_as << YAML::Key << "step" << YAML::Value << n.step << YAML::EndMap;
   y << YAML::EndSeq;
   return withChecksum(y.c_str());
 }
@@ -291,8 +291,8 @@ std::string formatProgress(const ExecutorProgress& p)
   y << YAML::EndSeq;
   y << YAML::Key << "on_the_way" << YAML::Value << YAML::BeginMap;
   for (const auto& kv : p.on_the_way)
-    y << YAML::Key << kv.first << YAML::Value << YAML::Flow << YAML::BeginSeq << kv.second.robot
-      << kv.second.from_team << kv.second.step << YAML::EndSeq;
+    y << YAML::Key << kv.first << YAML::Value << YAML::Flow << YAML::BeginSeq << kv.second.robot << kv.second.from_team
+      << kv.second.step << YAML::EndSeq;
   y << YAML::EndMap;
   y << YAML::Key << "given_up" << YAML::Value << YAML::Flow
     << std::vector<std::string>(p.given_up.begin(), p.given_up.end());

@@ -1109,8 +1109,9 @@ TEST_F(RestartTest, AKilledExecutorResumesAtTheBoundaryOfTheStepInFlight)
   EXPECT_EQ(io->last().step, 4);
   // steps 0 and 1 are not run again; step 2's tasks are re-issued (w1's move was finished by its
   // driver while the executor was down: the move to where it stands succeeds again)
-  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "2:move to (4,1)",
-                                                                 "2:move to (4,1)", "3:move to (5,2)" }));
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "2:move to (4,1)", "2:move to (4,1)",
+                                       "3:move to (5,2)" }));
   EXPECT_EQ(actions(io->robot("w2")),
             (std::vector<std::string>{ "1:process t1/cut", "2:change_tool to paint", "2:change_tool to paint" }));
   EXPECT_TRUE(io->logged(LogLevel::WARN, "restarted: resuming at step 2 of 4 (1 stage(s) done"));
@@ -1145,8 +1146,9 @@ TEST_F(RestartTest, AStoreFromAnOlderPlanTakesTheLaterLatchedPlanWhenItFits)
   // while it was down, the planner latched a later plan (from step 1, from the tracked state)
   killed(stamped(plan(4, { mv(1, "w1", 3, 1), mv(2, "w1", 3, 2), mv(3, "w1", 4, 2) }), 200));
   EXPECT_EQ(run().state, "done") << io->last().detail;
-  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "1:move to (3,1)",
-                                                                 "2:move to (3,2)", "3:move to (4,2)" }));
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "1:move to (3,1)", "2:move to (3,2)",
+                                       "3:move to (4,2)" }));
   EXPECT_TRUE(io->logged(LogLevel::WARN, "took the later latched plan, makespan 4"));
   EXPECT_EQ(io->last().step, 4);
   EXPECT_EQ(kept().plan.stamp_ns, 200);
@@ -1193,7 +1195,8 @@ TEST_F(RestartTest, RobotsNotWhereTheStoreHasThemMeanAReplanFromThere)
   ASSERT_EQ(io->replans.size(), 1u);
   EXPECT_EQ(io->replans[0].from_step, 1);
   EXPECT_EQ(inRequest(io->replans[0], "w1")->cell, makeCell(2, 3));
-  EXPECT_TRUE(contains(io->last().detail, "w1 is on (2,3), the tracked state has (2,1) (its move of step 1 goes to (3,1))"))
+  EXPECT_TRUE(
+      contains(io->last().detail, "w1 is on (2,3), the tracked state has (2,1) (its move of step 1 goes to (3,1))"))
       << io->last().detail;
 }
 
@@ -1245,8 +1248,9 @@ TEST_F(RestartTest, TheProgressOfAnotherRunIsNeverResumed)
   s.run_id = "run-2";
   io->placeOn("w1", makeCell(1, 1));
   EXPECT_EQ(run().state, "done") << io->last().detail;
-  EXPECT_EQ(actions(io->robot("w1")), (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "0:move to (2,1)",
-                                                                 "1:move to (3,1)", "2:move to (4,1)" }));
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "0:move to (2,1)", "1:move to (3,1)",
+                                       "2:move to (4,1)" }));
   EXPECT_TRUE(io->logged(LogLevel::WARN, "holds the progress of run 'run-1', team 'team1', not of this one"));
 }
 

@@ -336,9 +336,9 @@ private:
   // until its next move succeeds (so one deviation is not reported again at every boundary).
   std::map<std::string, factory_geometry::Point2D> reference_;
   std::set<std::pair<std::string, int>> lends_done_;  // (robot, step) whose transfer_out was published
-  std::map<std::string, OnTheWay> on_the_way_;         // borrowed name -> the relayed transfer_out naming it
-  std::string ended_;                                  // done | failed once the run ended (kept)
-  bool keep_failed_ = false;                           // a write of the run store failed (logged once)
+  std::map<std::string, OnTheWay> on_the_way_;        // borrowed name -> the relayed transfer_out naming it
+  std::string ended_;                                 // done | failed once the run ended (kept)
+  bool keep_failed_ = false;                          // a write of the run store failed (logged once)
   int steps_done_ = 0;
   int replans_ = 0;
   std::string history_;  // "; replanned at step 1 (fw1: …)"

@@ -34,8 +34,8 @@ struct ExecutorProgress
   int replans = 0;     // replans used
   std::string ended;   // "" running | done | failed
   std::string end_detail;
-  std::vector<Commitment> commitments;             // the team's commitments (kept by every replan)
-  std::map<std::string, std::string> robot_types;  // own robots -> type
+  std::vector<Commitment> commitments;                // the team's commitments (kept by every replan)
+  std::map<std::string, std::string> robot_types;     // own robots -> type
   std::map<std::string, StateTracker::Entry> robots;  // the StateTracker's state, by plan name
   std::vector<std::string> done;                      // stages done, "<toy>:<stage>"
   std::map<std::string, std::string> bindings;        // borrowed name -> real robot

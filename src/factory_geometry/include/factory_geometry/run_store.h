@@ -29,7 +29,7 @@ class RunStore
 {
 public:
   static constexpr std::size_t kMaxBytes = 16 * 1024 * 1024;  // a larger state file is not read
-  static constexpr double kStaleS = 7 * 24 * 3600.0;           // [s] run folders older than this are removed
+  static constexpr double kStaleS = 7 * 24 * 3600.0;          // [s] run folders older than this are removed
 
   // Creates <root>/<run_id>/ (0700) and removes run folders older than kStaleS. `node` is the
   // node's full name (/team1/executor -> team1_executor.<suffix>). Throws RunStoreError (no run
