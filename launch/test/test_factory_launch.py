@@ -114,6 +114,9 @@ def test_the_machines_file_places_each_teams_nodes_and_the_mediator(placed_launc
         for robot in robots:
             assert placed[f"/{robot}/driver"] == placed[f"/{robot}/mock_youbot"] == team
     assert placed["/mediator"] == "mediator"
+    # the detector keeps its share in its run store: respawned (the mock Kinect is hardware)
+    nodes = by_name(config)
+    assert nodes["/busy/obstacle_detector"].respawn and not nodes["/busy/mock_kinect"].respawn
     assert {placed[n] for n in FLOOR} == {""}          # the floor runs where roslaunch runs
     machines = config.machines
     assert (machines["busy"].address, machines["busy"].user, machines["busy"].env_loader) == \
@@ -148,11 +151,9 @@ def test_respawn_output_and_launch_prefix_are_set_from_the_top(optioned_launch,
     # each keeps what a restart needs in its run store (docs/reliability.md); none is required
     for name in ("/bw1/driver", "/iw2/driver", "/transfer_markers", "/busy/team_planner",
                  "/busy/workspace_publisher", "/busy/plan_markers", "/mediator",
-                 "/mock_transport"):
+                 "/mock_transport", "/busy/executor"):
         assert nodes[name].respawn and nodes[name].respawn_delay == 2.0, name
         assert not nodes[name].required, name
-    # a restarted executor would run its plan from step 0 again
-    assert not nodes["/busy/executor"].respawn
     assert not nodes["/bw1/mock_youbot"].respawn          # a mock stands for hardware
     for name in ("/busy/team_planner", "/busy/executor", "/bw1/driver", "/mediator"):
         # "--" in the prefix: the generated file's comments stay valid XML
@@ -317,11 +318,11 @@ def test_cameras_run_per_team_on_its_machine_and_are_the_one_source_of_the_robot
     for team in ROBOTS:
         for node in CAMERA_NODES:
             assert nodes[f"/{team}/{node}"].machine_name == team
-        # it deletes its share of the scenario once read: required, never respawned; the
-        # mock stands for hardware
-        assert nodes[f"/{team}/ar_localization"].required
-        assert not nodes[f"/{team}/ar_localization"].respawn
-        assert not nodes[f"/{team}/overhead_camera/mock_overhead_camera"].respawn
+        # ar_localization keeps its share in its run store, the mock camera reads only its
+        # params: both are respawned, neither is required (docs/reliability.md)
+        for node in CAMERA_NODES:
+            assert nodes[f"/{team}/{node}"].respawn, node
+            assert not nodes[f"/{team}/{node}"].required, node
         assert config.params[f"/{team}/executor/pose_source"].value == "robot_poses"
         mock = f"/{team}/overhead_camera/mock_overhead_camera"
         assert config.params[f"/{team}/ar_localization/camera_pose"].value == \
