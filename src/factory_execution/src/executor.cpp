@@ -388,6 +388,8 @@ void Executor::adopt(const PlanData& plan, const StepSchedule& s)
 
 void Executor::keep(int t)
 {
+  if (store_unusable_)
+    return;
   ExecutorProgress p;
   p.run_id = settings_.run_id;
   p.team = settings_.team;
@@ -431,6 +433,7 @@ Executor::Stored Executor::readProgress(ExecutorProgress& p)
     if (error.empty())
       return Stored::NONE;
     // Unreadable: starting from step 0 would run steps (and lends) again, so stop clearly.
+    store_unusable_ = true;
     fail(0,
          "restarted, but its run store cannot be read: " + error +
              "; not resumed (a restart from step 0 would run steps and lends again)",
@@ -440,6 +443,7 @@ Executor::Stored Executor::readProgress(ExecutorProgress& p)
   error = parseProgress(text, "the run store", p);
   if (!error.empty())
   {
+    store_unusable_ = true;
     fail(0, "restarted, but " + error + " (a restart from step 0 would run steps and lends again)", false);
     return Stored::UNUSABLE;
   }
@@ -464,6 +468,7 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
   if (!invalid.empty())
   {
     schedule_ = stored;
+    store_unusable_ = true;
     fail(p.step, "restarted, but the plan in its run store is not executable: " + invalid);
     return false;
   }

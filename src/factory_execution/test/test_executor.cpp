@@ -1215,7 +1215,9 @@ TEST_F(RestartTest, ATruncatedOrDamagedStoreFailsClearlyAndRunsNothing)
     else
       io->stored[io->stored.find("step: 1")] = 'x';
     const size_t sent = io->robot("w1").sent.size();
+    const std::string damaged = io->stored;
     const RunOutcome out = run();
+    EXPECT_EQ(io->stored, damaged) << "the damaged store was overwritten (the operator's evidence)";
     EXPECT_EQ(out.state, "failed") << damage;
     EXPECT_EQ(io->robot("w1").sent.size(), sent) << damage << ": a task was sent";
     EXPECT_TRUE(contains(io->last().detail, "restarted, but the run store: ")) << io->last().detail;

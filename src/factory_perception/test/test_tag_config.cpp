@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "factory_perception/tag_config.h"
@@ -105,6 +106,41 @@ TEST(TeamWorkspace, ReadsWhatLocalisationNeeds)
   {
     EXPECT_STREQ(e.what(), "toy.yaml: teams: no team 'team9'; the teams are: team2");
   }
+}
+
+// A node that deletes its ~scenario_yaml once read keeps it for its restart (launch respawn sets
+// no parameter again): the restarted process gets it back from the run store of this run only.
+TEST(TeamWorkspace, TheShareIsKeptForARestartInThisRunOnly)
+{
+  char tmpl[] = "/tmp/keep_share_test.XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::string root = std::string(tmpl) + "/run_state";
+  const factory_geometry::RunStore first(root, "run-1", "/team1/obstacle_detector");
+  const std::string given = kShare;
+  const KeptShare kept = keepShare(&given, &first, "~scenario_yaml");
+  EXPECT_EQ(kept.text, kShare);
+  EXPECT_FALSE(kept.from_store);
+  EXPECT_TRUE(kept.warning.empty()) << kept.warning;
+  // the restarted process: no parameter, the same run
+  const factory_geometry::RunStore again(root, "run-1", "/team1/obstacle_detector");
+  const KeptShare back = keepShare(nullptr, &again, "~scenario_yaml");
+  EXPECT_TRUE(back.from_store);
+  EXPECT_EQ(parseTeamWorkspace(back.text, "share", "").team, parseTeamWorkspace(kShare, "share", "").team);
+  // a later run never gets it
+  const factory_geometry::RunStore later(root, "run-2", "/team1/obstacle_detector");
+  try
+  {
+    keepShare(nullptr, &later, "/team1/obstacle_detector/scenario_yaml");
+    FAIL() << "a share of another run was used";
+  }
+  catch (const WorkspaceError& e)
+  {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/team1/obstacle_detector/scenario_yaml is not set and no share is kept in"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("run-2"), std::string::npos) << what;
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + std::string(tmpl) + "'").c_str()), 0);
 }
 
 TEST(CalibrationTags, CellsAndPositionsInTheWorkspaceFrame)

@@ -339,6 +339,7 @@ private:
   std::map<std::string, OnTheWay> on_the_way_;        // borrowed name -> the relayed transfer_out naming it
   std::string ended_;                                 // done | failed once the run ended (kept)
   bool keep_failed_ = false;                          // a write of the run store failed (logged once)
+  bool store_unusable_ = false;  // a store it could not use: left as found (for the operator), never overwritten
   int steps_done_ = 0;
   int replans_ = 0;
   std::string history_;  // "; replanned at step 1 (fw1: …)"
