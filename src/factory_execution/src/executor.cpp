@@ -440,7 +440,8 @@ Executor::Stored Executor::readProgress(ExecutorProgress& p)
          false);
     return Stored::UNUSABLE;
   }
-  error = parseProgress(text, "the run store", p);
+  const std::string where = io_.progressLocation();
+  error = parseProgress(text, "the run store" + (where.empty() ? std::string() : " " + where), p);
   if (!error.empty())
   {
     store_unusable_ = true;

@@ -442,6 +442,7 @@ public:
       return false;
     }
   }
+  std::string progressLocation() override { return store_ ? store_->path() : std::string("(none)"); }
   bool saveProgress(const std::string& text, std::string& error) override
   {
     if (!store_)

@@ -195,6 +195,7 @@ public:
     text = stored;
     return true;
   }
+  std::string progressLocation() override { return "/tmp/run_state/r1/team1_executor.yaml"; }
   bool saveProgress(const std::string& text, std::string& error) override
   {
     if (!store_writable)

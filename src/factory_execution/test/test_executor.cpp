@@ -1220,7 +1220,8 @@ TEST_F(RestartTest, ATruncatedOrDamagedStoreFailsClearlyAndRunsNothing)
     EXPECT_EQ(io->stored, damaged) << "the damaged store was overwritten (the operator's evidence)";
     EXPECT_EQ(out.state, "failed") << damage;
     EXPECT_EQ(io->robot("w1").sent.size(), sent) << damage << ": a task was sent";
-    EXPECT_TRUE(contains(io->last().detail, "restarted, but the run store: ")) << io->last().detail;
+    EXPECT_TRUE(contains(io->last().detail, "restarted, but the run store /tmp/run_state/r1/team1_executor.yaml: "))
+        << io->last().detail;
     EXPECT_TRUE(contains(io->last().detail, damage == "truncated" ? "no checksum line" : "does not match its content"))
         << io->last().detail;
     EXPECT_TRUE(contains(io->last().detail, "a restart from step 0 would run steps and lends again"));

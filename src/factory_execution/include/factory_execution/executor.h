@@ -211,6 +211,8 @@ public:
   virtual bool loadProgress(std::string& text, std::string& error) = 0;
   // Replaces the saved text atomically; false with `error` set if it cannot be written.
   virtual bool saveProgress(const std::string& text, std::string& error) = 0;
+  // Where it is kept, for messages (the node: the file's path); empty if it has no name.
+  virtual std::string progressLocation() { return ""; }
 };
 
 // How a run ended.
