@@ -645,6 +645,8 @@ Executor::Next Executor::boundary(int t)
   if (next != Next::GO)
     return next;
   why_.clear();
+  if (steps_done_ > 0 && !waitForPoseSource(t))
+    return Next::STOPPED;
   const Next poses = steps_done_ > 0 ? checkPoses(t) : Next::GO;
   const std::string pose_why = why_;
   const Next obstacles = checkObstacles(t);
@@ -788,6 +790,48 @@ Executor::Next Executor::checkPoses(int t)
     return Next::REPLAN;
   }
   return Next::GO;
+}
+
+bool Executor::waitForPoseSource(int t)
+{
+  if (!settings_.check_deviation || !have_geometry_)
+    return true;
+  // Every robot seen so far gone at once is the pose source gone (a restarted ar_localization,
+  // a tf publisher), not the robots: wait for it before calling them lost. A lone robot unseen
+  // is only ever this case, so it is called lost ~reconnect_timeout later than with others.
+  auto silent = [this]() {
+    int seen_before = 0;
+    for (const auto& snap : tracker_.robots())
+    {
+      if (!last_seen_.count(snap.robot))
+        continue;
+      ++seen_before;
+      PoseSample pose;
+      if (freshPose(snap.robot, pose))
+        return false;
+    }
+    return seen_before > 0;
+  };
+  if (!silent())
+    return true;
+  const double since = io_.now();
+  const std::string detail = "step " + std::to_string(t) +
+                             ": no fresh pose of any robot of the team: the pose "
+                             "source is silent (restarted?); waiting up to " +
+                             param(settings_.reconnect_timeout_s) + " (~reconnect_timeout) before calling them lost";
+  io_.log(LogLevel::WARN, settings_.team + ": " + detail);
+  publish(state::WAITING, t, {}, detail);
+  while (silent())
+  {
+    if (io_.shuttingDown())
+      return false;
+    if (io_.now() - since > settings_.reconnect_timeout_s)
+      return true;  // checkPoses calls them lost
+    io_.sleep(0.1);
+  }
+  io_.log(LogLevel::INFO,
+          settings_.team + ": step " + std::to_string(t) + ": robot poses back after " + secs(io_.now() - since));
+  return true;
 }
 
 bool Executor::processArrivals(int t)

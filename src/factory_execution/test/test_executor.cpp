@@ -682,6 +682,35 @@ TEST_F(ExecutorTest, ARobotNotSeenForPoseTimeoutIsLostAndLeftOut)
   EXPECT_TRUE(contains(io->last().detail, "(~pose_timeout 3 s); last on (5,1)")) << io->last().detail;
 }
 
+TEST_F(ExecutorTest, APoseSourceSilentForAWhileIsWaitedForAndNoRobotIsLost)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 5, 1);
+  io->offerPlan(plan(6, { mv(0, "w1", 2, 1), mv(1, "w1", 1, 1), mv(2, "w1", 2, 1), mv(3, "w1", 1, 1), mv(4, "w1", 2, 1),
+                          mv(5, "w2", 5, 2) }));
+  // every pose stops for 6 s (> ~pose_timeout 3 s): ar_localization restarted, not the robots
+  io->at(1.2, [&] { io->robot("w1").visible = io->robot("w2").visible = false; });
+  io->at(7.2, [&] { io->robot("w1").visible = io->robot("w2").visible = true; });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty()) << "robots called lost while only their pose source was gone";
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "the pose source is silent"));
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "robot poses back after"));
+}
+
+TEST_F(ExecutorTest, APoseSourceThatStaysSilentMeansTheRobotsAreLostAfterReconnectTimeout)
+{
+  s.reconnect_timeout_s = 10.0;
+  s.step_duration_s = 3.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 1, 1), mv(2, "w1", 2, 1), mv(3, "w1", 1, 1) }));
+  io->at(1.2, [&] { io->robot("w1").visible = false; });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "failed");
+  EXPECT_TRUE(contains(io->last().detail, "robot lost: w1 not seen for 1")) << io->last().detail;
+  EXPECT_GE(io->firstDetail("robot lost"), io->firstDetail("the pose source is silent") + 10.0);
+}
+
 TEST_F(ExecutorTest, ARobotThePoseSourceNeverSawIsOnlyUnchecked)
 {
   io->addRobot("w1", 1, 1);

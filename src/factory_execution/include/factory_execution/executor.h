@@ -282,6 +282,9 @@ private:
   Next takeOfferedPlan(int t);
   Next checkObstacles(int t);
   Next checkPoses(int t);
+  // At a boundary: when no robot seen so far has a fresh pose, the pose source is silent (a
+  // restarted ar_localization): waits up to ~reconnect_timeout for it. False: shutting down.
+  bool waitForPoseSource(int t);
   Next waitForArrivals(int t);
   Next ensureServers(int t, const std::vector<std::string>& robots);
   Next runStep(int t);
