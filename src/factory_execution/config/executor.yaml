@@ -8,7 +8,7 @@ step_timeout:              120.0     # [s] a task not done this long after it wa
 arrival_timeout:           120.0     # [s] wait for a borrowed robot's robot_arrived, then replan without it; default 120
 server_timeout:            30.0      # [s] at the start: wait for each robot's /<robot>/execute; default 30
 server_lost_timeout:       2.0       # [s] a server disconnected, or silent (no status), this long is lost; default 2.0
-reconnect_timeout:         30.0      # [s] wait for a lost server to come back, or a driver to reach its robot again, then replan without it; default 30
+reconnect_timeout:         30.0      # [s] wait for a lost server to come back, a driver to reach its robot again, or a silent pose source (no robot seen), then replan without it; default 30
 cancel_timeout:            3.0       # [s] wait for cancelled tasks to end before reading where the robots are; default 3.0
 retry_period:              1.0       # [s] between tries of a task whose driver cannot reach its robot (LINK_LOST, HARDWARE_ERROR); default 1.0
 goal_timeout:              0.0       # [s] RobotTask timeout per goal; 0 = driver default (~timeouts/<kind>); default 0
