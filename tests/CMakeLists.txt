@@ -29,11 +29,13 @@ if(CATKIN_ENABLE_TESTING)
     test/obstacle_detection_check
     test/obstacle_detector_tf_check
     test/obstacle_detector_restart_check
+    test/ar_localization_restart_check
     test/privacy_check
     test/team_planner_check
     test/transport_loss_check
     test/workspace_publisher_check
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_rostest(test/ar_localization_restart.test)
   add_rostest(test/camera_faults.test)
   add_rostest(test/camera_localization.test)
   add_rostest(test/camera_node.test)
