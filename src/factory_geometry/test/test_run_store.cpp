@@ -105,18 +105,24 @@ TEST_F(RunStoreTest, AnOversizedFileIsNotRead)
   }
 }
 
-TEST_F(RunStoreTest, AFailedWriteKeepsTheOldState)
+TEST_F(RunStoreTest, AFailedWriteThrowsNamingTheFileAndLeavesNoTempFile)
 {
   RunStore store(root, "run-1", "/team1/executor");
-  store.save("step: 1\n");
-  if (::geteuid() == 0)
-    GTEST_SKIP() << "root writes into a read-only folder";
-  ASSERT_EQ(::chmod(store.folder().c_str(), 0500), 0);
-  EXPECT_THROW(store.save("step: 2\n"), RunStoreError);
-  ASSERT_EQ(::chmod(store.folder().c_str(), 0700), 0);
-  std::string text;
-  ASSERT_TRUE(store.load(text));
-  EXPECT_EQ(text, "step: 1\n");
+  // a folder where the file belongs: the rename fails, also for root
+  ASSERT_EQ(::mkdir(store.path().c_str(), 0700), 0);
+  ASSERT_EQ(::mkdir((store.path() + "/x").c_str(), 0700), 0);
+  try
+  {
+    store.save("step: 2\n");
+    FAIL() << "no error";
+  }
+  catch (const RunStoreError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(store.path() + ": cannot write the node's state"), std::string::npos)
+        << e.what();
+  }
+  ASSERT_EQ(std::system(("ls -A '" + store.folder() + "' | grep -q '^.state-' && exit 1 || exit 0").c_str()), 0)
+      << "a temp file was left behind";
 }
 
 int main(int argc, char** argv)
