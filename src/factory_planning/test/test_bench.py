@@ -56,6 +56,40 @@ def test_bench_queries_runs_table1_batch_for_any_team(scenario_file, tmp_path, c
                 assert not planner.answer(Query(q, horizon, robot_type, count, beyond))
 
 
+def test_answers_from_an_earlier_run_are_compared(scenario_file, tmp_path, capsys):
+    path, _ = scenario_file
+    first = tmp_path / "first.json"
+    assert main(["bench", "queries", str(path), "team1", "--json", str(first)]) == 0
+    capsys.readouterr()
+    assert main(["bench", "queries", str(path), "team1", "--answers-from", str(first)]) == 0
+    assert "answers: identical to" in capsys.readouterr().out
+    (record,) = json.loads(first.read_text())
+    task = sorted(record["answers"])[0]
+    value = record["answers"][task]
+    record["answers"][task] = 99 if value is None else None     # a reference that differs
+    record["optimum"] += 1
+    changed = tmp_path / "changed.json"
+    changed.write_text(json.dumps([record]))
+    assert main(["bench", "queries", str(path), "team1", "--answers-from", str(changed)]) == 1
+    printed = capsys.readouterr().out
+    assert f"{task}: {value}, reference {record['answers'][task]}" in printed
+    assert f"optimum {record['optimum'] - 1}, reference {record['optimum']}" in printed
+    assert "2 difference(s)" in printed
+
+
+@pytest.mark.parametrize("content, message", [
+    ("not json", "cannot read it as JSON"),
+    ('{"a": 1}', "not a list of records"),
+])
+def test_answers_from_bad_file_is_one_line(content, message, scenario_file, tmp_path, capsys):
+    path, _ = scenario_file
+    bad = tmp_path / "bad.json"
+    bad.write_text(content)
+    assert main(["bench", "queries", str(path), "team1", "--answers-from", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+
+
 def test_table1_batch_generalises_to_any_types():
     sc = table1.family_scenario("5x3", 2)
     with TeamPlanner(sc, "team") as planner:

@@ -249,6 +249,31 @@ def run_table1(families: Sequence[Tuple[str, int]] = FAMILIES, jobs: int = 1,
     return records
 
 
+def answer_differences(records: Sequence[Dict[str, Any]],
+                       reference: Sequence[Dict[str, Any]]) -> Tuple[int, List[str]]:
+    """Compares the optimum and every answer of each batch with the record of the same
+    scenario, team and toy count in `reference` (an earlier run's JSON records: a speed change
+    must not change an answer). Returns (batches compared, one line per difference); capped
+    batches (incomplete) and batches without a reference record are not compared."""
+    known = {(r.get("scenario"), r.get("team"), r.get("toys")): r for r in reference
+             if isinstance(r, dict) and not r.get("capped")}
+    compared, differences = 0, []
+    for r in records:
+        ref = known.get((r["scenario"], r["team"], r["toys"]))
+        if ref is None or r.get("capped"):
+            continue
+        compared += 1
+        name = f"{r['scenario']} {r['team']} ({r['toys']} toys)"
+        if ref.get("optimum") != r["optimum"]:
+            differences.append(f"{name}: optimum {r['optimum']}, reference {ref.get('optimum')}")
+        answers = ref.get("answers") or {}
+        for task in sorted(set(answers) | set(r["answers"])):
+            if answers.get(task, "missing") != r["answers"].get(task, "missing"):
+                differences.append(f"{name}: {task}: {r['answers'].get(task, 'missing')}, "
+                                   f"reference {answers.get(task, 'missing')}")
+    return compared, differences
+
+
 def format_table(records: Sequence[Dict[str, Any]]) -> str:
     lines = ["robots  cells  k   toys  opt  queries  solver  seconds  cpu s   load | seed: "
              "queries  seconds",

@@ -148,6 +148,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--cap", type=arguments.timeout_s, default=DEFAULT_BATCH_CAP_S,
                         metavar="S", help="table1 and queries: stop a team's batch after S "
                         f"seconds and report it as capped (default {DEFAULT_BATCH_CAP_S:g})")
+    parser.add_argument("--answers-from", metavar="FILE",
+                        help="table1 and queries: compare the optimum and every answer with "
+                             "an earlier run's --json FILE (exit 1 on a difference)")
     parser.add_argument("--timeout", type=arguments.cost_cap_s, default=60.0, metavar="S",
                         help="scale only: cap on each local plan's cost optimisation "
                              "(default 60; 0: the first plan)")
@@ -177,6 +180,7 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"--toys/--hard: only for bench table1, not {args.kind}")
     if args.toys and args.hard:
         raise CommandError("--toys and --hard: give one of them")
+    reference = _reference_records(args)
     kinds = ([k for k in sorted(RUNNERS) if k != "queries"] if args.kind == "all"
              else [args.kind])
     results = {kind: RUNNERS[kind](args) for kind in kinds}
@@ -186,4 +190,38 @@ def run(args: argparse.Namespace) -> int:
             json.dump(document, stream, indent=2)
             stream.write("\n")
         _log(f"bench: records written to {args.json}")
+    if reference is not None:
+        return _compare_answers(results[args.kind], reference, args.answers_from)
+    return 0
+
+
+def _reference_records(args: argparse.Namespace) -> Any:
+    """The records of --answers-from FILE (table1 / queries JSON), read before the run."""
+    if args.answers_from is None:
+        return None
+    if args.kind not in ("table1", "queries"):
+        raise CommandError(f"--answers-from: only for bench table1 and queries, not {args.kind}")
+    try:
+        with open(args.answers_from, encoding="utf-8") as stream:
+            records = json.load(stream)
+    except (OSError, ValueError) as err:
+        raise CommandError(f"--answers-from {args.answers_from}: cannot read it as JSON "
+                           f"({str(err).splitlines()[0]}); give the --json FILE of an earlier "
+                           "bench table1 or queries run") from None
+    if not isinstance(records, list):
+        raise CommandError(f"--answers-from {args.answers_from}: not a list of records; give "
+                           "the --json FILE of an earlier bench table1 or queries run")
+    return records
+
+
+def _compare_answers(records: List[Dict[str, Any]], reference: List[Any], source: str) -> int:
+    from factory_planning.bench import table1
+    compared, differences = table1.answer_differences(records, reference)
+    for line in differences:
+        print(f"answers: {line}")
+    if differences:
+        print(f"answers: {len(differences)} difference(s) from {source} "
+              f"({compared} batch(es) compared)")
+        return 1
+    print(f"answers: identical to {source} ({compared} batch(es) compared)")
     return 0
