@@ -21,7 +21,7 @@ DRY = "dry_worker"
 SEEDS = range(1, 9)
 
 
-def random_scenario(seed: int) -> Scenario:
+def random_scenario(seed: int, max_makespan: int = 12) -> Scenario:
     """A 3x2 or 4x2 grid, 2-3 workers (wet and dry, some holding a tool), 1-3 toys."""
     rng = random.Random(seed)
     width = rng.choice((3, 4))
@@ -36,7 +36,8 @@ def random_scenario(seed: int) -> Scenario:
         robots.append(robot)
     toys = [{"id": f"t{i + 1}", "slot": rng.randint(1, width)}
             for i in range(rng.choice((1, 2, 3)))]
-    doc = tiny_document(width=width, height=2, robots=robots, toys=toys, max_makespan=12)
+    doc = tiny_document(width=width, height=2, robots=robots, toys=toys,
+                        max_makespan=max_makespan)
     doc["factory"]["transfer"] = {"max_robots": {WET: 2, DRY: 1}, "delay": 1}
     return parse_scenario(doc, f"random-{seed}.yaml")
 
@@ -114,3 +115,17 @@ def test_single_questions_equal_fresh_answers_from_facts(seed):
     answers = planner.answer_batch(questions)
     for query, answer in zip(questions, answers):
         assert reference(sc, query) == answer, f"seed {seed}: {query}"
+
+
+def test_mediator_style_q1_search_is_settled_by_one_makespan_search():
+    """The mediator's own-makespan search asks Q1(k) first, then bisects: the first question
+    (above the first grounding, lower bound + 7) runs the team's minimum-makespan search, every
+    later Q1 comes from the cache."""
+    sc = random_scenario(3, max_makespan=20)
+    planner = TeamPlanner(sc, "team1")
+    assert sc.max_makespan > planner.lower_bound + 7
+    assert planner.answer(Query("Q1", sc.max_makespan))
+    solved = planner.stats.solved
+    for horizon in range(sc.max_makespan + 1):
+        assert planner.answer(Query("Q1", horizon)) == reference(sc, Query("Q1", horizon))
+    assert planner.stats.solved == solved

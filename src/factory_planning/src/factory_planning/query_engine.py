@@ -52,6 +52,7 @@ class QueryEngine:
         self.cache = AnswerCache()
         self.stats = EngineStats()
         self._solver: Optional[TeamSolver] = None
+        self._searching_makespan = False
 
     def solver_for(self, limit: int) -> TeamSolver:
         """A Control grounded for a horizon H >= limit. A grounding for H answers every
@@ -101,6 +102,9 @@ class QueryEngine:
             known = self.cache.lookup(q)
         if known is not None:
             return known
+        if (q.kind == Q1 and not self._searching_makespan
+                and q.horizon > self.lower_bound + GROUND_AHEAD):
+            return self._q1_by_search(q)
         self.stats.solved += 1
         lend = borrow = None
         if q.kind == "Q2":
@@ -116,6 +120,16 @@ class QueryEngine:
         for fact in self.model_facts(model, q):
             self.cache.add(fact, True)
         return True
+
+    def _q1_by_search(self, q: Query) -> bool:
+        """A Q1 above the first grounding (lb + GROUND_AHEAD) that the cache cannot settle is
+        settled by the minimum-makespan search (Q1(L) is yes exactly for L >= the optimum): it
+        gallops up from the lower bound on a Control grounded for lb + GROUND_AHEAD, where the
+        question itself (the mediator's first probe is Q1(k)) would ground for k and be a
+        loose, slow yes; the mediator's further Q1 questions are then answered from the
+        cache."""
+        opt = self.min_makespan()
+        return opt is not None and q.horizon >= opt
 
     def _needed(self, q: Query) -> bool:
         """Q3 with one borrowed robot fewer (Q1 for one) is known to be no: then every
@@ -199,6 +213,13 @@ class QueryEngine:
         Galloping upwards from the lower bound (lb, lb+1, lb+3, lb+7, ...), then a binary search
         between the last no and the first yes: questions far below the optimum are cheap
         (the redundant bounds refute them), loose yes-questions high above it are not."""
+        searching, self._searching_makespan = self._searching_makespan, True
+        try:
+            return self._min_makespan()
+        finally:
+            self._searching_makespan = searching
+
+    def _min_makespan(self) -> Optional[int]:
         k = self.instance.horizon
         lo, step, hi = self.lower_bound, 1, None
         while hi is None:
