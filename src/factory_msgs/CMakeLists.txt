@@ -26,6 +26,7 @@ add_service_files(FILES
   Assign.srv
   RemoveObstacle.srv
   Replan.srv
+  ReportBroken.srv
   TeamQuery.srv
   TeamQueryBatch.srv
 )

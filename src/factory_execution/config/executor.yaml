@@ -20,3 +20,4 @@ map_frame:                 map       # default map
 max_replans:               2         # replans per run (failures, deviations, lost robots or drivers, obstacles); 0 = none; default 2
 replan_wait:               5.0       # [s] wait for the <team>/replan service to exist; default 5
 replan_timeout:            180.0     # [s] wait for the replan answer; default 180
+recoordination_timeout:    300.0     # [s] hold the robots for the mediator's re-coordination after a replan with no plan; 0 = fail at once; default 300

@@ -47,6 +47,26 @@ bool startsWith(const std::string& s, const char* prefix)
   return s.compare(0, std::string(prefix).size(), prefix) == 0;
 }
 
+// s of the mediator's "<prefix><s>: …" status (re-coordination), -1 if it is not one.
+const char* const RECOORDINATING = "recoordinating from step ";
+const char* const RECOORDINATED = "recoordinated from step ";
+int statusStep(const std::string& status, const char* prefix)
+{
+  if (!startsWith(status, prefix))
+    return -1;
+  const std::string rest = status.substr(std::string(prefix).size());
+  size_t used = 0;
+  try
+  {
+    const int s = std::stoi(rest, &used);
+    return used > 0 && s >= 0 ? s : -1;
+  }
+  catch (const std::exception&)
+  {
+    return -1;
+  }
+}
+
 // "<robot>: <reason>"; drivers often name the robot themselves, so not twice.
 std::string robotSays(const std::string& robot, const std::string& reason)
 {
@@ -641,6 +661,21 @@ Executor::Next Executor::boundary(int t)
 {
   if (!processArrivals(t))
     return Next::FAILED;
+  // Another team reported broken commitments: the mediator re-coordinates from step s and every
+  // team holds at the boundary of s (docs/execution.md, "The hold").
+  const std::string ms = io_.mediatorStatus();
+  const int s = statusStep(ms, RECOORDINATING);
+  if (s >= 0 && ms != recoordination_seen_)
+  {
+    if (t > s)
+    {
+      fail(t, "the mediator re-coordinates from step " + std::to_string(s) + ", which this team has passed (" +
+                  ms + ")");
+      return Next::FAILED;
+    }
+    if (t == s && !holdForRecoordination(t, false, ms))
+      return io_.shuttingDown() ? Next::STOPPED : Next::FAILED;
+  }
   Next next = takeOfferedPlan(t);
   if (next != Next::GO)
     return next;
@@ -1377,6 +1412,8 @@ bool Executor::replan(int t)
     return false;
   if (!reply.ok)
   {
+    if (reply.planner_answered && settings_.recoordination_timeout_s > 0)
+      return reportAndHold(t, why + "; replan failed: " + reply.error);
     fail(t, why + "; replan failed: " + reply.error);
     return false;
   }
@@ -1398,6 +1435,124 @@ bool Executor::replan(int t)
                               "/" + std::to_string(settings_.max_replans) + "): new makespan " +
                               std::to_string(s.makespan()));
   return true;
+}
+
+// ---------------------------------------------------------------- re-coordination
+
+bool Executor::reportAndHold(int t, const std::string& why)
+{
+  // What the team can no longer keep: the borrows whose robot it gave up, else every commitment
+  // still ahead.
+  BrokenReport report;
+  report.step = t;
+  report.reason = why;
+  for (const auto& c : commitments_)
+  {
+    bool lost = false;
+    for (const auto& g : given_up_)
+      lost = lost || (c.kind == "borrow" && c.robot_type == borrowedType(g) && c.step <= t);
+    if (lost)
+      report.commitments.push_back(c);
+  }
+  if (report.commitments.empty())
+    for (const auto& c : commitments_)
+      if (c.step >= t)
+        report.commitments.push_back(c);
+  const ReportReply reply = io_.reportBroken(report, settings_.replan_wait_s);
+  if (io_.shuttingDown())
+    return false;
+  if (!reply.accepted)
+  {
+    fail(t, why + "; not re-coordinated: " + reply.error);
+    return false;
+  }
+  io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": reported to the mediator (" +
+                              std::to_string(report.commitments.size()) + " commitment(s) it cannot keep)");
+  return holdForRecoordination(t, true, why);
+}
+
+bool Executor::holdForRecoordination(int t, bool reporter, const std::string& why)
+{
+  const double deadline = io_.now() + settings_.recoordination_timeout_s;
+  publish(state::WAITING, t, {},
+          "step " + std::to_string(t) + ": holding the robots for the mediator's re-coordination (" +
+              (reporter ? "reported: " : "") + why + "); up to " + param(settings_.recoordination_timeout_s) +
+              " (~recoordination_timeout)");
+  const std::string before = recoordination_seen_;
+  bool have_plan = false;
+  PlanData offered;
+  double released_at = -1.0;
+  std::string done_status;
+  while (!io_.shuttingDown())
+  {
+    const std::string ms = io_.mediatorStatus();
+    if (startsWith(ms, "error"))
+    {
+      fail(t, "held for the mediator's re-coordination, which failed: " + ms);
+      return false;
+    }
+    if (startsWith(ms, RECOORDINATING))
+      recoordination_seen_ = ms;
+    PlanData p;
+    if (io_.takePlan(p) && !samePlan(p, plan_))
+    {
+      offered = p;
+      have_plan = true;
+    }
+    const int s = statusStep(ms, RECOORDINATED);
+    if (s >= 0 && ms != before && released_at < 0)
+    {
+      released_at = io_.now();
+      done_status = ms;
+    }
+    // A reporting team needs its new plan; it may reach us just after the mediator's status.
+    if (released_at >= 0 && (have_plan || !reporter || io_.now() - released_at > settings_.settle_s + 5.0))
+    {
+      recoordination_seen_ = done_status;
+      const int from = statusStep(done_status, RECOORDINATED);
+      if (!have_plan)
+      {
+        if (reporter)
+        {
+          fail(t, "re-coordinated from step " + std::to_string(from) + " but no new plan on `plan`");
+          return false;
+        }
+        io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": re-coordinated from step " +
+                                    std::to_string(from) + "; the team keeps its plan");
+        return true;
+      }
+      // The new commitments replace the old ones on purpose; robots given up belong to those.
+      const std::set<std::string> given_up = given_up_;
+      given_up_.clear();
+      const StepSchedule sched(offered.actions, offered.makespan);
+      const std::string problem = checkPlan(offered, sched, t, offered.commitments);
+      if (!problem.empty())
+      {
+        given_up_ = given_up;
+        fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem);
+        return false;
+      }
+      const std::string changed = compareCommitments(commitments_, offered.commitments);
+      commitments_ = offered.commitments;
+      if (!offered.robot_types.empty())
+        robot_types_ = offered.robot_types;
+      adopt(offered, sched);
+      ++recoordinations_;
+      history_ += "; re-coordinated from step " + std::to_string(from) + " at step " + std::to_string(t);
+      io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": took the re-coordinated plan (from step " +
+                                  std::to_string(from) + "), makespan " + std::to_string(offered.makespan) +
+                                  (changed.empty() ? "" : "; commitments: " + changed));
+      return true;
+    }
+    if (io_.now() > deadline)
+    {
+      fail(t, why + "; no re-coordination within " + param(settings_.recoordination_timeout_s) +
+                  " (~recoordination_timeout; mediator: '" + ms + "')");
+      return false;
+    }
+    io_.sleep(0.05);
+  }
+  return false;
 }
 
 }  // namespace factory_execution

@@ -22,6 +22,7 @@
 #include <factory_msgs/ObstacleGrid.h>
 #include <factory_msgs/Plan.h>
 #include <factory_msgs/Replan.h>
+#include <factory_msgs/ReportBroken.h>
 #include <factory_msgs/RobotPoseArray.h>
 #include <factory_msgs/RobotTaskAction.h>
 #include <factory_msgs/TransferEvent.h>
@@ -407,6 +408,7 @@ public:
     if (!got.second.response.ok)
     {
       reply.error = got.second.response.error.empty() ? "the planner found no plan" : got.second.response.error;
+      reply.planner_answered = true;
       return reply;
     }
     std::string warning;
@@ -414,6 +416,40 @@ public:
     if (!warning.empty())
       ROS_WARN("%s: %s", team_.c_str(), warning.c_str());
     reply.ok = true;
+    return reply;
+  }
+  ReportReply reportBroken(const BrokenReport& report, double wait_s) override
+  {
+    ReportReply reply;
+    // report_broken: the mediator's /mediator/report_broken (remapped in team.launch); it answers
+    // at once and re-coordinates in the background
+    ros::ServiceClient client = nh_.serviceClient<factory_msgs::ReportBroken>("report_broken");
+    if (!client.waitForExistence(ros::Duration(std::max(wait_s, 0.1))))
+    {
+      reply.error = "service " + client.getService() + " not available (waited " + std::to_string(static_cast<int>(wait_s)) +
+                    " s, ~replan_wait)";
+      return reply;
+    }
+    factory_msgs::ReportBroken srv;
+    srv.request.team = team_;
+    srv.request.step = report.step;
+    for (const auto& c : report.commitments)
+    {
+      factory_msgs::Commitment m;
+      m.kind = c.kind;
+      m.robot_type = c.robot_type;
+      m.count = c.count;
+      m.step = c.step;
+      srv.request.commitments.push_back(m);
+    }
+    srv.request.reason = report.reason.substr(0, 500);
+    if (!client.call(srv))
+    {
+      reply.error = "the call to " + client.getService() + " failed";
+      return reply;
+    }
+    reply.accepted = srv.response.accepted;
+    reply.error = srv.response.error;
     return reply;
   }
   void log(LogLevel level, const std::string& text) override
@@ -660,6 +696,7 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
   s.pose_timeout_s = p.seconds("pose_timeout", s.pose_timeout_s);
   s.replan_wait_s = p.seconds("replan_wait", s.replan_wait_s);
   s.replan_timeout_s = p.seconds("replan_timeout", s.replan_timeout_s);
+  s.recoordination_timeout_s = p.seconds("recoordination_timeout", s.recoordination_timeout_s);
   s.deviation_tolerance_cells = p.seconds("deviation_tolerance_cells", s.deviation_tolerance_cells);
   pnh.param("check_deviation", s.check_deviation, s.check_deviation);
   pnh.param("max_replans", s.max_replans, s.max_replans);
@@ -680,7 +717,8 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
     if (!(v.value > 0) || !std::isfinite(v.value))
       return std::string("~") + v.name + " must be > 0 (found " + std::to_string(v.value) + ")";
   for (const Positive& v : { Positive{ "settle", s.settle_s }, Positive{ "step_duration", s.step_duration_s },
-                             Positive{ "goal_timeout", s.goal_timeout_s }, Positive{ "replan_wait", s.replan_wait_s } })
+                             Positive{ "goal_timeout", s.goal_timeout_s }, Positive{ "replan_wait", s.replan_wait_s },
+                             Positive{ "recoordination_timeout", s.recoordination_timeout_s } })
     if (!(v.value >= 0) || !std::isfinite(v.value))
       return std::string("~") + v.name + " must be >= 0 (found " + std::to_string(v.value) + ")";
   if (s.max_replans < 0)

@@ -8,6 +8,9 @@ Header header             # stamp: when the teams had all accepted their commitm
 string scenario           # factory name
 int32 makespan            # global makespan L: the latest team's makespan
 bool makespan_optimal     # true: no smaller L admits a collaboration (Definition 1 of the seeds)
+int32 from_step           # 0: coordinated from the start; s > 0: re-coordinated from step s, and
+                          # makespan_optimal then only claims the remaining problem from s under
+                          # the transfers kept (under way at s)
 TeamOutcome[] teams       # one entry per team, in the scenario's order
 Transfer[] transfers      # sorted by lender, borrower, lend step; robots are not named here
 int32 queries             # yes/no questions the teams answered

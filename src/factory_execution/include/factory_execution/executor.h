@@ -44,6 +44,7 @@ struct ExecutorSettings
   int max_replans = 2;                     // replans per run; 0 = never replan
   double replan_wait_s = 5.0;              // [s] wait for the `replan` service to exist
   double replan_timeout_s = 180.0;         // [s] wait for the `replan` answer
+  double recoordination_timeout_s = 300.0;  // [s] hold for the mediator's re-coordination; 0 = never report
   double poll_period_s = 0.02;             // [s] how often task states are polled
 };
 
@@ -131,7 +132,22 @@ struct ReplanReply
 {
   bool ok = false;
   std::string error;  // why not: no service, no answer in time, the planner's reason
+  bool planner_answered = false;  // !ok: the planner answered that it has no plan (not a lost call)
   PlanData plan;
+};
+
+// What a team tells the mediator when it cannot keep its commitments (factory_msgs/ReportBroken):
+// nothing private, no cell, no plan (docs/coordination.md).
+struct BrokenReport
+{
+  int step = 0;                          // the step the team is held at
+  std::vector<Commitment> commitments;   // those it can no longer keep
+  std::string reason;                    // one line
+};
+struct ReportReply
+{
+  bool accepted = false;
+  std::string error;  // why not
 };
 
 // The executor's state strings (factory_msgs/ExecutionStatus).
@@ -203,6 +219,16 @@ public:
   // Calls the team planner's `replan`: waits up to wait_s for the service, then up to timeout_s
   // for the answer. Never longer.
   virtual ReplanReply replan(const ReplanRequest& request, double wait_s, double timeout_s) = 0;
+  // Tells the mediator the team cannot keep its commitments (its `report_broken`), waiting up to
+  // wait_s for the service. The default: no mediator to report to.
+  virtual ReportReply reportBroken(const BrokenReport& report, double wait_s)
+  {
+    (void)report;
+    (void)wait_s;
+    ReportReply r;
+    r.error = "no mediator to report to";
+    return r;
+  }
   virtual void log(LogLevel level, const std::string& text) = 0;
 
   // --- run store (docs/reliability.md): the executor's progress, kept for a restart ---
@@ -289,6 +315,12 @@ private:
   Next ensureServers(int t, const std::vector<std::string>& robots);
   Next runStep(int t);
   bool replan(int t);  // false: failed (status says why) or shutting down
+  // Re-coordination (docs/execution.md, "The hold"): report what the team cannot keep and hold
+  // the robots until the mediator's new plan; false: failed (status says why) or shutting down.
+  bool reportAndHold(int t, const std::string& why);
+  // Holds at step t for the mediator's re-coordination (status `recoordinating from step s`)
+  // until `recoordinated from step s` and, for a reporting team, its new plan.
+  bool holdForRecoordination(int t, bool reporter, const std::string& why);
   // Problems of a plan taken at step t (replan answer or a new plan), empty if none.
   std::string checkPlan(const PlanData& plan, const StepSchedule& s, int t,
                         const std::vector<Commitment>& commitments) const;
@@ -354,6 +386,8 @@ private:
   bool failed_ = false;
   double run_start_ = 0.0;
   std::string last_state_, last_detail_;
+  std::string recoordination_seen_;  // the mediator's last `recoordinat…` status acted on
+  int recoordinations_ = 0;
 };
 
 }  // namespace factory_execution

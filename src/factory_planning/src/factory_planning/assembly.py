@@ -119,6 +119,7 @@ def summary_from_fields(msg: Any) -> Dict[str, Any]:
     return {
         "scenario": msg.scenario, "makespan": msg.makespan,
         "makespan_optimal": bool(msg.makespan_optimal),
+        **({"from_step": int(msg.from_step)} if getattr(msg, "from_step", 0) else {}),
         "teams": {t.team: {"makespan": t.makespan,
                            "own_makespan": None if t.own_makespan < 0 else t.own_makespan,
                            "optimal": bool(t.optimal)} for t in msg.teams},

@@ -266,8 +266,12 @@ class _Search:
 
 
 class Mediator:
+    """`from_step` s > 0: a re-coordination; every question is asked from step s (the teams
+    answer about the remaining problem from their own state at s), lend steps are searched in
+    s..L and arrivals in s+1..L (docs/coordination.md)."""
+
     def __init__(self, factory: PublicFactory, clients: Sequence[TeamClient],
-                 progress: Optional[Progress] = None):
+                 progress: Optional[Progress] = None, from_step: int = 0):
         names = [c.name for c in clients]
         if sorted(names) != sorted(factory.teams):
             raise MediatorError(f"teams {', '.join(factory.teams)} expected, clients for "
@@ -278,6 +282,7 @@ class Mediator:
         self.books = {c.name: _AnswerBook(c, self.stats) for c in clients}
         self.progress = progress or (lambda message: None)
         self.pool = ThreadPoolExecutor(max_workers=max(1, len(clients)))
+        self.from_step = from_step
 
     # -- answering in parallel across teams ----------------------------------------------------
 
@@ -315,7 +320,9 @@ class Mediator:
 
     def own_makespans(self) -> Dict[str, Optional[int]]:
         k = self.factory.max_makespan
-        searches = {team: [_Search(lambda L: Query(Q1, L), 1, k, want_min=True)]
+        s = self.from_step
+        searches = {team: [_Search(lambda L: Query(Q1, L, from_step=s), max(1, s), k,
+                                   want_min=True)]
                     for team in self.factory.teams}
         self._run_searches(searches)
         return {team: s[0].found for team, s in searches.items()}
@@ -382,7 +389,10 @@ class Mediator:
                     horizon: int, want_min: bool) -> List[Tuple[str, int, str, int]]:
         """Earliest lend (Q2, want_min) or latest borrow (Q3) step per team, type and count:
         rows (team, m, x, l) for the searches that found a step."""
-        searches = {team: [_Search(lambda l, m=m, x=x: Query(kind, horizon, x, m, l), 0,
+        s = self.from_step
+        # from step s: no lend before s, no arrival before s + 1 (both are under way or history)
+        first = s + 1 if s and kind == Q3 else s
+        searches = {team: [_Search(lambda l, m=m, x=x: Query(kind, horizon, x, m, l, s), first,
                                    horizon, want_min=want_min) for x, m in keys]
                     for team in teams}
         self._run_searches(searches)
@@ -471,3 +481,110 @@ class TransferRelay:
                 self.routes[key] = route
                 return route
         return None
+
+
+class _FromStep:
+    """A team client for a re-coordination from step s: its questions carry the team's kept
+    commitments, its assignment the step."""
+
+    def __init__(self, client: TeamClient, from_step: int, kept: Sequence[Commitment]):
+        self.client = client
+        self.name = client.name
+        self.from_step = from_step
+        self.kept = list(kept)
+        self.last_cpu_s: Optional[float] = None
+
+    def answer_batch(self, queries: Sequence[Query]) -> List[bool]:
+        answers = self.client.answer_batch(queries, kept=self.kept)      # type: ignore[call-arg]
+        self.last_cpu_s = getattr(self.client, "last_cpu_s", None)
+        return answers
+
+    def assign(self, commitments: Sequence[Commitment], horizon: int) -> Assignment:
+        return self.client.assign(commitments, horizon,                  # type: ignore[call-arg]
+                                  from_step=self.from_step)
+
+
+def team_commitments(factory: PublicFactory, transfers: Sequence[Dict[str, Any]]
+                     ) -> Dict[str, List[Commitment]]:
+    """Each team's own commitments of a summary's transfers."""
+    result: Dict[str, List[Commitment]] = {team: [] for team in factory.teams}
+    for t in transfers:
+        result[t["from"]].append(Commitment(LEND, t["type"], t["count"], t["lend_step"]))
+        result[t["to"]].append(Commitment(BORROW, t["type"], t["count"], t["arrive_step"]))
+    return {team: sorted(c) for team, c in result.items()}
+
+
+def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
+                 summary: Dict[str, Any], from_step: int, reporter: str,
+                 broken: Sequence[Commitment], progress: Optional[Progress] = None
+                 ) -> Dict[str, Any]:
+    """Re-coordination from step s = `from_step` after `reporter` reported it cannot keep
+    `broken` (docs/coordination.md). The teams still working at s (the reporter, and every team
+    whose plan ends after s) are asked again, from their own states at s; transfers under way at
+    s (lend step < s), except the broken ones, are kept as facts on both sides; transfers from
+    s on are decided anew. Every team whose commitments from s change (the reporter always) is
+    assigned them with `from_step` s. Returns the new summary: the kept and new transfers, the
+    new makespans (the others' unchanged), `from_step` s, and `makespan_optimal` meaning optimal
+    for the remaining problem from s under the kept transfers. Raises NoCollaboration or
+    MediatorError naming the team."""
+    from factory_planning.recoordination import kept_commitments, under_way
+
+    s = from_step
+    pairs = [(reporter, c) for c in broken]
+    teams = summary["teams"]
+    working = [t for t in factory.teams if t == reporter or teams[t]["makespan"] > s]
+    kept = kept_commitments(summary["transfers"], s, pairs)
+    stay = under_way(summary["transfers"], s, pairs)
+    old = team_commitments(factory, summary["transfers"])
+    sub = PublicFactory(name=factory.name, max_makespan=factory.max_makespan,
+                        transfer=factory.transfer, teams=working)
+    wrapped = [_FromStep(clients[t], s, kept.get(t, [])) for t in working]
+    mediator = Mediator(sub, wrapped, progress=progress, from_step=s)
+    try:
+        coordination = mediator.coordinate()
+        new = coordination.commitments(sub)
+        commitments = {t: sorted(kept.get(t, []) + new[t]) for t in working}
+        # a team whose commitments from s on stay the same keeps its plan
+        affected = [t for t in working if t == reporter or sorted(
+            c for c in old[t] if c.step > s or (c.kind == LEND and c.step >= s)) !=
+            commitments[t]]
+        progress = progress or (lambda message: None)
+        progress(f"re-coordinated from step {s}: global makespan {coordination.makespan}; "
+                 f"assigning {', '.join(affected)}")
+
+        def assign(team: str) -> Assignment:
+            try:
+                reply = wrapped[working.index(team)].assign(commitments[team],
+                                                            coordination.makespan)
+            except Exception as err:
+                raise MediatorError(f"team {team} could not plan its commitments from step "
+                                    f"{s} ({'; '.join(map(str, commitments[team])) or 'none'})"
+                                    f": {err}") from None
+            if (not isinstance(reply, Assignment) or isinstance(reply.makespan, bool)
+                    or not isinstance(reply.makespan, int)
+                    or not s <= reply.makespan <= coordination.makespan):
+                raise MediatorError(f"team {team} answered its commitments from step {s} with "
+                                    f"makespan {describe(getattr(reply, 'makespan', reply))}; "
+                                    f"the global makespan is {coordination.makespan}")
+            return reply
+
+        replies = mediator._parallel({t: (lambda t=t: assign(t)) for t in affected})
+    finally:
+        mediator.close()
+    transfers = stay + [{"from": i, "to": j, "type": x, "count": u, "lend_step": l,
+                         "arrive_step": l + factory.delay(i, j, x)}
+                        for i, j, l, u, x in coordination.transfers]
+    new_teams = {t: dict(v) for t, v in teams.items()}
+    for t, reply in replies.items():
+        new_teams[t].update(makespan=reply.makespan, optimal=reply.optimal)
+    return {"scenario": summary["scenario"],
+            "makespan": max(v["makespan"] for v in new_teams.values()),
+            "makespan_optimal": True,    # for the remaining problem from s, kept transfers fixed
+            "from_step": s,
+            "transfers": sorted(transfers, key=lambda t: (t["from"], t["to"], t["lend_step"])),
+            "teams": new_teams,
+            "recoordinated": {"from_step": s, "team": reporter,
+                              "broken": [str(c) for c in broken],
+                              "kept_transfers": len(stay), "assigned": affected,
+                              "new_transfers": len(coordination.transfers)},
+            "stats": mediator.stats.to_dict()}

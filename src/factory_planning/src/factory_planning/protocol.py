@@ -23,11 +23,16 @@ class Query:
     robot_type: Optional[str] = None
     count: int = 0
     step: int = 0
+    # 0: from the start; s > 0: a re-coordination asks about the remaining problem from the
+    # team's own state at step s (answers from different s are never compared)
+    from_step: int = 0
 
     def __str__(self) -> str:
+        since = f", from {self.from_step}" if self.from_step else ""
         if self.kind == Q1:
-            return f"Q1(L={self.horizon})"
-        return f"{self.kind}(L={self.horizon}, m={self.count}, {self.robot_type}, l={self.step})"
+            return f"Q1(L={self.horizon}{since})"
+        return (f"{self.kind}(L={self.horizon}, m={self.count}, {self.robot_type}, "
+                f"l={self.step}{since})")
 
 
 @dataclass(frozen=True, order=True)
@@ -53,7 +58,7 @@ def yes_implies(known: Query, query: Query) -> bool:
     more robots or receiving them earlier helps (Q3). A robot not lent can wait at the pit stop
     and a borrowed one can stay idle there, so Q2 is never easier than Q1, nor Q1 than Q3.
     """
-    if known.horizon > query.horizon:
+    if known.horizon > query.horizon or known.from_step != query.from_step:
         return False
     if query.kind == Q1:
         return known.kind in (Q1, Q2)
@@ -67,7 +72,7 @@ def yes_implies(known: Query, query: Query) -> bool:
 
 def no_implies(known: Query, query: Query) -> bool:
     """A no to `known` implies a no to `query` (the converse of :func:`yes_implies`)."""
-    if known.horizon < query.horizon:
+    if known.horizon < query.horizon or known.from_step != query.from_step:
         return False
     if query.kind == Q1:
         return known.kind in (Q1, Q3)

@@ -31,6 +31,7 @@ from factory_planning.plan_io import TeamPlan, team_plan_to_json
 from factory_planning.plan_schema import parse_borrowed
 from factory_planning.protocol import BORROW, LEND, Commitment, Query
 from factory_planning.query_engine import QueryError
+from factory_planning.recoordination import initial_state, state_at
 from factory_planning.scenario import NO_TOOL, SECONDARY_COSTS, Cell, Scenario, Team
 from factory_planning.team_planner import PlanningError, TeamPlanner
 
@@ -94,6 +95,12 @@ class TeamPlannerHost:
         self.commitments: List[Commitment] = []
         self.published: Optional[Tuple[Any, ...]] = None      # the plan last published
         self.planner = make_planner(scenario, self.team.name, jobs)
+        # The plan in use and the state it starts from (step, state, actions): a
+        # re-coordination's questions are answered from the state it reaches at s. After a
+        # replan that found no plan, the team's robots are held at that replan's state.
+        self.base: Tuple[int, TeamState, List[Dict[str, Any]]] = (0, initial_state(self.team),
+                                                                 [])
+        self.held: Optional[Tuple[int, TeamState]] = None
 
     # -- questions and plans ------------------------------------------------------------------
 
@@ -108,6 +115,39 @@ class TeamPlannerHost:
             plan = self.planner.plan(commitments, horizon=horizon, optimize=optimize,
                                      timeout_s=self.optimize_timeout_s)
             self.commitments = list(commitments)
+            self.base, self.held = (0, initial_state(self.team), plan.actions), None
+        return plan
+
+    def state_for(self, step: int) -> TeamState:
+        """The team's own state at `step` (a re-coordination's s): where its held robots stand
+        after a replan with no plan, else where the plan in use takes it. Stays in the team."""
+        if self.held is not None and self.held[0] <= step:
+            return self.held[1]
+        base_step, base_state, actions = self.base
+        return state_at(self.team, self.scenario.robot_types, base_step, base_state, actions,
+                        self.commitments, step)
+
+    def answer_from(self, queries: Sequence[Query], kept: Sequence[Commitment]) -> List[bool]:
+        """Answers to a re-coordination's questions (all from one step s) from the team's own
+        state at s, keeping `kept`."""
+        with self._lock:
+            state = self.state_for(queries[0].from_step)
+            return [self.planner.answer_from(q, state, kept) for q in queries]
+
+    def assign_from(self, from_step: int, commitments: Sequence[Commitment],
+                    horizon: Optional[int] = None) -> TeamPlan:
+        """A re-coordination's new commitments (every commitment from s on): a plan from the
+        team's state at s, which keeps what was executed before s; it becomes the plan in use."""
+        with self._lock:
+            state = self.state_for(from_step)
+            plan = self.planner.replan(from_step, state, commitments,
+                                       timeout_s=self.optimize_timeout_s)
+            if horizon is not None and plan.makespan > horizon:
+                raise PlanningError(f"{self.team.name}: no plan from step {from_step} within "
+                                    f"{horizon} steps under the commitments (best "
+                                    f"{plan.makespan})")
+            self.commitments = list(commitments)
+            self.base, self.held = (from_step, state, plan.actions), None
         return plan
 
     def replan(self, from_step: int, state: TeamState,
@@ -117,6 +157,18 @@ class TeamPlannerHost:
         cells. If that changes the obstacles the planner has, the replan runs on a new planner,
         which replaces the current one only if the replan succeeds: a failed replan leaves the
         planner (and so the team's answers to the mediator) exactly as it was."""
+        try:
+            plan = self._replan(from_step, state, extra_obstacles)
+        except PlanningError:
+            with self._lock:
+                self.held = (from_step, state)     # the executor holds its robots there
+            raise
+        with self._lock:
+            self.base, self.held = (from_step, state, plan.actions), None
+        return plan
+
+    def _replan(self, from_step: int, state: TeamState,
+                extra_obstacles: Iterable[Cell] = ()) -> TeamPlan:
         extra = frozenset(extra_obstacles)
         with self._lock:
             if not extra:
@@ -199,12 +251,26 @@ class TeamPlannerHost:
 
     # -- service handlers -----------------------------------------------------------------------
 
-    def handle_query(self, queries: Sequence[Query]) -> Tuple[List[bool], str]:
-        """Answers, or ([], reason) for a refused batch (then no question is answered)."""
+    def handle_query(self, queries: Sequence[Query],
+                     kept: Sequence[Commitment] = ()) -> Tuple[List[bool], str]:
+        """Answers, or ([], reason) for a refused batch (then no question is answered). A batch
+        of a re-coordination (from_step s > 0) is all from one s, with the team's `kept`
+        commitments; otherwise `kept` must be empty."""
         try:
             if len(queries) > limits.MAX_QUERIES_PER_BATCH:
                 raise RequestError(f"{len(queries)} questions in one batch (limit "
                                    f"{limits.MAX_QUERIES_PER_BATCH})")
+            steps = {q.from_step for q in queries}
+            if len(steps) > 1:
+                raise RequestError(f"questions from steps {sorted(steps)} in one batch; a "
+                                   "batch asks from one step")
+            since = steps.pop() if steps else 0
+            if since:
+                self._check_kept(kept, since)
+                return self.answer_from(queries, kept), ""
+            if kept:
+                raise RequestError(f"{len(kept)} kept commitment(s) with questions from the "
+                                   "start; kept commitments belong to a re-coordination")
             return self.answer(queries), ""
         except (RequestError, QueryError, PlanningError, HybridError) as err:
             return [], one_line(err)
@@ -212,11 +278,17 @@ class TeamPlannerHost:
             return [], self._internal("query", err)
 
     def handle_assign(self, commitments: Sequence[Commitment], horizon: Optional[int] = None,
-                      optimize: Optional[str] = None) -> Reply:
+                      optimize: Optional[str] = None, from_step: int = 0) -> Reply:
         """The optimal plan under the mediator's commitments; checked in full before planning
-        (commitments against the team and the transfer bounds, horizon, criterion)."""
+        (commitments against the team and the transfer bounds, horizon, criterion). With
+        `from_step` s > 0 (a re-coordination) the plan starts from the team's state at s and
+        the commitments are every commitment from s on."""
         try:
             self._check_assign(commitments, horizon, optimize)
+            if from_step:
+                self._check_kept(commitments, from_step)
+                plan = self.assign_from(from_step, commitments, horizon)
+                return Reply(ok=True, plan=plan, publish=self._note_published(plan))
             plan = self.assign(commitments, horizon=horizon, optimize=optimize)
             return Reply(ok=True, plan=plan, publish=self._note_published(plan))
         except (RequestError, QueryError, PlanningError, HybridError) as err:
@@ -278,6 +350,17 @@ class TeamPlannerHost:
             if not 0 <= c.step <= k:
                 raise RequestError(f"commitment {c.kind} at step {c.step}: outside 0..{k}")
         self.planner.check_commitments(commitments, k if horizon is None else horizon)
+
+    def _check_kept(self, commitments: Sequence[Commitment], from_step: int) -> None:
+        k = self.scenario.max_makespan
+        if not 0 < from_step <= k:
+            raise RequestError(f"from_step {from_step} is outside 1..{k} (max_makespan)")
+        if len(commitments) > limits.MAX_COMMITMENTS:
+            raise RequestError(f"{len(commitments)} commitments (limit {limits.MAX_COMMITMENTS})")
+        for c in commitments:
+            if c.kind not in (LEND, BORROW) or not from_step <= c.step <= k:
+                raise RequestError(f"commitment {c}: not a lend or borrow at a step in "
+                                   f"{from_step}..{k} (from_step..max_makespan)")
 
     def _check_replan(self, from_step: int, robots: Sequence[ReplanRobot], done: Sequence[str],
                       extra_obstacles: Sequence[Cell]) -> TeamState:

@@ -12,6 +12,7 @@ a Control is grounded for.
 """
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
@@ -150,6 +151,40 @@ class TeamPlanner:
 
     def __exit__(self, *exc: Any) -> None:
         self.close()
+
+    def answer_from(self, query: Query, state: TeamState,
+                    kept: Sequence[Commitment] = ()) -> bool:
+        """A re-coordination's question about the remaining problem (docs/coordination.md):
+        can the team, from `state` at step s = `query.from_step`, keeping the commitments `kept`
+        (transfers under way) and taking on the question's lend (Q2: m robots of x leaving at
+        step l; leaving later is never harder, a robot can wait at the pit stop) or borrow (Q3:
+        arriving at step l), finish by step L = `query.horizon`? A fresh Control per question,
+        as a replan does: the state is not the one the long-lived engine was grounded for."""
+        s = query.from_step
+        self.engine.check(dataclasses.replace(query, from_step=0))
+        if not 0 < s <= self.k:
+            raise QueryError(f"{query}: from_step {s} is outside 1..{self.k}")
+        if query.horizon < s:
+            return False
+        commitments = list(kept)
+        if query.kind == "Q2":
+            present = sum(1 for name in state.robots if parse_borrowed(name) is None
+                          and self.team.robot(name).type == query.robot_type)
+            # leaving at some step <= l: at the latest at L - 1, the last step with an action
+            step = min(query.step, query.horizon - 1)
+            if step < s or query.count > present:
+                return False       # no lend in the past, nor of robots the team no longer has
+            commitments.append(Commitment("lend", query.robot_type, query.count, step))
+        elif query.kind == "Q3":
+            if query.step <= s:
+                return False       # a robot cannot arrive before the step asked from
+            commitments.append(Commitment("borrow", query.robot_type, query.count, query.step))
+        future = [c for c in commitments if c.step > s or (c.step == s and c.kind == "lend")]
+        self.check_commitments(future, query.horizon, s)
+        relative = query.horizon - s
+        shifted = [Commitment(c.kind, c.robot_type, c.count, c.step - s) for c in future]
+        instance, extra = self._plan_instance(shifted, relative, state, self.time_estimate())
+        return TeamSolver(instance, extra, self.options).solve(relative) is not None
 
     # -- plans ----------------------------------------------------------------------------------
 

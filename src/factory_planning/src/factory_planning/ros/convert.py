@@ -39,9 +39,12 @@ def query_from_msg(msg: QueryMsg) -> Query:
     if msg.kind not in KIND_NAMES:
         raise MessageError(f"query kind {describe(msg.kind)} is not Q1 (1), Q2 (2) or Q3 (3)")
     kind = KIND_NAMES[msg.kind]
+    if msg.from_step < 0:
+        raise MessageError(f"query from_step {msg.from_step} is negative; 0 = from the start")
     if kind == "Q1":
-        return Query(kind, msg.horizon)
-    return Query(kind, msg.horizon, _name(msg.robot_type, "robot_type"), msg.count, msg.step)
+        return Query(kind, msg.horizon, from_step=msg.from_step)
+    return Query(kind, msg.horizon, _name(msg.robot_type, "robot_type"), msg.count, msg.step,
+                 msg.from_step)
 
 
 def queries_from_msgs(msgs: Sequence[QueryMsg]) -> List[Query]:
@@ -51,7 +54,8 @@ def queries_from_msgs(msgs: Sequence[QueryMsg]) -> List[Query]:
 
 def query_to_msg(query: Query) -> QueryMsg:
     return QueryMsg(kind=KIND_CODES[query.kind], horizon=query.horizon,
-                    robot_type=query.robot_type or "", count=query.count, step=query.step)
+                    robot_type=query.robot_type or "", count=query.count, step=query.step,
+                    from_step=query.from_step)
 
 
 def commitment_from_msg(msg: CommitmentMsg) -> Commitment:
@@ -129,7 +133,8 @@ def global_plan_to_msg(summary: Dict[str, Any], stamp: Optional[rospy.Time] = No
                        ) -> GlobalPlan:
     """The mediator's summary (`Mediator.assign_all`) as the GlobalPlan of /mediator/plan."""
     msg = GlobalPlan(scenario=summary["scenario"], makespan=summary["makespan"],
-                     makespan_optimal=bool(summary.get("makespan_optimal", False)))
+                     makespan_optimal=bool(summary.get("makespan_optimal", False)),
+                     from_step=int(summary.get("from_step", 0)))
     msg.header.stamp = stamp if stamp is not None else rospy.Time.now()
     for team, entry in summary["teams"].items():
         own = entry.get("own_makespan")
