@@ -31,6 +31,7 @@ if(CATKIN_ENABLE_TESTING)
     test/obstacle_detector_restart_check
     test/ar_localization_restart_check
     test/privacy_check
+    test/recoordination_check
     test/team_planner_check
     test/transport_loss_check
     test/workspace_publisher_check
@@ -57,6 +58,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/obstacle_detector_restart.test)
   add_rostest(test/obstacle_detector_tf.test)
   add_rostest(test/privacy.test)
+  add_rostest(test/recoordination.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/transport_loss.test)
   add_rostest(test/workspace_publisher.test)

@@ -5,7 +5,7 @@
 # mediator re-coordinates: `steady` fills in.
 factory:
   name: recoordination_three_teams
-  max_makespan: 16
+  max_makespan: 24
   step_duration: 0.5
   transfer:
     max_robots: {wet_worker: 1}

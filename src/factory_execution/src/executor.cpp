@@ -702,6 +702,24 @@ Executor::Next Executor::takeOfferedPlan(int t)
     io_.log(LogLevel::DEBUG, settings_.team + ": the plan received again (the planner latches its answers)");
     return Next::GO;
   }
+  // A plan of the mediator's re-coordination (its status says so) changes the commitments on
+  // purpose; it may come before the boundary of s, since it starts at s.
+  const std::string ms = io_.mediatorStatus();
+  int from = statusStep(ms, RECOORDINATED);
+  if (from < 0)
+    from = statusStep(ms, RECOORDINATING);
+  if (from >= t)
+  {
+    const std::string problem = adoptRecoordinated(p, t, from);
+    if (!problem.empty())
+    {
+      fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem);
+      return Next::FAILED;
+    }
+    if (startsWith(ms, RECOORDINATED))
+      recoordination_seen_ = ms;
+    return Next::GO;
+  }
   StepSchedule s(p.actions, p.makespan);
   const std::string problem = checkPlan(p, s, t, p.commitments);
   if (!problem.empty())
@@ -1439,6 +1457,31 @@ bool Executor::replan(int t)
 
 // ---------------------------------------------------------------- re-coordination
 
+std::string Executor::adoptRecoordinated(const PlanData& p, int t, int from)
+{
+  // The new commitments replace the old ones on purpose; robots given up belong to the old ones.
+  const std::set<std::string> given_up = given_up_;
+  given_up_.clear();
+  const StepSchedule sched(p.actions, p.makespan);
+  const std::string problem = checkPlan(p, sched, t, p.commitments);
+  if (!problem.empty())
+  {
+    given_up_ = given_up;
+    return problem;
+  }
+  const std::string changed = compareCommitments(commitments_, p.commitments);
+  commitments_ = p.commitments;
+  if (!p.robot_types.empty())
+    robot_types_ = p.robot_types;
+  adopt(p, sched);
+  ++recoordinations_;
+  history_ += "; re-coordinated from step " + std::to_string(from) + " at step " + std::to_string(t);
+  io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": took the re-coordinated plan (from step " +
+                              std::to_string(from) + "), makespan " + std::to_string(p.makespan) +
+                              (changed.empty() ? "" : "; commitments: " + changed));
+  return "";
+}
+
 bool Executor::reportAndHold(int t, const std::string& why)
 {
   // What the team can no longer keep: the borrows whose robot it gave up, else every commitment
@@ -1505,8 +1548,10 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
       released_at = io_.now();
       done_status = ms;
     }
-    // A reporting team needs its new plan; it may reach us just after the mediator's status.
-    if (released_at >= 0 && (have_plan || !reporter || io_.now() - released_at > settings_.settle_s + 5.0))
+    // The new plan is published before the mediator's status but may reach us just after it; a
+    // reporting team needs one, another team has one only if its commitments changed.
+    if (released_at >= 0 &&
+        (have_plan || io_.now() - released_at > (reporter ? settings_.settle_s + 5.0 : settings_.settle_s)))
     {
       recoordination_seen_ = done_status;
       const int from = statusStep(done_status, RECOORDINATED);
@@ -1521,27 +1566,12 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
                                     std::to_string(from) + "; the team keeps its plan");
         return true;
       }
-      // The new commitments replace the old ones on purpose; robots given up belong to those.
-      const std::set<std::string> given_up = given_up_;
-      given_up_.clear();
-      const StepSchedule sched(offered.actions, offered.makespan);
-      const std::string problem = checkPlan(offered, sched, t, offered.commitments);
+      const std::string problem = adoptRecoordinated(offered, t, from);
       if (!problem.empty())
       {
-        given_up_ = given_up;
         fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem);
         return false;
       }
-      const std::string changed = compareCommitments(commitments_, offered.commitments);
-      commitments_ = offered.commitments;
-      if (!offered.robot_types.empty())
-        robot_types_ = offered.robot_types;
-      adopt(offered, sched);
-      ++recoordinations_;
-      history_ += "; re-coordinated from step " + std::to_string(from) + " at step " + std::to_string(t);
-      io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": took the re-coordinated plan (from step " +
-                                  std::to_string(from) + "), makespan " + std::to_string(offered.makespan) +
-                                  (changed.empty() ? "" : "; commitments: " + changed));
       return true;
     }
     if (io_.now() > deadline)

@@ -321,6 +321,8 @@ private:
   // Holds at step t for the mediator's re-coordination (status `recoordinating from step s`)
   // until `recoordinated from step s` and, for a reporting team, its new plan.
   bool holdForRecoordination(int t, bool reporter, const std::string& why);
+  // Takes a re-coordinated plan (from step `from`) at step t; the problem if it is rejected.
+  std::string adoptRecoordinated(const PlanData& p, int t, int from);
   // Problems of a plan taken at step t (replan answer or a new plan), empty if none.
   std::string checkPlan(const PlanData& plan, const StepSchedule& s, int t,
                         const std::vector<Commitment>& commitments) const;
