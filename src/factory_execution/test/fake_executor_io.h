@@ -70,6 +70,7 @@ public:
   double limit_s = 20000.0;  // fake time after which shuttingDown() (a run that never ends)
   std::string mediator;
   std::function<ReplanReply(const ReplanRequest&)> on_replan;  // unset: no service
+  std::function<ReportReply(const BrokenReport&)> on_report;   // unset: no mediator to report to
 
   FakeRobot& robot(const std::string& name) { return robots_[name]; }
   // A robot standing on a cell centre, its driver up.
@@ -123,6 +124,7 @@ public:
   std::vector<StatusReport> statuses;
   std::vector<std::pair<std::string, int>> transfers;  // (robot, step)
   std::vector<ReplanRequest> replans;
+  std::vector<BrokenReport> reports;
   std::vector<std::pair<LogLevel, std::string>> logs;
   std::vector<std::pair<double, std::string>> status_times;  // (time, state)
 
@@ -329,6 +331,13 @@ public:
     if (r.ok)
       plans_.push_back(r.plan);  // the planner also latches its answer on `plan`
     return r;
+  }
+  ReportReply reportBroken(const BrokenReport& report, double wait_s) override
+  {
+    reports.push_back(report);
+    if (!on_report)
+      return ExecutorIo::reportBroken(report, wait_s);
+    return on_report(report);
   }
   void log(LogLevel level, const std::string& text) override { logs.push_back({ level, text }); }
 

@@ -1388,3 +1388,177 @@ int main(int argc, char** argv)
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+// ---------------------------------------------------------------- re-coordination (issue 9, 3)
+
+// A borrowed robot that never arrives and a replan with no plan without it: the team reports to
+// the mediator what it cannot keep, holds its robots (`waiting`), and takes the re-coordinated
+// plan when the mediator says `recoordinated from step s`; the run completes.
+TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinatedPlan)
+{
+  s.arrival_timeout_s = 20.0;
+  io->addRobot("w1", 1, 1);
+  io->addRobot("sw1", 1, 1);  // the robot another team lends after the re-coordination
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
+                     { commit("borrow", "wet_worker", 1, 2) }));
+  io->on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "team1: no plan within 12 steps under the commitments";
+    r.planner_answered = true;
+    return r;
+  };
+  double reported_at = -1.0;
+  io->on_report = [&](const BrokenReport&) {
+    reported_at = io->clock();
+    io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 wet_worker at step 2: …";
+    io->at(reported_at + 30.0, [&] {
+      // the planner latches the new plan first, then the mediator says it is done
+      io->offerPlan(plan(9, { mv(5, "w1", 3, 1), mv(7, "borrowed:wet_worker:1", 1, 2), mv(8, "w1", 4, 1) },
+                         { commit("borrow", "wet_worker", 1, 7) }));
+      io->mediator = "recoordinated from step 5: global makespan 9, 1 transfer(s) (0 kept); …";
+    });
+    io->at(reported_at + 35.0, [&] {
+      Arrival a;
+      a.robot = "sw1";
+      a.robot_type = "wet_worker";
+      a.borrowed_as = "borrowed:wet_worker:1";
+      io->arrive(a);
+    });
+    ReportReply r;
+    r.accepted = true;
+    return r;
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->reports.size(), 1u);
+  const BrokenReport& report = io->reports[0];
+  EXPECT_EQ(report.step, 2);
+  ASSERT_EQ(report.commitments.size(), 1u);  // the borrow whose robot never came
+  EXPECT_EQ(report.commitments[0].kind, "borrow");
+  EXPECT_EQ(report.commitments[0].step, 2);
+  EXPECT_TRUE(contains(report.reason, "borrowed:wet_worker:1 did not arrive")) << report.reason;
+  EXPECT_TRUE(contains(report.reason, "no plan within 12 steps")) << report.reason;
+  // held, not failed, for the re-coordination
+  EXPECT_FALSE(io->sawState("failed"));
+  EXPECT_GE(io->firstDetail("step 2: holding the robots for the mediator's re-coordination (reported: "), 0.0);
+  EXPECT_GE(io->firstDetail("(~recoordination_timeout)"), 0.0);
+  // the new plan (new commitments, the borrowed name of the robot given up reused) ran to its end
+  EXPECT_EQ(out.step, 9);
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
+  EXPECT_EQ(io->robot("sw1").sent.size(), 1u);
+  EXPECT_EQ(io->robot("w1").sent.back().to, makeCell(4, 1));
+}
+
+// No re-coordination in time: failed after ~recoordination_timeout, naming the wait.
+TEST_F(ExecutorTest, AHoldForTheMediatorIsBounded)
+{
+  s.arrival_timeout_s = 5.0;
+  s.recoordination_timeout_s = 40.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "borrowed:wet_worker:1", 1, 2) },
+                     { commit("borrow", "wet_worker", 1, 1) }));
+  io->on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "team1: no plan within 12 steps under the commitments";
+    r.planner_answered = true;
+    return r;
+  };
+  double reported_at = -1.0;
+  io->on_report = [&](const BrokenReport&) {
+    reported_at = io->clock();
+    ReportReply r;
+    r.accepted = true;
+    return r;
+  };
+  const RunOutcome out = run();
+  expectOneLineFailure(out, 1);
+  EXPECT_TRUE(contains(out.detail, "no re-coordination within 40 s (~recoordination_timeout")) << out.detail;
+  EXPECT_GE(io->clock() - reported_at, 40.0);
+  EXPECT_LT(io->clock() - reported_at, 45.0);
+}
+
+// A report the mediator refuses (or no mediator), and a re-coordination that fails: failed with
+// the reason; a lost replan call (no planner answer) is not reported at all.
+TEST_F(ExecutorTest, ARefusedReportOrAFailedRecoordinationFailsTheTeam)
+{
+  for (int variant = 0; variant < 3; ++variant)
+  {
+    SetUp();
+    s.arrival_timeout_s = 5.0;
+    io->addRobot("w1", 1, 1);
+    io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "borrowed:wet_worker:1", 1, 2) },
+                       { commit("borrow", "wet_worker", 1, 1) }));
+    io->on_replan = [variant](const ReplanRequest&) {
+      ReplanReply r;
+      r.error = variant == 2 ? "no answer from /team1/replan within 180 s (~replan_timeout)" : "team1: no plan";
+      r.planner_answered = variant != 2;
+      return r;
+    };
+    io->on_report = [&, variant](const BrokenReport&) {
+      ReportReply r;
+      if (variant == 0)
+      {
+        r.error = "a re-coordination is under way; report again when it is done";
+        return r;
+      }
+      io->at(io->clock() + 3.0, [&] {
+        io->mediator = "error: re-coordination from step 4 after team team1 cannot keep … failed: no global plan";
+      });
+      r.accepted = true;
+      return r;
+    };
+    const RunOutcome out = run();
+    expectOneLineFailure(out, 1);
+    if (variant == 0)
+      EXPECT_TRUE(contains(out.detail, "; not re-coordinated: a re-coordination is under way")) << out.detail;
+    else if (variant == 1)
+      EXPECT_TRUE(contains(out.detail, "held for the mediator's re-coordination, which failed: error: "
+                                       "re-coordination from step 4"))
+          << out.detail;
+    else
+    {
+      EXPECT_TRUE(io->reports.empty());
+      EXPECT_TRUE(contains(out.detail, "replan failed: no answer from /team1/replan")) << out.detail;
+    }
+  }
+}
+
+// Another team's report: the mediator says `recoordinating from step 2`; this team holds at the
+// boundary of step 2 (runs no task of step 2) until `recoordinated from step 2`, then takes its
+// new plan (new commitments on purpose) there.
+TEST_F(ExecutorTest, EveryTeamHoldsAtTheBoundaryOfSAndTakesItsNewPlan)
+{
+  io->addRobot("w1", 1, 1);
+  io->addRobot("w2", 3, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w2", 4, 1) }));
+  io->at(0.2, [&] { io->mediator = "recoordinating from step 2: team team2 cannot keep borrow 1 wet_worker …"; });
+  io->at(40.0, [&] {
+    io->offerPlan(plan(5, { mv(2, "w1", 1, 2), mv(2, "w2", 2, 1), mv(3, "w2", 1, 1), lendAct(4, "w2"), mv(4, "w1", 2, 2) },
+                       { commit("lend", "wet_worker", 1, 4) }, { { "w1", "wet_worker" }, { "w2", "wet_worker" } }));
+    io->mediator = "recoordinated from step 2: global makespan 7, 1 transfer(s) (0 kept); …";
+  });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(out.step, 5);
+  // the old plan's step 2 (w1 to (3,2)) was never sent: steps 0, 1 of the old plan, 2, 4 of the new
+  ASSERT_EQ(io->robot("w1").sent.size(), 4u);
+  EXPECT_EQ(io->robot("w1").sent[2].to, makeCell(1, 2));
+  EXPECT_EQ(io->robot("w1").sent[3].to, makeCell(2, 2));
+  EXPECT_EQ(io->robot("w2").sent.size(), 2u);  // not its old step-3 move
+  EXPECT_GE(io->firstDetail("step 2: holding the robots for the mediator's re-coordination (recoordinating from step 2"),
+            0.0);
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 2 at step 2")) << out.detail;
+  ASSERT_EQ(io->transfers.size(), 1u);
+  EXPECT_EQ(io->transfers[0], std::make_pair(std::string("w2"), 4));
+}
+
+// A team already past s cannot hold there: failed, naming the step.
+TEST_F(ExecutorTest, ATeamPastTheRecoordinationStepFailsClearly)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1) }));
+  io->at(2.5, [&] { io->mediator = "recoordinating from step 1: team team2 cannot keep …"; });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "failed");
+  EXPECT_TRUE(contains(out.detail, "the mediator re-coordinates from step 1, which this team has passed")) << out.detail;
+}
