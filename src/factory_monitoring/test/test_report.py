@@ -411,3 +411,14 @@ def status(team, state, step, makespan=12, detail=""):
 def test_summary_says_how_the_run_ended(tmp_path, extra, expected):
     report = read_bag(factory_bag(str(tmp_path / "f.bag"), extra=extra))
     assert summary(report, require_plan(report)).splitlines()[2] == expected
+
+
+def test_the_optimality_claim_after_a_recoordination_is_for_the_remaining_problem_only():
+    from factory_monitoring.report import optimality_line
+    assert optimality_line(None) is None
+    assert "proven optimal (no smaller" in optimality_line({"makespan_optimal": True})
+    assert "not proven optimal" in optimality_line({"makespan_optimal": False})
+    line = optimality_line({"makespan_optimal": True, "from_step": 6})
+    assert "re-coordinated from step 6" in line
+    assert "optimal for the remaining problem from step 6 under the transfers kept" in line
+    assert "not proven optimal for the whole run" in line

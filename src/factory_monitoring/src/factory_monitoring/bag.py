@@ -303,7 +303,10 @@ class _Reader:
             self.report.global_summary = summary_from_fields(msg)
             self.report.global_stamp_s = msg.header.stamp.to_sec()
             self.report.global_plan = None       # assembled from the team plans when asked for
-            self.report.events.append(Event(time_s, "mediator", "global plan published"))
+            since = self.report.global_summary.get("from_step", 0)
+            self.report.events.append(Event(time_s, "mediator", (
+                f"global plan re-coordinated from step {since}" if since
+                else "global plan published")))
             return
         try:                                     # bags of older versions: the plan as JSON
             plan = json.loads(msg.data)

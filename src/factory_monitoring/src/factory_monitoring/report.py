@@ -98,6 +98,23 @@ def run_ending(report: BagReport) -> str:
             "verdict was recorded (stopped from outside: SIGINT, Ctrl-C or a killed launch)")
 
 
+def optimality_line(global_summary: Optional[Dict[str, Any]]) -> Optional[str]:
+    """What the mediator's last GlobalPlan claims about its makespan, honestly: after a
+    re-coordination from step s only the remaining problem from s, with the transfers under
+    way at s kept, was solved optimally (the whole run's makespan is not proven optimal)."""
+    if not global_summary:
+        return None
+    s = global_summary.get("from_step", 0)
+    proven = global_summary.get("makespan_optimal")
+    if s:
+        return (f"  re-coordinated from step {s}: the global makespan is "
+                f"{'optimal' if proven else 'not proven optimal'} for the remaining problem "
+                f"from step {s} under the transfers kept then, not proven optimal for the "
+                "whole run")
+    return ("  global makespan proven optimal (no smaller one admits a collaboration)"
+            if proven else "  global makespan not proven optimal")
+
+
 def summary(report: BagReport, plan: Dict[str, Any],
             executions: Optional[Dict[str, TeamExecution]] = None,
             step_s: Optional[float] = None) -> str:
@@ -111,6 +128,9 @@ def summary(report: BagReport, plan: Dict[str, Any],
              f"{report.messages} messages)", recorded_line(report), run_ending(report),
              f"{plan.get('scenario', '?')}: global makespan {plan['makespan']}, "
              f"{len(plan.get('transfers', []))} transfer(s)"]
+    claim = optimality_line(report.global_summary)
+    if claim:
+        lines.append(claim)
     for t in plan.get("transfers", []):
         robots = f" ({', '.join(t['robots'])})" if t.get("robots") else ""
         lines.append(f"  transfer: {t['from']} lends {t['count']} {t['type']}{robots} at step "
