@@ -669,9 +669,12 @@ Executor::Next Executor::boundary(int t)
   {
     if (t > s)
     {
-      fail(t, "the mediator re-coordinates from step " + std::to_string(s) + ", which this team has passed (" +
-                  ms + ")");
-      return Next::FAILED;
+      // The mediator leaves out a team whose plan it believes ends by s; one that passed s
+      // cannot hold there. It goes on with its plan; a re-coordinated plan from s that still
+      // comes is refused at the next boundary (it reaches back), with a warning.
+      io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": the mediator re-coordinates from step " +
+                                  std::to_string(s) + ", which this team has passed; it keeps its plan");
+      recoordination_seen_ = ms;
     }
     if (t == s && !holdForRecoordination(t, false, ms))
       return io_.shuttingDown() ? Next::STOPPED : Next::FAILED;
@@ -1486,9 +1489,13 @@ bool Executor::reportAndHold(int t, const std::string& why)
 {
   // What the team can no longer keep: the borrows whose robot it gave up, else every commitment
   // still ahead.
+  // The reason names no cell and no robot of the team (the failure's own text may: it stays in
+  // the team's status); a borrowed robot's plan name is the mediator's own numbering.
   BrokenReport report;
   report.step = t;
-  report.reason = why;
+  std::vector<std::string> missing;
+  for (const auto& g : given_up_)
+    missing.push_back(g);
   for (const auto& c : commitments_)
   {
     bool lost = false;
@@ -1501,6 +1508,11 @@ bool Executor::reportAndHold(int t, const std::string& why)
     for (const auto& c : commitments_)
       if (c.step >= t)
         report.commitments.push_back(c);
+  report.reason = missing.empty() ? "its replan after a failure at step " + std::to_string(t) +
+                                        " has no plan that meets its commitments"
+                                  : joined(missing) + " did not arrive (~arrival_timeout) and its replan has no "
+                                                      "plan without " +
+                                        (missing.size() == 1 ? "it" : "them");
   const ReportReply reply = io_.reportBroken(report, settings_.replan_wait_s);
   if (io_.shuttingDown())
     return false;

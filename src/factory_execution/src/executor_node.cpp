@@ -27,6 +27,7 @@
 #include <factory_msgs/RobotTaskAction.h>
 #include <factory_msgs/TransferEvent.h>
 #include <ros/ros.h>
+#include <std_msgs/Int32.h>
 #include <std_msgs/String.h>
 #include <tf2_ros/transform_listener.h>
 #include <xmlrpcpp/XmlRpcException.h>
@@ -134,6 +135,9 @@ public:
   void advertise()
   {
     status_pub_ = nh_.advertise<factory_msgs::ExecutionStatus>("execution/status", 1, true);
+    // The step alone, for the mediator's re-coordination (it picks s from the teams' steps); the
+    // status's detail names cells and robots, which must not reach it (docs/security.md).
+    step_pub_ = nh_.advertise<std_msgs::Int32>("execution/step", 1, true);
     transfer_pub_ = nh_.advertise<factory_msgs::TransferEvent>("transfer_events", 10);
     plan_sub_ = nh_.subscribe("plan", 1, &RosExecutorIo::onPlan, this);
     transfer_sub_ = nh_.subscribe("transfer_events", 20, &RosExecutorIo::onTransfer, this);
@@ -338,6 +342,13 @@ public:
     m.busy_robots = s.busy;
     m.detail = s.detail;
     status_pub_.publish(m);
+    if (s.step != last_step_)
+    {
+      std_msgs::Int32 step;
+      step.data = s.step;
+      step_pub_.publish(step);
+      last_step_ = s.step;
+    }
   }
   void publishTransferOut(const std::string& robot, const std::string& to_team, int step) override
   {
@@ -611,7 +622,8 @@ private:
   bool poses_from_topic_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  ros::Publisher status_pub_, transfer_pub_;
+  ros::Publisher status_pub_, transfer_pub_, step_pub_;
+  int last_step_ = -1;
   ros::Subscriber plan_sub_, transfer_sub_, mediator_sub_, obstacles_sub_, poses_sub_;
   std::vector<ros::Subscriber> status_subs_;
   std::mutex mutex_;  // everything the callbacks write

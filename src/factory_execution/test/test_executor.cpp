@@ -1436,8 +1436,8 @@ TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinated
   ASSERT_EQ(report.commitments.size(), 1u);  // the borrow whose robot never came
   EXPECT_EQ(report.commitments[0].kind, "borrow");
   EXPECT_EQ(report.commitments[0].step, 2);
-  EXPECT_TRUE(contains(report.reason, "borrowed:wet_worker:1 did not arrive")) << report.reason;
-  EXPECT_TRUE(contains(report.reason, "no plan within 12 steps")) << report.reason;
+  // nothing private in the reason (the planner's text stays in the team's status)
+  EXPECT_EQ(report.reason, "borrowed:wet_worker:1 did not arrive (~arrival_timeout) and its replan has no plan without it");
   // held, not failed, for the re-coordination
   EXPECT_FALSE(io->sawState("failed"));
   EXPECT_GE(io->firstDetail("step 2: holding the robots for the mediator's re-coordination (reported: "), 0.0);
@@ -1552,13 +1552,26 @@ TEST_F(ExecutorTest, EveryTeamHoldsAtTheBoundaryOfSAndTakesItsNewPlan)
   EXPECT_EQ(io->transfers[0], std::make_pair(std::string("w2"), 4));
 }
 
-// A team already past s cannot hold there: failed, naming the step.
-TEST_F(ExecutorTest, ATeamPastTheRecoordinationStepFailsClearly)
+// A team already past s (one the mediator left out) cannot hold there: it keeps its plan, warns,
+// and refuses a re-coordinated plan that reaches back.
+TEST_F(ExecutorTest, ATeamPastTheRecoordinationStepKeepsItsPlan)
 {
   io->addRobot("w1", 1, 1);
   io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1) }));
-  io->at(2.5, [&] { io->mediator = "recoordinating from step 1: team team2 cannot keep …"; });
+  io->at(1.5, [&] { io->mediator = "recoordinating from step 1: team team2 cannot keep …"; });
+  io->at(2.5, [&] {
+    io->offerPlan(plan(3, { mv(1, "w1", 1, 2) }));
+    io->mediator = "recoordinated from step 1: global makespan 7, …";
+  });
   const RunOutcome out = run();
-  EXPECT_EQ(out.state, "failed");
-  EXPECT_TRUE(contains(out.detail, "the mediator re-coordinates from step 1, which this team has passed")) << out.detail;
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(out.step, 4);
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "the mediator re-coordinates from step 1, which this team has passed"));
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "it is ignored")) << [&] {
+    std::string all;
+    for (const auto& l : io->logs)
+      all += l.second + "\n";
+    return all;
+  }();
+  EXPECT_EQ(io->robot("w1").sent.back().to, makeCell(5, 1));
 }

@@ -13,9 +13,10 @@ import yaml
 
 from factory_planning.mediator import (Assignment, Mediator, MediatorError, NoCollaboration,
                                        PublicFactory, recoordinate)
-from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, Commitment, Query
+from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, AnswerCache, Commitment, Query
 from factory_planning.recoordination import initial_state, kept_commitments, state_at
-from factory_planning.scenario import load_scenario, parse_scenario_text, public_view, team_view
+from factory_planning.scenario import (TransferSpec, load_scenario, parse_scenario_text,
+                                       public_view, team_view)
 from factory_planning.team_host import ReplanRobot, TeamPlannerHost
 from scenario_builder import REPO
 
@@ -161,7 +162,6 @@ def test_transfers_under_way_are_kept_and_the_broken_one_dropped():
 
 
 def test_queries_from_different_steps_are_never_compared():
-    from factory_planning.protocol import AnswerCache
     cache = AnswerCache()
     cache.add(Query(Q1, 10), True)
     assert cache.lookup(Query(Q1, 12)) is True
@@ -227,8 +227,8 @@ def test_a_kept_transfer_is_sent_to_its_borrower_and_counted_in_its_answers():
     teams = [ModelFromStep("lender", {"x": 3}, 6), ModelFromStep("borrower", {"x": 1}, 20),
              ModelFromStep("other", {"x": 2}, 8)]
     public = PublicFactory(name="model", max_makespan=20,
-                           transfer=__import__("factory_planning.scenario", fromlist=["x"])
-                           .TransferSpec(max_robots={"x": 2}, delay=2), teams=[t.name for t in teams])
+                           transfer=TransferSpec(max_robots={"x": 2}, delay=2),
+                           teams=[t.name for t in teams])
     summary = {"scenario": "model", "makespan": 12, "makespan_optimal": True,
                "transfers": [{"from": "lender", "to": "borrower", "type": "x", "count": 1,
                               "lend_step": 3, "arrive_step": 5},
@@ -253,7 +253,6 @@ def test_a_kept_transfer_is_sent_to_its_borrower_and_counted_in_its_answers():
 
 def test_no_plan_from_s_is_no_collaboration():
     teams = [ModelFromStep("lender", {"x": 1}, 30), ModelFromStep("borrower", {"x": 0}, 30)]
-    from factory_planning.scenario import TransferSpec
     public = PublicFactory(name="model", max_makespan=12,
                            transfer=TransferSpec(max_robots={"x": 1}, delay=1),
                            teams=[t.name for t in teams])
