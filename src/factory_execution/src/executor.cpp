@@ -672,8 +672,9 @@ Executor::Next Executor::boundary(int t)
       // The mediator leaves out a team whose plan it believes ends by s; one that passed s
       // cannot hold there. It goes on with its plan; a re-coordinated plan from s that still
       // comes is refused at the next boundary (it reaches back), with a warning.
-      io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": the mediator re-coordinates from step " +
-                                  std::to_string(s) + ", which this team has passed; it keeps its plan");
+      io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) +
+                                  ": the mediator re-coordinates from step " + std::to_string(s) +
+                                  ", which this team has passed; it keeps its plan");
       recoordination_seen_ = ms;
     }
     if (t == s && !holdForRecoordination(t, false, ms))
@@ -1433,7 +1434,7 @@ bool Executor::replan(int t)
     return false;
   if (!reply.ok)
   {
-    if (reply.planner_answered && settings_.recoordination_timeout_s > 0)
+    if (reply.planner_answered && settings_.recoord_timeout_s > 0)
       return reportAndHold(t, why + "; replan failed: " + reply.error);
     fail(t, why + "; replan failed: " + reply.error);
     return false;
@@ -1479,9 +1480,9 @@ std::string Executor::adoptRecoordinated(const PlanData& p, int t, int from)
   adopt(p, sched);
   ++recoordinations_;
   history_ += "; re-coordinated from step " + std::to_string(from) + " at step " + std::to_string(t);
-  io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": took the re-coordinated plan (from step " +
-                              std::to_string(from) + "), makespan " + std::to_string(p.makespan) +
-                              (changed.empty() ? "" : "; commitments: " + changed));
+  io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) +
+                              ": took the re-coordinated plan (from step " + std::to_string(from) + "), makespan " +
+                              std::to_string(p.makespan) + (changed.empty() ? "" : "; commitments: " + changed));
   return "";
 }
 
@@ -1510,8 +1511,9 @@ bool Executor::reportAndHold(int t, const std::string& why)
         report.commitments.push_back(c);
   report.reason = missing.empty() ? "its replan after a failure at step " + std::to_string(t) +
                                         " has no plan that meets its commitments"
-                                  : joined(missing) + " did not arrive (~arrival_timeout) and its replan has no "
-                                                      "plan without " +
+                                  : joined(missing) +
+                                        " did not arrive (~arrival_timeout) and its replan has no "
+                                        "plan without " +
                                         (missing.size() == 1 ? "it" : "them");
   const ReportReply reply = io_.reportBroken(report, settings_.replan_wait_s);
   if (io_.shuttingDown())
@@ -1528,10 +1530,10 @@ bool Executor::reportAndHold(int t, const std::string& why)
 
 bool Executor::holdForRecoordination(int t, bool reporter, const std::string& why)
 {
-  const double deadline = io_.now() + settings_.recoordination_timeout_s;
+  const double deadline = io_.now() + settings_.recoord_timeout_s;
   publish(state::WAITING, t, {},
           "step " + std::to_string(t) + ": holding the robots for the mediator's re-coordination (" +
-              (reporter ? "reported: " : "") + why + "); up to " + param(settings_.recoordination_timeout_s) +
+              (reporter ? "reported: " : "") + why + "); up to " + param(settings_.recoord_timeout_s) +
               " (~recoordination_timeout)");
   const std::string before = recoordination_seen_;
   bool have_plan = false;
@@ -1588,7 +1590,7 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
     }
     if (io_.now() > deadline)
     {
-      fail(t, why + "; no re-coordination within " + param(settings_.recoordination_timeout_s) +
+      fail(t, why + "; no re-coordination within " + param(settings_.recoord_timeout_s) +
                   " (~recoordination_timeout; mediator: '" + ms + "')");
       return false;
     }

@@ -437,8 +437,8 @@ public:
     ros::ServiceClient client = nh_.serviceClient<factory_msgs::ReportBroken>("report_broken");
     if (!client.waitForExistence(ros::Duration(std::max(wait_s, 0.1))))
     {
-      reply.error = "service " + client.getService() + " not available (waited " + std::to_string(static_cast<int>(wait_s)) +
-                    " s, ~replan_wait)";
+      reply.error = "service " + client.getService() + " not available (waited " +
+                    std::to_string(static_cast<int>(wait_s)) + " s, ~replan_wait)";
       return reply;
     }
     factory_msgs::ReportBroken srv;
@@ -708,7 +708,7 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
   s.pose_timeout_s = p.seconds("pose_timeout", s.pose_timeout_s);
   s.replan_wait_s = p.seconds("replan_wait", s.replan_wait_s);
   s.replan_timeout_s = p.seconds("replan_timeout", s.replan_timeout_s);
-  s.recoordination_timeout_s = p.seconds("recoordination_timeout", s.recoordination_timeout_s);
+  s.recoord_timeout_s = p.seconds("recoordination_timeout", s.recoord_timeout_s);
   s.deviation_tolerance_cells = p.seconds("deviation_tolerance_cells", s.deviation_tolerance_cells);
   pnh.param("check_deviation", s.check_deviation, s.check_deviation);
   pnh.param("max_replans", s.max_replans, s.max_replans);
@@ -730,7 +730,7 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
       return std::string("~") + v.name + " must be > 0 (found " + std::to_string(v.value) + ")";
   for (const Positive& v : { Positive{ "settle", s.settle_s }, Positive{ "step_duration", s.step_duration_s },
                              Positive{ "goal_timeout", s.goal_timeout_s }, Positive{ "replan_wait", s.replan_wait_s },
-                             Positive{ "recoordination_timeout", s.recoordination_timeout_s } })
+                             Positive{ "recoordination_timeout", s.recoord_timeout_s } })
     if (!(v.value >= 0) || !std::isfinite(v.value))
       return std::string("~") + v.name + " must be >= 0 (found " + std::to_string(v.value) + ")";
   if (s.max_replans < 0)

@@ -1437,7 +1437,8 @@ TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinated
   EXPECT_EQ(report.commitments[0].kind, "borrow");
   EXPECT_EQ(report.commitments[0].step, 2);
   // nothing private in the reason (the planner's text stays in the team's status)
-  EXPECT_EQ(report.reason, "borrowed:wet_worker:1 did not arrive (~arrival_timeout) and its replan has no plan without it");
+  EXPECT_EQ(report.reason,
+            "borrowed:wet_worker:1 did not arrive (~arrival_timeout) and its replan has no plan without it");
   // held, not failed, for the re-coordination
   EXPECT_FALSE(io->sawState("failed"));
   EXPECT_GE(io->firstDetail("step 2: holding the robots for the mediator's re-coordination (reported: "), 0.0);
@@ -1453,10 +1454,10 @@ TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinated
 TEST_F(ExecutorTest, AHoldForTheMediatorIsBounded)
 {
   s.arrival_timeout_s = 5.0;
-  s.recoordination_timeout_s = 40.0;
+  s.recoord_timeout_s = 40.0;
   io->addRobot("w1", 1, 1);
-  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "borrowed:wet_worker:1", 1, 2) },
-                     { commit("borrow", "wet_worker", 1, 1) }));
+  io->offerPlan(
+      plan(3, { mv(0, "w1", 2, 1), mv(1, "borrowed:wet_worker:1", 1, 2) }, { commit("borrow", "wet_worker", 1, 1) }));
   io->on_replan = [](const ReplanRequest&) {
     ReplanReply r;
     r.error = "team1: no plan within 12 steps under the commitments";
@@ -1486,8 +1487,8 @@ TEST_F(ExecutorTest, ARefusedReportOrAFailedRecoordinationFailsTheTeam)
     SetUp();
     s.arrival_timeout_s = 5.0;
     io->addRobot("w1", 1, 1);
-    io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "borrowed:wet_worker:1", 1, 2) },
-                       { commit("borrow", "wet_worker", 1, 1) }));
+    io->offerPlan(
+        plan(3, { mv(0, "w1", 2, 1), mv(1, "borrowed:wet_worker:1", 1, 2) }, { commit("borrow", "wet_worker", 1, 1) }));
     io->on_replan = [variant](const ReplanRequest&) {
       ReplanReply r;
       r.error = variant == 2 ? "no answer from /team1/replan within 180 s (~replan_timeout)" : "team1: no plan";
@@ -1533,7 +1534,8 @@ TEST_F(ExecutorTest, EveryTeamHoldsAtTheBoundaryOfSAndTakesItsNewPlan)
   io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w2", 4, 1) }));
   io->at(0.2, [&] { io->mediator = "recoordinating from step 2: team team2 cannot keep borrow 1 wet_worker …"; });
   io->at(40.0, [&] {
-    io->offerPlan(plan(5, { mv(2, "w1", 1, 2), mv(2, "w2", 2, 1), mv(3, "w2", 1, 1), lendAct(4, "w2"), mv(4, "w1", 2, 2) },
+    io->offerPlan(plan(5,
+                       { mv(2, "w1", 1, 2), mv(2, "w2", 2, 1), mv(3, "w2", 1, 1), lendAct(4, "w2"), mv(4, "w1", 2, 2) },
                        { commit("lend", "wet_worker", 1, 4) }, { { "w1", "wet_worker" }, { "w2", "wet_worker" } }));
     io->mediator = "recoordinated from step 2: global makespan 7, 1 transfer(s) (0 kept); …";
   });
@@ -1545,7 +1547,8 @@ TEST_F(ExecutorTest, EveryTeamHoldsAtTheBoundaryOfSAndTakesItsNewPlan)
   EXPECT_EQ(io->robot("w1").sent[2].to, makeCell(1, 2));
   EXPECT_EQ(io->robot("w1").sent[3].to, makeCell(2, 2));
   EXPECT_EQ(io->robot("w2").sent.size(), 2u);  // not its old step-3 move
-  EXPECT_GE(io->firstDetail("step 2: holding the robots for the mediator's re-coordination (recoordinating from step 2"),
+  EXPECT_GE(io->firstDetail(
+                "step 2: holding the robots for the mediator's re-coordination (recoordinating from step 2"),
             0.0);
   EXPECT_TRUE(contains(out.detail, "re-coordinated from step 2 at step 2")) << out.detail;
   ASSERT_EQ(io->transfers.size(), 1u);

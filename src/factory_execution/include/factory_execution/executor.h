@@ -44,7 +44,7 @@ struct ExecutorSettings
   int max_replans = 2;                     // replans per run; 0 = never replan
   double replan_wait_s = 5.0;              // [s] wait for the `replan` service to exist
   double replan_timeout_s = 180.0;         // [s] wait for the `replan` answer
-  double recoordination_timeout_s = 300.0;  // [s] hold for the mediator's re-coordination; 0 = never report
+  double recoord_timeout_s = 300.0;        // [s] hold for the mediator's re-coordination; 0 = never report
   double poll_period_s = 0.02;             // [s] how often task states are polled
 };
 
@@ -131,7 +131,7 @@ struct ReplanRequest
 struct ReplanReply
 {
   bool ok = false;
-  std::string error;  // why not: no service, no answer in time, the planner's reason
+  std::string error;              // why not: no service, no answer in time, the planner's reason
   bool planner_answered = false;  // !ok: the planner answered that it has no plan (not a lost call)
   PlanData plan;
 };
@@ -140,9 +140,9 @@ struct ReplanReply
 // nothing private, no cell, no plan (docs/coordination.md).
 struct BrokenReport
 {
-  int step = 0;                          // the step the team is held at
-  std::vector<Commitment> commitments;   // those it can no longer keep
-  std::string reason;                    // one line
+  int step = 0;                         // the step the team is held at
+  std::vector<Commitment> commitments;  // those it can no longer keep
+  std::string reason;                   // one line
 };
 struct ReportReply
 {
