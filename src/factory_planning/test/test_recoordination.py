@@ -14,7 +14,8 @@ import yaml
 from factory_planning.mediator import (Assignment, Mediator, MediatorError, NoCollaboration,
                                        PublicFactory, recoordinate)
 from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, AnswerCache, Commitment, Query
-from factory_planning.recoordination import initial_state, kept_commitments, state_at
+from factory_planning.recoordination import (ReportError, check_report, initial_state,
+                                             kept_commitments, pick_step, state_at)
 from factory_planning.scenario import (TransferSpec, load_scenario, parse_scenario_text,
                                        public_view, team_view)
 from factory_planning.team_host import ReplanRobot, TeamPlannerHost
@@ -260,3 +261,34 @@ def test_no_plan_from_s_is_no_collaboration():
                "teams": {"lender": {"makespan": 12}, "borrower": {"makespan": 12}}}
     with pytest.raises(NoCollaboration):
         recoordinate(public, {t.name: t for t in teams}, summary, 5, "borrower", [])
+
+
+def test_s_is_the_reported_step_or_a_lead_after_the_latest_running_team():
+    makespans = {"a": 10, "b": 12, "c": 4}
+    # b at 5 is the latest running team: s = 5 + 2; c is done (4 of 4) and does not count
+    assert pick_step(3, "a", {"a": 3, "b": 5, "c": 4}, makespans) == 7
+    # the reporter's own step counts as reported, not with the lead
+    assert pick_step(6, "a", {"a": 6, "b": 2}, makespans) == 6
+    assert pick_step(6, "a", {"a": 6, "b": 5}, makespans, lead=3) == 8
+    assert pick_step(2, "a", {}, makespans) == 2            # no step heard: the reported one
+
+
+@pytest.mark.parametrize("team, step, commitments, reason, match", [
+    ("nobody", 1, [], "x", "team nobody is not one of"),
+    ("needy", -1, [], "x", "step -1 is outside 0..24"),
+    ("needy", 25, [], "x", "step 25 is outside"),
+    ("needy", True, [], "x", "step True"),
+    ("needy", 1, [Commitment("steal", "wet_worker", 1, 2)], "x", "not a lend or borrow"),
+    ("needy", 1, [Commitment(BORROW, "wet_worker", 0, 2)], "x", "at least one robot"),
+    ("needy", 1, [Commitment(BORROW, "wet_worker", 1, 99)], "x", "at a step in 0..24"),
+    ("needy", 1, [], "y" * 10000, "the reason is not text"),
+])
+def test_a_bad_report_is_refused_on_one_line(team, step, commitments, reason, match):
+    with pytest.raises(ReportError, match=match) as err:
+        check_report(["needy", "quick", "steady"], 24, team, step, commitments, reason)
+    assert "\n" not in str(err.value)
+
+
+def test_a_good_report_keeps_one_line_of_reason():
+    assert check_report(["needy"], 24, "needy", 1, [Commitment(BORROW, "wet_worker", 1, 1)],
+                        "lost\nrobot") == ("needy", 1, "lost\\nrobot")   # escaped: one line

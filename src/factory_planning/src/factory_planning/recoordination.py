@@ -19,6 +19,8 @@ from __future__ import annotations
 
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
 
+from factory_planning import limits
+from factory_planning.inputs import one_line
 from factory_planning.instance import RobotState, TeamState
 from factory_planning.plan_schema import borrowed_arrivals, parse_borrowed
 from factory_planning.protocol import BORROW, LEND, Commitment
@@ -133,3 +135,43 @@ def under_way(transfers: Sequence[Mapping[str, Any]], from_step: int,
     return [dict(t) for t in transfers if t["lend_step"] < from_step
             and (t["to"], BORROW, t["type"], t["arrive_step"]) not in broken_keys
             and (t["from"], LEND, t["type"], t["lend_step"]) not in broken_keys]
+
+
+DEFAULT_LEAD = 2       # [steps] between the latest step a team has reached and s
+
+
+class ReportError(ValueError):
+    """A report_broken request refused before any work (one line)."""
+
+
+def check_report(teams: Sequence[str], max_makespan: int, team: Any, step: Any,
+                 commitments: Sequence[Commitment], reason: Any) -> Tuple[str, int, str]:
+    """A team's report of broken commitments, checked at the boundary: a known team, a step in
+    0..max_makespan, commitments of kinds lend/borrow within the horizon (at most
+    MAX_COMMITMENTS), a reason of bounded length (made one line). Returns (team, step,
+    reason)."""
+    if team not in teams:
+        raise ReportError(f"team {one_line(team, 60)} is not one of {', '.join(teams)}")
+    if isinstance(step, bool) or not isinstance(step, int) or not 0 <= step <= max_makespan:
+        raise ReportError(f"step {one_line(step, 20)} is outside 0..{max_makespan}")
+    if len(commitments) > limits.MAX_COMMITMENTS:
+        raise ReportError(f"{len(commitments)} commitments (limit {limits.MAX_COMMITMENTS})")
+    for c in commitments:
+        if c.kind not in (LEND, BORROW) or not 0 <= c.step <= max_makespan or c.count < 1:
+            raise ReportError(f"commitment {c}: not a lend or borrow of at least one robot at "
+                              f"a step in 0..{max_makespan}")
+    if not isinstance(reason, str) or len(reason) > 8 * limits.MAX_NAME_LENGTH:
+        raise ReportError(f"the reason is not text of at most {8 * limits.MAX_NAME_LENGTH} "
+                          "characters")
+    return team, step, one_line(reason, 300)
+
+
+def pick_step(reported: int, reporter: str, steps: Mapping[str, int],
+              makespans: Mapping[str, int], lead: int = DEFAULT_LEAD) -> int:
+    """The step s a re-coordination starts from (docs/coordination.md): the reported step, or
+    `lead` steps after the latest step another team still running has reached (a team whose
+    plan ends by its step is done), whichever is later. Every running executor holds at the
+    boundary of s; the lead covers the report's travel."""
+    reached = [s for team, s in steps.items()
+               if team != reporter and s < makespans.get(team, 0)]
+    return max([reported] + [s + lead for s in reached])
