@@ -32,6 +32,7 @@ if(CATKIN_ENABLE_TESTING)
     test/ar_localization_restart_check
     test/privacy_check
     test/recoordination_check
+    test/recoordination_fails_check
     test/team_planner_check
     test/transport_loss_check
     test/workspace_publisher_check
@@ -59,6 +60,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/obstacle_detector_tf.test)
   add_rostest(test/privacy.test)
   add_rostest(test/recoordination.test)
+  add_rostest(test/recoordination_fails.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/transport_loss.test)
   add_rostest(test/workspace_publisher.test)
