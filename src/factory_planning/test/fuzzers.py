@@ -795,12 +795,20 @@ class ServiceHarness(Harness):
         from factory_msgs.srv import ReplanRequest
         kind = rng.choice(["query"] * 6 + ["assign"] * 2 + ["replan"] * 2 + ["obstacles"])
         if kind == "query":
+            # one batch in five is a re-coordination's: from a step s, with kept commitments
+            since = self.number(rng, 1, self.k) if rng.random() < 0.2 else 0
             queries = [Query(kind=rng.choice((1, 1, 2, 3, 0, 4, 255)),
                              horizon=self.number(rng, 0, self.k),
                              robot_type=self.text(rng, ["wet_worker"]),
-                             count=self.number(rng, 1, 2), step=self.number(rng, 0, self.k))
+                             count=self.number(rng, 1, 2), step=self.number(rng, 0, self.k),
+                             from_step=since if rng.random() < 0.9 else self.number(rng, 0,
+                                                                                    self.k))
                        for _ in range(rng.randint(0, 4))]
-            return kind, queries
+            kept = [Commitment(kind=self.text(rng, ["borrow", "lend"]),
+                               robot_type=self.text(rng, ["wet_worker"]),
+                               count=self.number(rng, 1, 1), step=self.number(rng, 0, self.k))
+                    for _ in range(rng.choice((0, 0, 0, 1)) if since else 0)]
+            return kind, (queries, kept)
         if kind == "assign":
             commitments = [Commitment(kind=self.text(rng, ["lend", "borrow"]),
                                       robot_type=self.text(rng, ["wet_worker"]),
@@ -840,12 +848,16 @@ class ServiceHarness(Harness):
         before = self.state()
         try:
             if kind == "query":
-                queries = queries_from_msgs(request)
-                answers, error = self.host.handle_query(queries)
+                queries = queries_from_msgs(request[0])
+                answers, error = self.host.handle_query(queries,
+                                                        commitments_from_msgs(request[1]))
                 if error:
                     return self._refused(error, before)
                 if self.host.perceived:
                     return ACCEPTED, "answered (obstacles perceived: not compared)"
+                if any(q.from_step for q in queries):
+                    # from the team's state at s: the reference planner has no such state
+                    return ACCEPTED, f"{len(answers)} answers from step {queries[0].from_step}"
                 for query, answer in zip(queries, answers):
                     if query not in self.answers:
                         self.answers[query] = self.reference.answer(query)

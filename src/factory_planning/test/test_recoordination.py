@@ -172,6 +172,18 @@ def test_queries_from_different_steps_are_never_compared():
     assert cache.lookup(Query(Q3, 9, "x", 1, 6)) is None
 
 
+def test_a_step_before_the_plan_in_use_is_refused(factory):
+    _, hosts, _, _ = factory
+    steady = hosts["steady"]
+    base = steady.base
+    try:
+        steady.base = (5, base[1], [])
+        answers, error = steady.handle_query([Query(Q1, 10, from_step=4)])
+        assert answers == [] and "from_step 4 is before step 5" in error
+    finally:
+        steady.base = base
+
+
 def test_a_batch_from_two_steps_or_kept_without_a_step_is_refused(factory):
     _, hosts, _, _ = factory
     steady = hosts["steady"]

@@ -124,6 +124,11 @@ class TeamPlannerHost:
         if self.held is not None and self.held[0] <= step:
             return self.held[1]
         base_step, base_state, actions = self.base
+        if step < (self.held[0] if self.held is not None else base_step):
+            raise RequestError(f"from_step {step} is before step "
+                               f"{self.held[0] if self.held is not None else base_step}, where "
+                               "the team is held or its plan in use starts: the team's state "
+                               "there is history")
         return state_at(self.team, self.scenario.robot_types, base_step, base_state, actions,
                         self.commitments, step)
 
