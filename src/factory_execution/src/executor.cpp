@@ -698,6 +698,17 @@ Executor::Next Executor::boundary(int t)
 
 Executor::Next Executor::takeOfferedPlan(int t)
 {
+  if (pending_from_ >= 0 && t >= pending_from_)
+  {
+    const int from = pending_from_;
+    pending_from_ = -1;
+    const std::string problem = adoptRecoordinated(pending_, t, from);
+    if (!problem.empty())
+    {
+      fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem);
+      return Next::FAILED;
+    }
+  }
   PlanData p;
   if (!io_.takePlan(p))
     return Next::GO;
@@ -707,13 +718,25 @@ Executor::Next Executor::takeOfferedPlan(int t)
     return Next::GO;
   }
   // A plan of the mediator's re-coordination (its status says so) changes the commitments on
-  // purpose; it may come before the boundary of s, since it starts at s.
+  // purpose. It may come before the boundary of s: it starts from the state the old plan
+  // reaches at s, so the old plan runs until s and the new one is taken there.
   const std::string ms = io_.mediatorStatus();
   int from = statusStep(ms, RECOORDINATED);
   if (from < 0)
     from = statusStep(ms, RECOORDINATING);
-  if (from >= t)
+  if (from > t)
   {
+    pending_ = p;
+    pending_from_ = from;
+    io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": a re-coordinated plan from step " +
+                                std::to_string(from) + " arrived; it is taken at step " + std::to_string(from));
+    if (startsWith(ms, RECOORDINATED))
+      recoordination_seen_ = ms;
+    return Next::GO;
+  }
+  if (from == t)
+  {
+    pending_from_ = -1;
     const std::string problem = adoptRecoordinated(p, t, from);
     if (!problem.empty())
     {
@@ -1555,6 +1578,12 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
     {
       offered = p;
       have_plan = true;
+    }
+    if (!have_plan && pending_from_ >= 0)
+    {
+      offered = pending_;  // taken before this boundary, for the step this team holds at
+      have_plan = true;
+      pending_from_ = -1;
     }
     const int s = statusStep(ms, RECOORDINATED);
     if (s >= 0 && ms != before && released_at < 0)

@@ -1578,3 +1578,25 @@ TEST_F(ExecutorTest, ATeamPastTheRecoordinationStepKeepsItsPlan)
   }();
   EXPECT_EQ(io->robot("w1").sent.back().to, makeCell(5, 1));
 }
+
+// The re-coordination is done before this team reaches s: its new plan starts from the state the
+// old plan reaches at s, so the old plan runs up to s and the new one is taken there.
+TEST_F(ExecutorTest, ARecoordinatedPlanThatComesBeforeSIsTakenAtS)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(
+      plan(5, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1), mv(4, "w1", 5, 2) }));
+  io->at(0.5, [&] {
+    io->offerPlan(plan(5, { mv(3, "w1", 4, 2), mv(4, "w1", 3, 2) }));  // from (4,1), where the old plan is at 3
+    io->mediator = "recoordinated from step 3: global makespan 5, 1 transfer(s) (0 kept); …";
+  });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  const auto& sent = io->robot("w1").sent;
+  ASSERT_EQ(sent.size(), 5u);
+  EXPECT_EQ(sent[1].to, makeCell(3, 1));  // the old plan's steps 1 and 2 still ran
+  EXPECT_EQ(sent[2].to, makeCell(4, 1));
+  EXPECT_EQ(sent[3].to, makeCell(4, 2));  // the new plan from step 3
+  EXPECT_EQ(sent[4].to, makeCell(3, 2));
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 3 at step 3")) << out.detail;
+}

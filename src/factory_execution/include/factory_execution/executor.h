@@ -389,6 +389,8 @@ private:
   double run_start_ = 0.0;
   std::string last_state_, last_detail_;
   std::string recoordination_seen_;  // the mediator's last `recoordinat…` status acted on
+  PlanData pending_;                 // a re-coordinated plan from a later step s, taken at s
+  int pending_from_ = -1;            // its s; -1: none
   int recoordinations_ = 0;
 };
 
