@@ -310,7 +310,9 @@ bool Executor::waitForStart(PlanData& plan)
       fail(0, "not started: mediator reports " + ms, false);
       return false;
     }
-    if (got && (!mediator || startsWith(ms, "done")) && !ready)
+    // after a re-coordination the mediator's latched status says so instead of "done" (a
+    // restarted executor starts on it)
+    if (got && (!mediator || startsWith(ms, "done") || startsWith(ms, RECOORDINATED)) && !ready)
     {
       ready = true;
       ready_at = io_.now();

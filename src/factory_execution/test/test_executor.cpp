@@ -1600,3 +1600,19 @@ TEST_F(ExecutorTest, ARecoordinatedPlanThatComesBeforeSIsTakenAtS)
   EXPECT_EQ(sent[4].to, makeCell(3, 2));
   EXPECT_TRUE(contains(out.detail, "re-coordinated from step 3 at step 3")) << out.detail;
 }
+
+// A start (a restarted executor) after a re-coordination: the mediator's latched status says
+// `recoordinated from step s`, which is a start signal like `done`; `recoordinating` is not.
+TEST_F(ExecutorTest, TheStatusAfterARecoordinationIsAStartSignal)
+{
+  s.start_mode = "mediator";
+  s.start_timeout_s = 30.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
+  io->mediator = "recoordinating from step 4: team team2 cannot keep …";
+  io->at(10.0, [&] { io->mediator = "recoordinated from step 4: global makespan 9, 1 transfer(s) (0 kept); …"; });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_GE(io->robot("w1").sent.size(), 1u);
+  EXPECT_GE(io->clock(), 10.0);  // not started on `recoordinating`
+}
