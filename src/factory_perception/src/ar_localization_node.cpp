@@ -150,29 +150,7 @@ private:
 
   void readParams()
   {
-    // Read once and deleted, as every team node does (docs/security.md); kept in the node's run
-    // store, where a respawned node finds it (docs/reliability.md).
-    std::unique_ptr<factory_geometry::RunStore> store;
-    try
-    {
-      store.reset(new factory_geometry::RunStore(factory_geometry::defaultRunStoreRoot(),
-                                                 ros::param::param<std::string>("/run_id", ""),
-                                                 ros::this_node::getName()));
-    }
-    catch (const factory_geometry::RunStoreError& e)
-    {
-      ROS_WARN("%s: no share kept for a restart: %s", ros::this_node::getName().c_str(), e.what());
-    }
-    std::string given;
-    const bool have = pnh_.getParam("scenario_yaml", given);
-    pnh_.deleteParam("scenario_yaml");
-    const KeptShare share = keepShare(have ? &given : nullptr, store.get(), pnh_.resolveName("scenario_yaml"));
-    if (!share.warning.empty())
-      ROS_WARN("%s: %s", ros::this_node::getName().c_str(), share.warning.c_str());
-    if (share.from_store)
-      ROS_WARN("%s: restarted: its share of the scenario read back from %s", ros::this_node::getName().c_str(),
-               store->path().c_str());
-    share_ = parseTeamWorkspace(share.text, pnh_.resolveName("scenario_yaml"), "");
+    share_ = parseTeamWorkspace(readKeptShare(pnh_), pnh_.resolveName("scenario_yaml"), "");
     team_ = share_.team;
     prefix_ = team_ + "/ar_localization";
     map_frame_ = param<std::string>("map_frame", "map");

@@ -6,6 +6,7 @@
 // `obstacle_markers` (MarkerArray) and `diagnostics`. No PCL header here. See
 // docs/perception.md for the parameters.
 #include <factory_perception/cloud_msg.h>
+#include <factory_perception/node_util.h>
 #include <factory_perception/obstacle_detector.h>
 #include <factory_perception/team_workspace.h>
 
@@ -52,31 +53,9 @@ public:
   // "" when ready, else the one line to log FATAL (nothing is advertised before).
   std::string setUp()
   {
-    // The share is deleted from the parameter server once read and kept in the node's run store,
-    // where a respawned detector finds it (docs/reliability.md).
-    std::unique_ptr<factory_geometry::RunStore> store;
     try
     {
-      store.reset(new factory_geometry::RunStore(factory_geometry::defaultRunStoreRoot(),
-                                                 ros::param::param<std::string>("/run_id", ""),
-                                                 ros::this_node::getName()));
-    }
-    catch (const factory_geometry::RunStoreError& e)
-    {
-      ROS_WARN("%s: no share kept for a restart: %s", ros::this_node::getName().c_str(), e.what());
-    }
-    std::string given;
-    const bool have = pnh_.getParam("scenario_yaml", given);
-    pnh_.deleteParam("scenario_yaml");  // no workspace stays on the parameter server
-    try
-    {
-      const KeptShare share = keepShare(have ? &given : nullptr, store.get(), pnh_.resolveName("scenario_yaml"));
-      if (!share.warning.empty())
-        ROS_WARN("%s: %s", ros::this_node::getName().c_str(), share.warning.c_str());
-      if (share.from_store)
-        ROS_WARN("%s: restarted: its share of the scenario read back from %s", ros::this_node::getName().c_str(),
-                 store->path().c_str());
-      workspace_ = parseTeamWorkspace(share.text, pnh_.resolveName("scenario_yaml"), "");
+      workspace_ = parseTeamWorkspace(readKeptShare(pnh_), pnh_.resolveName("scenario_yaml"), "");
     }
     catch (const WorkspaceError& e)
     {
