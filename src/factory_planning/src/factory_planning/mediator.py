@@ -410,22 +410,10 @@ class Mediator:
         commitments = coordination.commitments(self.factory)
         self.progress(f"assigning: global makespan {coordination.makespan}")
 
-        def assign(team: str) -> Assignment:
-            try:
-                reply = self.clients[team].assign(commitments[team], coordination.makespan)
-            except Exception as err:
-                raise MediatorError(f"team {team} could not plan its commitments "
-                                    f"{'; '.join(map(str, commitments[team])) or 'none'}: "
-                                    f"{err}") from None
-            if (not isinstance(reply, Assignment) or isinstance(reply.makespan, bool)
-                    or not isinstance(reply.makespan, int)
-                    or not 0 <= reply.makespan <= coordination.makespan):
-                raise MediatorError(f"team {team} answered its commitments with makespan "
-                                    f"{describe(getattr(reply, 'makespan', reply))}; the "
-                                    f"global makespan is {coordination.makespan}")
-            return reply
-
-        replies = self._parallel({team: (lambda t=team: assign(t)) for team in self.factory.teams})
+        replies = self._parallel({
+            team: (lambda t=team: checked_assign(self.clients[t], t, commitments[t],
+                                                 coordination.makespan))
+            for team in self.factory.teams})
         self.stats.t_local_s = time.monotonic() - started
         local = [getattr(client, "last_cpu_s", None) for client in self.clients.values()]
         self.stats.distributed_local_s = None if None in local else max(local)
@@ -447,6 +435,25 @@ class Mediator:
 
     def close(self) -> None:
         self.pool.shutdown(wait=True)
+
+
+def checked_assign(client: TeamClient, team: str, commitments: Sequence[Commitment],
+                   horizon: int, from_step: int = 0) -> Assignment:
+    """`client.assign`, its failure and a makespan outside from_step..horizon each raised as a
+    MediatorError naming the team and its commitments."""
+    where = f" from step {from_step}" if from_step else ""
+    try:
+        reply = client.assign(commitments, horizon)
+    except Exception as err:
+        raise MediatorError(f"team {team} could not plan its commitments{where} "
+                            f"({'; '.join(map(str, commitments)) or 'none'}): {err}") from None
+    if (not isinstance(reply, Assignment) or isinstance(reply.makespan, bool)
+            or not isinstance(reply.makespan, int)
+            or not from_step <= reply.makespan <= horizon):
+        raise MediatorError(f"team {team} answered its commitments{where} with makespan "
+                            f"{describe(getattr(reply, 'makespan', reply))}; the global "
+                            f"makespan is {horizon}")
+    return reply
 
 
 class TransferRelay:
@@ -552,23 +559,10 @@ def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
         progress(f"re-coordinated from step {s}: global makespan {coordination.makespan}; "
                  f"assigning {', '.join(affected)}")
 
-        def assign(team: str) -> Assignment:
-            try:
-                reply = wrapped[working.index(team)].assign(commitments[team],
-                                                            coordination.makespan)
-            except Exception as err:
-                raise MediatorError(f"team {team} could not plan its commitments from step "
-                                    f"{s} ({'; '.join(map(str, commitments[team])) or 'none'})"
-                                    f": {err}") from None
-            if (not isinstance(reply, Assignment) or isinstance(reply.makespan, bool)
-                    or not isinstance(reply.makespan, int)
-                    or not s <= reply.makespan <= coordination.makespan):
-                raise MediatorError(f"team {team} answered its commitments from step {s} with "
-                                    f"makespan {describe(getattr(reply, 'makespan', reply))}; "
-                                    f"the global makespan is {coordination.makespan}")
-            return reply
-
-        replies = mediator._parallel({t: (lambda t=t: assign(t)) for t in affected})
+        replies = mediator._parallel({
+            t: (lambda t=t: checked_assign(wrapped[working.index(t)], t, commitments[t],
+                                           coordination.makespan, from_step=s))
+            for t in affected})
     finally:
         mediator.close()
     transfers = stay + [{"from": i, "to": j, "type": x, "count": u, "lend_step": l,
