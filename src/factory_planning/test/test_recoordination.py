@@ -14,8 +14,9 @@ import yaml
 from factory_planning.mediator import (Assignment, Mediator, MediatorError, NoCollaboration,
                                        PublicFactory, recoordinate)
 from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, AnswerCache, Commitment, Query
-from factory_planning.recoordination import (ReportError, check_report, initial_state,
-                                             kept_commitments, pick_step, state_at)
+from factory_planning.recoordination import (BrokenReport, ReportError, ReportQueue,
+                                             check_report, initial_state, kept_commitments,
+                                             pick_step, state_at)
 from factory_planning.scenario import (TransferSpec, load_scenario, parse_scenario_text,
                                        public_view, team_view)
 from factory_planning.team_host import ReplanRobot, TeamPlannerHost
@@ -304,3 +305,128 @@ def test_a_bad_report_is_refused_on_one_line(team, step, commitments, reason, ma
 def test_a_good_report_keeps_one_line_of_reason():
     assert check_report(["needy"], 24, "needy", 1, [Commitment(BORROW, "wet_worker", 1, 1)],
                         "lost\nrobot") == ("needy", 1, "lost\\nrobot")   # escaped: one line
+
+
+# -- more than one report: queued, served by the next re-coordination, bounded per run --------
+
+def report(team: str, step: int = 3) -> BrokenReport:
+    return BrokenReport(team, step, (Commitment(BORROW, "x", 1, step),), "lost")
+
+
+def test_a_report_during_a_recoordination_is_queued_and_served_next():
+    queue = ReportQueue(limit=3)
+    assert queue.offer(report("a")) == ReportQueue.START
+    assert queue.offer(report("b", 4)) == ReportQueue.QUEUED
+    assert queue.offer(report("c")) == ReportQueue.QUEUED
+    assert queue.offer(report("b", 5)) == ReportQueue.QUEUED      # b's later report replaces
+    verdict, waiting = queue.finished(ok=True)
+    assert verdict == ReportQueue.START and queue.busy and queue.used == 2
+    assert [(r.team, r.step) for r in waiting] == [("c", 3), ("b", 5)]
+    assert queue.finished(ok=True) == ("", [])
+    assert not queue.busy and queue.used == 2
+
+
+def test_reports_beyond_the_limit_stop_the_run_naming_the_team():
+    queue = ReportQueue(limit=1)
+    assert queue.offer(report("a")) == ReportQueue.START
+    assert queue.offer(report("b")) == ReportQueue.QUEUED
+    verdict, waiting = queue.finished(ok=True)
+    assert verdict == ReportQueue.OVER_LIMIT and [r.team for r in waiting] == ["b"]
+    assert queue.offer(report("c")) == ReportQueue.OVER_LIMIT
+    assert ReportQueue(limit=0).offer(report("a")) == ReportQueue.OVER_LIMIT
+    # a restarted mediator counts the re-coordinations its run store kept
+    assert ReportQueue(limit=2, used=2).offer(report("a")) == ReportQueue.OVER_LIMIT
+
+
+def test_a_failed_recoordination_drops_the_queue():
+    queue = ReportQueue(limit=5)
+    queue.offer(report("a"))
+    queue.offer(report("b"))
+    assert queue.finished(ok=False) == ("", [])
+    assert not queue.busy and queue.used == 1
+
+
+@pytest.mark.parametrize("limit", [-1, True, 1.5, "3"])
+def test_a_bad_limit_is_refused(limit):
+    with pytest.raises(ValueError, match="max re-coordinations"):
+        ReportQueue(limit=limit)
+
+
+def test_a_report_names_its_team_and_commitments():
+    assert report("b", 4).why() == "team b cannot keep borrow 1 x at step 4: lost"
+
+
+def test_s_of_several_reports_leaves_every_reporter_out_of_the_lead():
+    makespans = {"a": 10, "b": 12, "c": 12}
+    # b reported too: its step is not counted with the lead, c (at 5) is
+    assert pick_step(4, ["a", "b"], {"a": 3, "b": 8, "c": 5}, makespans) == 7
+    assert pick_step(4, {"a", "b", "c"}, {"a": 3, "b": 8, "c": 5}, makespans) == 4
+
+
+def test_a_queued_report_is_served_with_its_own_broken_commitment_dropped():
+    # Two borrowers each lose the robot lent to them before s; the second report was queued
+    # behind the first. The first re-coordination (from 4, needy1 alone) keeps needy2's lost
+    # transfer as a fact; the next one (from 6) serves needy2: its broken borrow is dropped,
+    # it is asked from 6 and assigned with from_step 6.
+    teams = [ModelFromStep("lender", {"x": 3}, 6), ModelFromStep("needy1", {"x": 1}, 14),
+             ModelFromStep("needy2", {"x": 1}, 14)]
+    public = PublicFactory(name="model", max_makespan=20,
+                           transfer=TransferSpec(max_robots={"x": 2}, delay=1),
+                           teams=[t.name for t in teams])
+    summary = {"scenario": "model", "makespan": 12, "makespan_optimal": True,
+               "transfers": [{"from": "lender", "to": "needy1", "type": "x", "count": 1,
+                              "lend_step": 2, "arrive_step": 3},
+                             {"from": "lender", "to": "needy2", "type": "x", "count": 1,
+                              "lend_step": 3, "arrive_step": 7}],
+               "teams": {"lender": {"makespan": 12, "own_makespan": 2, "optimal": True},
+                         "needy1": {"makespan": 12, "own_makespan": 14, "optimal": True},
+                         "needy2": {"makespan": 12, "own_makespan": 14, "optimal": True}}}
+    clients = {t.name: t for t in teams}
+    queue = ReportQueue(limit=2)
+    first, second = (BrokenReport("needy1", 4, (Commitment(BORROW, "x", 1, 3),), "lost"),
+                     BrokenReport("needy2", 5, (Commitment(BORROW, "x", 1, 7),), "lost"))
+    assert queue.offer(first) == ReportQueue.START
+    assert queue.offer(second) == ReportQueue.QUEUED
+    one = recoordinate(public, clients, summary, 4, first.team, list(first.broken))
+    # needy2 was not a reporter yet: its transfer under way stays kept for it
+    assert all(k == [Commitment(BORROW, "x", 1, 7)] for k in clients["needy2"].kept_seen)
+    assert [(t["to"], t["lend_step"]) for t in one["transfers"] if t["lend_step"] < 4] == \
+        [("needy2", 3)]
+    verdict, waiting = queue.finished(ok=True)
+    assert verdict == ReportQueue.START and [r.team for r in waiting] == ["needy2"]
+    s = pick_step(max(r.step for r in waiting), [r.team for r in waiting],
+                  {"lender": 2, "needy1": 4, "needy2": 5},
+                  {t: v["makespan"] for t, v in one["teams"].items()})
+    assert s == 6                                    # needy1 at 4 + the lead
+    for t in teams:
+        t.kept_seen.clear()
+        t.assigned = None
+    two = recoordinate(public, clients, one, s, waiting[0].team, list(waiting[0].broken))
+    assert two["from_step"] == 6 and two["recoordinated"]["team"] == "needy2"
+    assert clients["needy2"].kept_seen and all(k == [] for k in clients["needy2"].kept_seen)
+    assert clients["needy2"].assigned[2] == 6
+    assert not [t for t in two["transfers"] if t["to"] == "needy2" and t["lend_step"] == 3]
+    assert queue.finished(ok=True) == ("", [])
+
+
+def test_queued_reports_of_two_teams_are_served_by_one_recoordination():
+    teams = [ModelFromStep("lender", {"x": 3}, 6), ModelFromStep("needy1", {"x": 1}, 14),
+             ModelFromStep("needy2", {"x": 1}, 14)]
+    public = PublicFactory(name="model", max_makespan=20,
+                           transfer=TransferSpec(max_robots={"x": 2}, delay=1),
+                           teams=[t.name for t in teams])
+    summary = {"scenario": "model", "makespan": 12,
+               "transfers": [{"from": "lender", "to": "needy1", "type": "x", "count": 1,
+                              "lend_step": 2, "arrive_step": 3},
+                             {"from": "lender", "to": "needy2", "type": "x", "count": 1,
+                              "lend_step": 3, "arrive_step": 5}],
+               "teams": {"lender": {"makespan": 12}, "needy1": {"makespan": 12},
+                         "needy2": {"makespan": 12}}}
+    clients = {t.name: t for t in teams}
+    new = recoordinate(public, clients, summary, 6, "needy1", [Commitment(BORROW, "x", 1, 3)],
+                       also={"needy2": [Commitment(BORROW, "x", 1, 5)]})
+    # both lost transfers are dropped, both reporters assigned from 6
+    assert not [t for t in new["transfers"] if t["lend_step"] < 6]
+    assert {"needy1", "needy2"} <= set(new["recoordinated"]["assigned"])
+    assert set(new["recoordinated"]["reporters"]) == {"needy1", "needy2"}
+    assert clients["needy1"].assigned[2] == 6 and clients["needy2"].assigned[2] == 6

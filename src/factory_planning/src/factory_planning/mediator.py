@@ -28,7 +28,7 @@ from __future__ import annotations
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Mapping, Optional, Protocol, Sequence, Tuple
 
 from factory_planning import limits
 from factory_planning.assembly import borrowed_slots
@@ -523,8 +523,8 @@ def team_commitments(factory: PublicFactory, transfers: Sequence[Dict[str, Any]]
 
 def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
                  summary: Dict[str, Any], from_step: int, reporter: str,
-                 broken: Sequence[Commitment], progress: Optional[Progress] = None
-                 ) -> Dict[str, Any]:
+                 broken: Sequence[Commitment], progress: Optional[Progress] = None,
+                 also: Optional[Mapping[str, Sequence[Commitment]]] = None) -> Dict[str, Any]:
     """Re-coordination from step s = `from_step` after `reporter` reported it cannot keep
     `broken` (docs/coordination.md). The teams still working at s (the reporter, and every team
     whose plan ends after s) are asked again, from their own states at s; transfers under way at
@@ -533,13 +533,16 @@ def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
     assigned them with `from_step` s. Returns the new summary: the kept and new transfers, the
     new makespans (the others' unchanged), `from_step` s, and `makespan_optimal` meaning optimal
     for the remaining problem from s under the kept transfers. Raises NoCollaboration or
-    MediatorError naming the team."""
+    MediatorError naming the team. `also`: further reporting teams served by the same
+    re-coordination (reports queued while another was under way), each with what it cannot
+    keep; they are treated as the reporter is."""
     from factory_planning.recoordination import kept_commitments, under_way
 
     s = from_step
-    pairs = [(reporter, c) for c in broken]
+    reporters = {reporter: list(broken), **{t: list(c) for t, c in (also or {}).items()}}
+    pairs = [(team, c) for team, cs in reporters.items() for c in cs]
     teams = summary["teams"]
-    working = [t for t in factory.teams if t == reporter or teams[t]["makespan"] > s]
+    working = [t for t in factory.teams if t in reporters or teams[t]["makespan"] > s]
     kept = kept_commitments(summary["transfers"], s, pairs)
     stay = under_way(summary["transfers"], s, pairs)
     old = team_commitments(factory, summary["transfers"])
@@ -552,7 +555,7 @@ def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
         new = coordination.commitments(sub)
         commitments = {t: sorted(kept.get(t, []) + new[t]) for t in working}
         # a team whose commitments from s on stay the same keeps its plan
-        affected = [t for t in working if t == reporter or sorted(
+        affected = [t for t in working if t in reporters or sorted(
             c for c in old[t] if c.step > s or (c.kind == LEND and c.step >= s)) !=
             commitments[t]]
         progress = progress or (lambda message: None)
@@ -579,6 +582,8 @@ def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
             "teams": new_teams,
             "recoordinated": {"from_step": s, "team": reporter,
                               "broken": [str(c) for c in broken],
+                              "reporters": {team: [str(c) for c in cs]
+                                            for team, cs in reporters.items()},
                               "kept_transfers": len(stay), "assigned": affected,
                               "new_transfers": len(coordination.transfers)},
             "stats": mediator.stats.to_dict()}

@@ -17,7 +17,9 @@ own kept commitments, and receives yes/no answers.
 """
 from __future__ import annotations
 
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
+from dataclasses import dataclass
+from typing import (Any, Collection, Dict, Iterable, List, Mapping, Optional, Sequence, Set,
+                    Tuple, Union)
 
 from factory_planning import limits
 from factory_planning.inputs import one_line
@@ -166,12 +168,75 @@ def check_report(teams: Sequence[str], max_makespan: int, team: Any, step: Any,
     return team, step, one_line(reason, 300)
 
 
-def pick_step(reported: int, reporter: str, steps: Mapping[str, int],
+def pick_step(reported: int, reporter: Union[str, Collection[str]], steps: Mapping[str, int],
               makespans: Mapping[str, int], lead: int = DEFAULT_LEAD) -> int:
     """The step s a re-coordination starts from (docs/coordination.md): the reported step, or
     `lead` steps after the latest step another team still running has reached (a team whose
     plan ends by its step is done), whichever is later. Every running executor holds at the
-    boundary of s; the lead covers the report's travel."""
+    boundary of s; the lead covers the report's travel. Several reports at once: `reported`
+    is the latest of their steps and `reporter` the set of their teams."""
+    reporters = {reporter} if isinstance(reporter, str) else set(reporter)
     reached = [s for team, s in steps.items()
-               if team != reporter and s < makespans.get(team, 0)]
+               if team not in reporters and s < makespans.get(team, 0)]
     return max([reported] + [s + lead for s in reached])
+
+
+DEFAULT_MAX_RECOORDINATIONS = 3    # per run (~max_recoordinations)
+
+
+@dataclass(frozen=True)
+class BrokenReport:
+    """A checked report_broken: the team, the step it is held at, what it cannot keep, why."""
+    team: str
+    step: int
+    broken: Tuple[Commitment, ...]
+    reason: str
+
+    def why(self) -> str:
+        return (f"team {self.team} cannot keep "
+                f"{'; '.join(map(str, self.broken)) or 'its commitments'}: {self.reason}")
+
+
+class ReportQueue:
+    """Which report a re-coordination serves (docs/coordination.md, "More than one report"):
+    one re-coordination at a time; a report that arrives while one is under way is queued (a
+    later report of the same team replaces its queued one) and its team holds; when the current
+    one has assigned, every queued report is served by one re-coordination from a new s. At
+    most `limit` re-coordinations per run: a report beyond is refused with `over_limit`, and
+    the run stops with a report naming the team. Not thread-safe (the node holds a lock)."""
+
+    START, QUEUED, OVER_LIMIT = "start", "queued", "over_limit"
+
+    def __init__(self, limit: int = DEFAULT_MAX_RECOORDINATIONS, used: int = 0):
+        if isinstance(limit, bool) or not isinstance(limit, int) or limit < 0:
+            raise ValueError(f"max re-coordinations {limit!r}: use a whole number >= 0")
+        self.limit = limit
+        self.used = used           # re-coordinations started in this run
+        self.busy = False
+        self.queued: List[BrokenReport] = []
+
+    def offer(self, report: BrokenReport) -> str:
+        """START: re-coordinate now (counted); QUEUED: after the current one; OVER_LIMIT: the
+        run has used its `limit` re-coordinations."""
+        if self.busy:
+            self.queued = [r for r in self.queued if r.team != report.team] + [report]
+            return self.QUEUED
+        if self.used >= self.limit:
+            return self.OVER_LIMIT
+        self.busy = True
+        self.used += 1
+        return self.START
+
+    def finished(self, ok: bool) -> Tuple[str, List[BrokenReport]]:
+        """The current re-coordination ended. Returns (START, reports) for the next one (counted),
+        (OVER_LIMIT, reports) when the queued reports would pass the limit, or (\"\", []) when
+        nothing waits. A failed re-coordination stops the run: the queue is dropped."""
+        self.busy = False
+        waiting, self.queued = self.queued, []
+        if not ok or not waiting:
+            return "", []
+        if self.used >= self.limit:
+            return self.OVER_LIMIT, waiting
+        self.busy = True
+        self.used += 1
+        return self.START, waiting
