@@ -231,6 +231,12 @@ RunOutcome Executor::run()
       }
       if (!resume(stored, first, t, pending))
         return ended();
+      if (hold_.holding)
+      {
+        const HoldProgress hold = hold_;
+        if (!endHold(t, holdForRecoordination(t, true, hold.why, hold.queued, &hold.mediator_status)))
+          return ended();
+      }
       break;
     case Stored::NONE:
       if (!adoptFirstPlan(first))
@@ -433,6 +439,7 @@ void Executor::keep(int t)
   p.blocked = blocked_;
   p.dropped_cells = dropped_cells_;
   p.history = history_;
+  p.hold = hold_;
   std::string error;
   if (io_.saveProgress(formatProgress(p), error))
   {
@@ -512,6 +519,25 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
   dropped_cells_ = p.dropped_cells;
   history_ = p.history + "; restarted at step " + std::to_string(t);
   adopt(p.plan, stored);
+  if (p.hold.holding)
+  {
+    // It had reported and was holding its robots for the mediator: it holds again (the step is
+    // not re-run, the report not sent again); a re-coordinated plan latched while it was down is
+    // taken when the mediator's status says the re-coordination is done (run()).
+    hold_ = p.hold;
+    recoordination_seen_ = p.hold.mediator_status;
+    if (latched.stamp_ns > p.plan.stamp_ns && !samePlan(latched, p.plan))
+    {
+      pending_ = latched;
+      pending_from_ = t;
+    }
+    bindArrivedWhileDown();
+    io_.log(LogLevel::WARN, settings_.team + ": restarted: holding again at step " + std::to_string(t) +
+                                " for the mediator's re-coordination it had " +
+                                (p.hold.queued ? "been queued for" : "reported to") + " (" +
+                                std::to_string(p.hold.reported.size()) + " commitment(s) reported)");
+    return true;
+  }
   const std::string at = settings_.team + ": restarted: resuming at step " + std::to_string(t) + " of " +
                          std::to_string(p.plan.makespan) + " (" + std::to_string(p.done.size()) + " stage(s) done, " +
                          std::to_string(p.replans) + " replan(s) used)";
@@ -1549,18 +1575,41 @@ bool Executor::reportAndHold(int t, const std::string& why)
     return false;
   }
   io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": reported to the mediator (" +
-                              std::to_string(report.commitments.size()) + " commitment(s) it cannot keep)");
-  return holdForRecoordination(t, true, why);
+                              std::to_string(report.commitments.size()) + " commitment(s) it cannot keep)" +
+                              (reply.queued ? "; queued behind the re-coordination under way" : ""));
+  // Kept: a restarted executor holds again instead of re-running step t or reporting again.
+  hold_.holding = true;
+  hold_.why = why;
+  hold_.reported = report.commitments;
+  hold_.queued = reply.queued;
+  hold_.mediator_status = recoordination_seen_;
+  keep(t);
+  return endHold(t, holdForRecoordination(t, true, why, reply.queued));
 }
 
-bool Executor::holdForRecoordination(int t, bool reporter, const std::string& why)
+bool Executor::endHold(int t, bool held)
+{
+  if (io_.shuttingDown() && !held)
+    return false;  // the hold stays in the run store: a restart holds again
+  hold_ = HoldProgress();
+  if (held)
+    keep(t);
+  return held;
+}
+
+bool Executor::holdForRecoordination(int t, bool reporter, const std::string& why, bool queued,
+                                     const std::string* before_hold)
 {
   const double deadline = io_.now() + settings_.recoord_timeout_s;
   publish(state::WAITING, t, {},
           "step " + std::to_string(t) + ": holding the robots for the mediator's re-coordination (" +
               (reporter ? "reported: " : "") + why + "); up to " + param(settings_.recoord_timeout_s) +
               " (~recoordination_timeout)");
-  const std::string before = recoordination_seen_;
+  std::string before = before_hold ? *before_hold : recoordination_seen_;
+  // A queued report: the re-coordination under way is another team's; this team's starts after
+  // it (`recoordinating from step s: … team <it> cannot keep …`).
+  const std::string mine = "team " + settings_.team + " cannot keep";
+  bool my_turn = !queued;
   bool have_plan = false;
   PlanData offered;
   double released_at = -1.0;
@@ -1574,7 +1623,14 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
       return false;
     }
     if (startsWith(ms, RECOORDINATING))
+    {
       recoordination_seen_ = ms;
+      if (!my_turn && ms.find(mine) != std::string::npos)
+      {
+        my_turn = true;
+        before = ms;
+      }
+    }
     PlanData p;
     if (io_.takePlan(p) && !samePlan(p, plan_))
     {
@@ -1588,7 +1644,7 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
       pending_from_ = -1;
     }
     const int s = statusStep(ms, RECOORDINATED);
-    if (s >= 0 && ms != before && released_at < 0)
+    if (s >= 0 && ms != before && released_at < 0 && my_turn)
     {
       released_at = io_.now();
       done_status = ms;

@@ -461,6 +461,7 @@ public:
     }
     reply.accepted = srv.response.accepted;
     reply.error = srv.response.error;
+    reply.queued = srv.response.queued;
     return reply;
   }
   void log(LogLevel level, const std::string& text) override

@@ -303,6 +303,16 @@ std::string formatProgress(const ExecutorProgress& p)
   y << YAML::Key << "dropped_cells" << YAML::Value;
   emitCells(y, p.dropped_cells);
   y << YAML::Key << "history" << YAML::Value << YAML::DoubleQuoted << p.history;
+  if (p.hold.holding)
+  {
+    y << YAML::Key << "hold" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "why" << YAML::Value << YAML::DoubleQuoted << p.hold.why;
+    y << YAML::Key << "reported" << YAML::Value;
+    emitCommitments(y, p.hold.reported);
+    y << YAML::Key << "queued" << YAML::Value << p.hold.queued;
+    y << YAML::Key << "mediator_status" << YAML::Value << YAML::DoubleQuoted << p.hold.mediator_status;
+    y << YAML::EndMap;
+  }
   y << YAML::EndMap;
   return withChecksum(y.c_str());
 }
@@ -412,6 +422,15 @@ std::string parseProgress(const std::string& text, const std::string& where, Exe
     p.blocked = r.cells(root, "blocked", "");
     p.dropped_cells = r.cells(root, "dropped_cells", "");
     p.history = r.get<std::string>(root, "history", "");
+    if (root["hold"])
+    {
+      const YAML::Node hold = root["hold"];
+      p.hold.holding = true;
+      p.hold.why = r.get<std::string>(hold, "why", "hold.");
+      p.hold.reported = r.commitments(hold, "reported", "hold.");
+      p.hold.queued = r.get<bool>(hold, "queued", "hold.");
+      p.hold.mediator_status = r.get<std::string>(hold, "mediator_status", "hold.");
+    }
   }
   catch (const YAML::Exception& e)
   {

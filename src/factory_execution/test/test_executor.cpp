@@ -1616,3 +1616,175 @@ TEST_F(ExecutorTest, TheStatusAfterARecoordinationIsAStartSignal)
   EXPECT_GE(io->robot("w1").sent.size(), 1u);
   EXPECT_GE(io->clock(), 10.0);  // not started on `recoordinating`
 }
+
+// ---------------------------------------------------------------- a queued report; a restart while holding
+
+namespace
+{
+// team1's plan: its borrowed wet_worker (arriving at step 2) never comes and its replan has no
+// plan without it, so it reports at step 2.
+PlanData lostBorrowPlan()
+{
+  return stamped(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
+                      { commit("borrow", "wet_worker", 1, 2) }),
+                 100);
+}
+// The plan the mediator's re-coordination from step 5 gives team1.
+PlanData recoordinatedPlan()
+{
+  return stamped(plan(7, { mv(5, "w1", 3, 1), mv(6, "w1", 4, 1) }), 200);
+}
+void noPlanReplans(FakeExecutorIo& io)
+{
+  io.on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "team1: no plan within 12 steps under the commitments";
+    r.planner_answered = true;
+    return r;
+  };
+}
+}  // namespace
+
+// A report while another team's re-coordination is under way is queued by the mediator: the team
+// holds through that one (its `recoordinated` is not this team's) until the mediator's
+// `recoordinating from step s: team team1 …` and its `recoordinated from step s`.
+TEST_F(ExecutorTest, AQueuedReportHoldsThroughTheOtherRecoordinationUntilItsOwn)
+{
+  s.arrival_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(lostBorrowPlan());
+  noPlanReplans(*io);
+  io->mediator = "recoordinating from step 3: team team2 cannot keep lend 1 wet_worker at step 3: …";
+  size_t sent_at_other_end = 0;
+  io->on_report = [&](const BrokenReport&) {
+    const double now = io->clock();
+    io->at(now + 10.0, [&] {
+      io->mediator = "recoordinated from step 3: global makespan 6, 0 transfer(s) (0 kept); assigned team2; …";
+      sent_at_other_end = io->robot("w1").sent.size();
+    });
+    io->at(now + 12.0, [&] { io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 …: …"; });
+    io->at(now + 30.0, [&] {
+      io->offerPlan(recoordinatedPlan());
+      io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team1; …";
+    });
+    ReportReply r;
+    r.accepted = true;
+    r.queued = true;
+    return r;
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(io->reports.size(), 1u);
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "queued behind the re-coordination under way"));
+  // still held when team2's re-coordination ended: only the move of step 0 was sent
+  EXPECT_EQ(sent_at_other_end, 1u);
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
+  EXPECT_EQ(io->robot("w1").sent.back().to, makeCell(4, 1));
+}
+
+// The executor dies while holding for the re-coordination it reported; the mediator finishes
+// while it is down. The restarted one holds again (no second replan, no second report), takes
+// the re-coordinated plan latched for it because the mediator's status says `recoordinated`, and
+// ends done.
+TEST_F(RestartTest, ARestartWhileHoldingHoldsAgainAndTakesTheRecoordinatedPlan)
+{
+  s.arrival_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(lostBorrowPlan());
+  noPlanReplans(*io);
+  io->on_report = [&](const BrokenReport&) {
+    io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 wet_worker at step 2: …";
+    io->limit_s = io->clock() + 4.0;  // killed 4 s into the hold
+    ReportReply r;
+    r.accepted = true;
+    return r;
+  };
+  killed(recoordinatedPlan());
+  const ExecutorProgress held = kept();
+  EXPECT_TRUE(held.hold.holding);
+  EXPECT_EQ(held.step, 2);
+  ASSERT_EQ(held.hold.reported.size(), 1u);
+  EXPECT_EQ(held.hold.reported[0].kind, "borrow");
+  EXPECT_EQ(held.hold.reported[0].step, 2);
+  EXPECT_TRUE(contains(held.hold.why, "did not arrive")) << held.hold.why;
+  // done while the executor was down
+  io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team1; …";
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(out.step, 7);
+  EXPECT_EQ(io->replans.size(), 1u);  // not replanned again
+  EXPECT_EQ(io->reports.size(), 1u);  // not reported again
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "restarted: holding again at step 2 for the mediator's re-coordination it "
+                                         "had reported to (1 commitment(s) reported)"));
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "5:move to (3,1)", "6:move to (4,1)" }));
+  EXPECT_FALSE(kept().hold.holding);
+}
+
+// Restarted while the re-coordination is still under way: it holds (runs nothing, even with a
+// newer latched plan) until the mediator's status says `recoordinated`, then takes the plan.
+TEST_F(RestartTest, ARestartDuringTheRecoordinationHoldsUntilTheMediatorIsDone)
+{
+  s.arrival_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(lostBorrowPlan());
+  noPlanReplans(*io);
+  io->on_report = [&](const BrokenReport&) {
+    io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 wet_worker at step 2: …";
+    io->limit_s = io->clock() + 4.0;
+    ReportReply r;
+    r.accepted = true;
+    return r;
+  };
+  killed(recoordinatedPlan());  // the team's planner latched it before the mediator's status
+  size_t sent_before_done = 99;
+  const double restart_at = io->clock();
+  io->at(restart_at + 20.0, [&] {
+    sent_before_done = io->robot("w1").sent.size();
+    io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team1; …";
+  });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(sent_before_done, 1u);  // held: nothing sent after the restart until `recoordinated`
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "restarted: holding again at step 2"));
+  // the newer latched plan is taken as the re-coordinated one, at the hold's step, not as a
+  // later plan on resume
+  EXPECT_FALSE(io->logged(LogLevel::WARN, "took the later latched plan"));
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
+  EXPECT_TRUE(io->sawState("waiting"));
+  EXPECT_EQ(io->reports.size(), 1u);
+  EXPECT_EQ(out.step, 7);
+}
+
+// Restarted after the hold ended (the re-coordinated plan taken): a normal resume at the step in
+// flight of the new plan, no hold.
+TEST_F(RestartTest, ARestartAfterTheHoldEndedResumesNormally)
+{
+  s.arrival_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(lostBorrowPlan());
+  noPlanReplans(*io);
+  io->on_report = [&](const BrokenReport&) {
+    io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 wet_worker at step 2: …";
+    io->at(io->clock() + 10.0, [&] {
+      io->offerPlan(recoordinatedPlan());
+      io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team1; …";
+    });
+    ReportReply r;
+    r.accepted = true;
+    return r;
+  };
+  killOnTask(*io, "w1", 3);  // during step 6 of the re-coordinated plan
+  killed(recoordinatedPlan());
+  EXPECT_FALSE(kept().hold.holding);
+  EXPECT_EQ(kept().step, 6);
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "restarted: resuming at step 6 of 7"));
+  EXPECT_FALSE(io->logged(LogLevel::WARN, "holding again"));
+  EXPECT_EQ(io->reports.size(), 1u);
+  EXPECT_EQ(io->replans.size(), 1u);
+  EXPECT_EQ(actions(io->robot("w1")),
+            (std::vector<std::string>{ "0:move to (2,1)", "5:move to (3,1)", "6:move to (4,1)", "6:move to (4,1)" }));
+}

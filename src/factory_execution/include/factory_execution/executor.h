@@ -147,7 +147,8 @@ struct BrokenReport
 struct ReportReply
 {
   bool accepted = false;
-  std::string error;  // why not
+  std::string error;    // why not
+  bool queued = false;  // accepted behind another re-coordination: this team's comes after it
 };
 
 // The executor's state strings (factory_msgs/ExecutionStatus).
@@ -318,9 +319,16 @@ private:
   // Re-coordination (docs/execution.md, "The hold"): report what the team cannot keep and hold
   // the robots until the mediator's new plan; false: failed (status says why) or shutting down.
   bool reportAndHold(int t, const std::string& why);
+  // The hold reported by this team ended (`held`: re-coordinated): clears it from the progress.
+  // Shutting down during the hold leaves it there for a restart.
+  bool endHold(int t, bool held);
   // Holds at step t for the mediator's re-coordination (status `recoordinating from step s`)
   // until `recoordinated from step s` and, for a reporting team, its new plan.
-  bool holdForRecoordination(int t, bool reporter, const std::string& why);
+  // `queued`: the report waits behind another re-coordination; the hold ends only after the
+  // mediator's `recoordinating from step s: … team <this team> cannot keep …`. `before`: the
+  // mediator's status when the hold began (a `recoordinated` status equal to it is not an end).
+  bool holdForRecoordination(int t, bool reporter, const std::string& why, bool queued = false,
+                             const std::string* before = nullptr);
   // Takes a re-coordinated plan (from step `from`) at step t; the problem if it is rejected.
   std::string adoptRecoordinated(const PlanData& p, int t, int from);
   // Problems of a plan taken at step t (replan answer or a new plan), empty if none.
@@ -391,6 +399,7 @@ private:
   std::string recoordination_seen_;  // the mediator's last `recoordinat…` status acted on
   PlanData pending_;                 // a re-coordinated plan from a later step s, taken at s
   int pending_from_ = -1;            // its s; -1: none
+  HoldProgress hold_;                // while holding for a re-coordination this team reported
   int recoordinations_ = 0;
 };
 

@@ -23,6 +23,18 @@ struct OnTheWay
   int step = 0;  // the lender's step of the transfer_out
 };
 
+// A team that reported broken commitments to the mediator and holds its robots at `step` for the
+// re-coordination (docs/execution.md, "The hold"): a restarted executor holds again instead of
+// re-running the step or reporting again.
+struct HoldProgress
+{
+  bool holding = false;
+  std::string why;                   // the failure that led to the report
+  std::vector<Commitment> reported;  // the commitments reported broken
+  bool queued = false;               // the report waits behind another team's re-coordination
+  std::string mediator_status;       // the mediator's status when the hold began
+};
+
 struct ExecutorProgress
 {
   int version = 1;
@@ -45,6 +57,7 @@ struct ExecutorProgress
   std::map<std::string, std::string> dropped;         // robots out of the plan -> why
   std::vector<Cell> blocked, dropped_cells;
   std::string history;
+  HoldProgress hold;  // written as `hold:` only while holding (absent: not holding)
 };
 
 // A transfer event addressed to the team (robot_arrived, or a relayed transfer_out), as the node
