@@ -1644,18 +1644,33 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
       pending_from_ = -1;
     }
     const int s = statusStep(ms, RECOORDINATED);
-    if (s >= 0 && ms != before && released_at < 0 && my_turn)
+    if (s >= 0 && ms != before && released_at < 0)
     {
       released_at = io_.now();
       done_status = ms;
     }
     // The new plan is published before the mediator's status but may reach us just after it; a
     // reporting team needs one, another team has one only if its commitments changed.
-    if (released_at >= 0 &&
-        (have_plan || io_.now() - released_at > (reporter ? settings_.settle_s + 5.0 : settings_.settle_s)))
+    const bool settled =
+        released_at >= 0 &&
+        (have_plan || io_.now() - released_at > (reporter && my_turn ? settings_.settle_s + 5.0 : settings_.settle_s));
+    if (settled && !my_turn && !have_plan)
+    {
+      // Another team's re-coordination ended with nothing for this team: hold on for its own.
+      recoordination_seen_ = done_status;
+      before = done_status;
+      released_at = -1.0;
+    }
+    else if (settled)
     {
       recoordination_seen_ = done_status;
       const int from = statusStep(done_status, RECOORDINATED);
+      if (!my_turn)
+        // The re-coordination under way assigned this team a plan from the state it is held
+        // at: it runs it (its queued report is served next, from that plan's state).
+        io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) +
+                                    ": the re-coordination under way (from step " + std::to_string(from) +
+                                    ") gave this team a plan; it takes it while its queued report waits");
       if (!have_plan)
       {
         if (reporter)

@@ -409,6 +409,30 @@ TEST(ExecutorProgress, RoundTripsEveryField)
   EXPECT_EQ(back.dropped, p.dropped);
   EXPECT_EQ(back.blocked, p.blocked);
   EXPECT_EQ(back.history, p.history);
+  EXPECT_FALSE(back.hold.holding);  // no `hold:` written while not holding
+  EXPECT_EQ(text.find("hold:"), std::string::npos);
+}
+
+// A team holding for the re-coordination it reported: the hold round-trips, and a hold of the
+// wrong shape is refused by its field.
+TEST(ExecutorProgress, TheHoldRoundTrips)
+{
+  ExecutorProgress p = sampleProgress();
+  p.hold.holding = true;
+  p.hold.why = "borrowed:wet_worker:1 did not arrive; replan failed: \"no plan\"";
+  p.hold.reported = { Commitment{ "borrow", "wet_worker", 1, 2 } };
+  p.hold.queued = true;
+  p.hold.mediator_status = "recoordinated from step 3: global makespan 6, …";
+  const std::string text = formatProgress(p);
+  ExecutorProgress back;
+  ASSERT_EQ(parseProgress(text, "store", back), "");
+  EXPECT_EQ(formatProgress(back), text);
+  EXPECT_TRUE(back.hold.holding);
+  EXPECT_EQ(back.hold.why, p.hold.why);
+  ASSERT_EQ(back.hold.reported.size(), 1u);
+  EXPECT_EQ(back.hold.reported[0].step, 2);
+  EXPECT_TRUE(back.hold.queued);
+  EXPECT_EQ(back.hold.mediator_status, p.hold.mediator_status);
 }
 
 TEST(ExecutorProgress, EveryTruncationIsRefusedWithOneLine)

@@ -1788,3 +1788,30 @@ TEST_F(RestartTest, ARestartAfterTheHoldEndedResumesNormally)
   EXPECT_EQ(actions(io->robot("w1")),
             (std::vector<std::string>{ "0:move to (2,1)", "5:move to (3,1)", "6:move to (4,1)", "6:move to (4,1)" }));
 }
+
+// A queued report, but the re-coordination under way assigns this team a plan (from the state it
+// is held at): it takes that plan and runs it instead of holding on; its queued report stays
+// with the mediator.
+TEST_F(ExecutorTest, AQueuedTeamGivenAPlanByTheRecoordinationUnderWayRunsIt)
+{
+  s.arrival_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(lostBorrowPlan());
+  noPlanReplans(*io);
+  io->mediator = "recoordinating from step 5: team team2 cannot keep lend 1 wet_worker at step 3: …";
+  io->on_report = [&](const BrokenReport&) {
+    io->at(io->clock() + 10.0, [&] {
+      io->offerPlan(recoordinatedPlan());
+      io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team2, team1; …";
+    });
+    ReportReply r;
+    r.accepted = true;
+    r.queued = true;
+    return r;
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(out.step, 7);
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "gave this team a plan; it takes it while its queued report waits"));
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
+}
