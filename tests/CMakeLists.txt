@@ -33,6 +33,7 @@ if(CATKIN_ENABLE_TESTING)
     test/privacy_check
     test/recoordination_check
     test/recoordination_fails_check
+    test/recoordination_limit_check
     test/team_planner_check
     test/transport_loss_check
     test/workspace_publisher_check
@@ -61,6 +62,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/privacy.test)
   add_rostest(test/recoordination.test)
   add_rostest(test/recoordination_fails.test)
+  add_rostest(test/recoordination_limit.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/transport_loss.test)
   add_rostest(test/workspace_publisher.test)
