@@ -26,6 +26,7 @@
 #include <factory_msgs/RobotPoseArray.h>
 #include <factory_msgs/RobotTaskAction.h>
 #include <factory_msgs/TransferEvent.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/Int32.h>
 #include <std_msgs/String.h>
@@ -128,8 +129,18 @@ class RosExecutorIo : public ExecutorIo
 {
 public:
   RosExecutorIo(ros::NodeHandle& nh, const std::string& team, const std::string& map_frame, bool poses_from_topic)
-    : nh_(nh), team_(team), map_frame_(map_frame), poses_from_topic_(poses_from_topic), tf_listener_(tf_buffer_)
+    : nh_(nh)
+    , client_nh_(nh)
+    , team_(team)
+    , map_frame_(map_frame)
+    , poses_from_topic_(poses_from_topic)
+    , tf_listener_(tf_buffer_)
   {
+    // The action clients' callbacks run on the executor's own thread, between its calls:
+    // SimpleActionClient is not thread-safe, and a spinner thread handling a goal's first
+    // feedback while sendGoal is still storing its handle drops it with an ERROR ("Got a
+    // callback on a goalHandle that we're not tracking").
+    client_nh_.setCallbackQueue(&client_queue_);
   }
 
   void advertise()
@@ -193,7 +204,9 @@ public:
   double now() override { return steadyNow(); }
   void sleep(double seconds) override
   {
-    std::this_thread::sleep_for(std::chrono::duration<double>(std::max(0.0, seconds)));
+    const double until = steadyNow() + std::max(0.0, seconds);
+    for (double left = until - steadyNow(); left > 0.0 && ros::ok(); left = until - steadyNow())
+      client_queue_.callAvailable(ros::WallDuration(left));
   }
   bool shuttingDown() override { return stopping_ || !ros::ok(); }
 
@@ -271,6 +284,7 @@ public:
   {
     ServerLink l;
     Client* c = client(robot);
+    client_queue_.callAvailable();
     l.connected = c->isServerConnected();
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = status_seen_.find(robot);
@@ -298,6 +312,7 @@ public:
     if (!sent_.count(robot))
       return p;
     Client* c = client(robot);
+    client_queue_.callAvailable();
     const actionlib::SimpleClientGoalState st = c->getState();
     using S = actionlib::SimpleClientGoalState;
     if (st == S::PENDING)
@@ -514,7 +529,7 @@ private:
     auto it = clients_.find(robot);
     if (it != clients_.end())
       return it->second.get();
-    clients_[robot].reset(new Client(nh_, "/" + robot + "/execute", false));
+    clients_[robot].reset(new Client(client_nh_, "/" + robot + "/execute", false));
     // Our own view of the server's status stream: a silent server (hung driver) is a lost one.
     const boost::function<void(const actionlib_msgs::GoalStatusArray::ConstPtr&)> seen =
         [this, robot](const actionlib_msgs::GoalStatusArray::ConstPtr&) {
@@ -619,6 +634,8 @@ private:
   }
 
   ros::NodeHandle nh_;
+  ros::CallbackQueue client_queue_;  // the action clients' callbacks, called by the executor's thread
+  ros::NodeHandle client_nh_;
   std::string team_, map_frame_;
   bool poses_from_topic_;
   tf2_ros::Buffer tf_buffer_;
