@@ -192,6 +192,54 @@ def test_mediator_asks_no_question_twice_and_uses_monotonicity():
     assert mediator.stats.inferred > 0
 
 
+def _boundary(team: ModelTeam, kind: str, horizon: int, count: int) -> Optional[int]:
+    """Earliest lend (Q2) or latest borrow (Q3) step of a model team, by trying every step."""
+    steps = [l for l in range(horizon + 1) if team.answer(Query(kind, horizon, "wet", count, l))]
+    return (min(steps) if kind == Q2 else max(steps)) if steps else None
+
+
+def test_fewer_lenders_borrowers_are_asked_only_at_the_arrivals_of_the_offers():
+    # One lender, two borrowers: the lender's earliest lends are searched exactly; past its
+    # first question per type a borrower is asked about an arrival step only if a lender's
+    # earliest lend plus the delay gives it (docs/coordination.md, "Thresholds").
+    teams = [ModelTeam("team1", {"wet": 2}, 6, ["wet"]),
+             ModelTeam("team2", {"wet": 1}, 11, ["wet"]),
+             ModelTeam("team3", {"wet": 1}, 10, ["wet"])]
+    delay = 1
+    mediator = Mediator(factory(teams, {"wet": 2}, 12, delay=delay), teams)
+    coordination = mediator.coordinate()
+    mediator.close()
+    assert len(coordination.transfers) == 2 and coordination.makespan < 11
+    for borrower in teams[1:]:
+        asked = [q for batch in borrower.batches for q in batch if q.kind == Q3]
+        assert asked
+        for q in asked:
+            if q.step == 0:
+                assert q.count == 2                  # the easiest: the most robots, first
+                continue
+            offers = {_boundary(teams[0], Q2, q.horizon, m) for m in (1, 2)}
+            assert q.step in {l + delay for l in offers if l is not None}, q
+
+
+def test_fewer_borrowers_lenders_are_asked_only_at_the_deadlines_of_the_borrower():
+    # One borrower, two lenders: the borrower's latest borrows are searched exactly, a lender
+    # is asked only about the lend steps that meet a deadline exactly.
+    teams = [ModelTeam("team1", {"wet": 1}, 14, ["wet"]),
+             ModelTeam("team2", {"wet": 2}, 6, ["wet"]),
+             ModelTeam("team3", {"wet": 2}, 9, ["wet"])]
+    delay = 2
+    mediator = Mediator(factory(teams, {"wet": 2}, 12, delay=delay), teams)
+    coordination = mediator.coordinate()
+    mediator.close()
+    assert coordination.transfers and coordination.makespan < 12
+    for lender in teams[1:]:
+        asked = [q for batch in lender.batches for q in batch if q.kind == Q2]
+        assert asked
+        for q in asked:
+            deadlines = {_boundary(teams[0], Q3, q.horizon, m) for m in (1, 2)}
+            assert q.step in {l - delay for l in deadlines if l is not None}, q
+
+
 def test_no_help_possible_keeps_own_makespans():
     teams = [ModelTeam("team1", {"wet": 2}, 8, ["wet"]), ModelTeam("team2", {"wet": 2}, 8, ["wet"])]
     mediator = Mediator(factory(teams, {"wet": 1}, 10, delay=3), teams)

@@ -9,8 +9,9 @@ processes or ROS services). Search:
 2. from the worst of them downwards, one global makespan L at a time (monotone: if teams can
    collaborate within L they can within L + 1, so the first L that fails ends the search):
    teams that finish alone are lenders, the others borrowers; earliest lend / latest borrow
-   steps by binary searches on Q2 / Q3, run side by side so each round is one batch per team;
-   then FINDCOLLABORATION_n;
+   steps by binary searches on Q2 / Q3, run side by side so each round is one batch per team:
+   exact on the side with fewer teams, on the other only at the steps that compare with those
+   answers (arrival = lend + delay against a deadline); then FINDCOLLABORATION_n;
 3. each team is told only its own commitments and answers with success and its makespan
    (`assign_all`); the local plans stay in the teams. The mediator's result is a summary:
    global makespan, per-team makespans, transfers, optimality flags (the `/mediator/plan`
@@ -39,6 +40,7 @@ from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, AnswerCache, Com
 from factory_planning.scenario import DelayOverride, TransferSpec, transfer_delay
 
 Progress = Callable[[str], None]
+Row = Tuple[str, int, str, int]       # (team, count, type, step) of lend_earliest / borrow_latest
 
 
 @dataclass(frozen=True)
@@ -235,13 +237,19 @@ class _AnswerBook:
 
 @dataclass
 class _Search:
-    """A binary search for the boundary of a monotone yes/no function of the step l."""
+    """A binary search for the boundary of a monotone yes/no function of the step l, over the
+    candidate steps `steps` (ascending): the smallest candidate answered yes (Q2, want_min) or
+    the largest (Q3)."""
     make: Callable[[int], Query]
-    lo: int            # smallest candidate step
-    hi: int            # largest candidate step
-    want_min: bool     # True: smallest l answered yes (Q2); False: largest l answered yes (Q3)
+    steps: Sequence[int]
+    want_min: bool
     found: Optional[int] = None
     probes: int = 0
+    lo: int = 0              # index range of the candidates still open
+    hi: int = -1
+
+    def __post_init__(self) -> None:
+        self.hi = len(self.steps) - 1
 
     def probe(self) -> Optional[int]:
         if self.lo > self.hi:
@@ -249,20 +257,22 @@ class _Search:
         self.probes += 1
         if self.probes == 1:
             # The easiest step first: if even that is a no, there is nothing to search.
-            return self.hi if self.want_min else self.lo
-        return (self.lo + self.hi) // 2 if self.want_min else (self.lo + self.hi + 1) // 2
+            return self.steps[self.hi if self.want_min else self.lo]
+        middle = (self.lo + self.hi) // 2 if self.want_min else (self.lo + self.hi + 1) // 2
+        return self.steps[middle]
 
     def update(self, step: int, yes: bool) -> None:
+        index = self.steps.index(step)
         if yes:
             self.found = step
             if self.want_min:
-                self.hi = step - 1
+                self.hi = index - 1
             else:
-                self.lo = step + 1
+                self.lo = index + 1
         elif self.want_min:
-            self.lo = step + 1
+            self.lo = index + 1
         else:
-            self.hi = step - 1
+            self.hi = index - 1
 
 
 class Mediator:
@@ -301,11 +311,8 @@ class Mediator:
                     batches[team] = probes
             if not batches:
                 return
-            answers = self._parallel({
-                team: (lambda b=batch, t=team: self.books[t].ask([s.make(step) for s, step in b]))
-                for team, batch in batches.items()})
-            self.stats.rounds += 1
-            self._add_distributed([self.books[team].last_cpu_s for team in batches])
+            answers = self._ask_round({team: [search.make(step) for search, step in batch]
+                                       for team, batch in batches.items()})
             for team, batch in batches.items():
                 for (search, step), yes in zip(batch, answers[team]):
                     search.update(step, yes)
@@ -321,8 +328,8 @@ class Mediator:
     def own_makespans(self) -> Dict[str, Optional[int]]:
         k = self.factory.max_makespan
         s = self.from_step
-        searches = {team: [_Search(lambda L: Query(Q1, L, from_step=s), max(1, s), k,
-                                   want_min=True)]
+        searches = {team: [_Search(lambda L: Query(Q1, L, from_step=s),
+                                   range(max(1, s), k + 1), want_min=True)]
                     for team in self.factory.teams}
         self._run_searches(searches)
         return {team: s[0].found for team, s in searches.items()}
@@ -350,6 +357,8 @@ class Mediator:
                 self.progress(f"L = {horizon}: collaboration with {len(transfers)} transfer(s)")
                 best = Coordination(horizon, own, transfers)
                 hi = horizon - 1
+        if best is not None and best.transfers:
+            best.transfers = self._earliest_lends(best.makespan, best.transfers)
         self.stats.t_query_s = time.monotonic() - started - self.stats.t_coord_s
         if best is None:
             raise NoCollaboration(k, own)
@@ -363,16 +372,19 @@ class Mediator:
             return None
         types = self.factory.types
         bounds = self.factory.transfer.max_robots
-        keys = [(x, m) for x in types for m in range(1, bounds[x] + 1)]
-        self.progress(f"L = {horizon}: asking {len(borrowers)} borrower(s), then "
-                      f"{len(lenders)} lender(s)")
-        # Borrowers first: lenders are asked only about types some borrower can use.
-        borrow_latest = self._boundaries(borrowers, keys, Q3, horizon, want_min=False)
-        if {row[0] for row in borrow_latest} != set(borrowers):
-            return None                  # a borrower cannot finish with any help
-        needed = {row[2] for row in borrow_latest}
-        lend_earliest = self._boundaries(lenders, [key for key in keys if key[0] in needed], Q2,
-                                         horizon, want_min=True)
+        # from step s: no lend before s, no arrival before s + 1 (both are under way or history)
+        first_arrival = self.from_step + 1 if self.from_step else 0
+        if first_arrival > horizon:
+            return None
+        # The side with fewer teams is searched exactly; the other only at the steps that
+        # compare differently with those answers (docs/coordination.md, "Thresholds").
+        if len(lenders) <= len(borrowers):
+            rows = self._lenders_first(lenders, borrowers, horizon, first_arrival)
+        else:
+            rows = self._borrowers_first(lenders, borrowers, horizon, first_arrival)
+        if rows is None:
+            return None
+        lend_earliest, borrow_latest = rows
         delays = [(i, j, x, self.factory.delay(i, j, x))
                   for i in lenders for j in borrowers for x in types]
         instance = CollaborationInstance(types=types, max_robots={x: bounds[x] for x in types},
@@ -385,19 +397,105 @@ class Mediator:
             return None
         return sorted((str(i), str(j), int(l), int(u), str(x)) for i, j, l, u, x in result.f)
 
-    def _boundaries(self, teams: List[str], keys: List[Tuple[str, int]], kind: str,
+    def _lenders_first(self, lenders: List[str], borrowers: List[str], horizon: int,
+                       first_arrival: int) -> Optional[Tuple[List[Row], List[Row]]]:
+        """Exact earliest lends; latest borrows only among the arrivals the offers give.
+        None when some borrower cannot be served."""
+        types, bounds = self.factory.types, self.factory.transfer.max_robots
+        self.progress(f"L = {horizon}: asking {len(borrowers)} borrower(s), then "
+                      f"{len(lenders)} lender(s), then the borrowers at the offers' arrivals")
+        # Which types can help each borrower at all: its easiest Q3 per type (the most robots,
+        # arriving first). A borrower that no type helps cannot be served.
+        easiest = {j: [Query(Q3, horizon, x, bounds[x], first_arrival, self.from_step)
+                       for x in types] for j in borrowers}
+        answers = self._ask_round(easiest)
+        helps = {j: [q.robot_type for q, yes in zip(easiest[j], answers[j]) if yes]
+                 for j in borrowers}
+        if not all(helps.values()):
+            return None
+        needed = {x for xs in helps.values() for x in xs}
+        lend_earliest = self._boundaries(
+            {i: [(x, m, range(self.from_step, horizon + 1)) for x in types if x in needed
+                 for m in range(1, bounds[x] + 1)] for i in lenders}, Q2, horizon, want_min=True)
+        # An arrival before the first step a borrower is asked about compares like that step.
+        arrivals = {(j, x): sorted({max(first_arrival, l + self.factory.delay(i, j, x))
+                                    for i, _m, y, l in lend_earliest if y == x}
+                                   & set(range(first_arrival, horizon + 1)))
+                    for j in borrowers for x in helps[j]}
+        borrow_latest = self._boundaries(
+            {j: [(x, m, arrivals[(j, x)]) for x in helps[j] for m in range(1, bounds[x] + 1)]
+             for j in borrowers}, Q3, horizon, want_min=False)
+        if {row[0] for row in borrow_latest} != set(borrowers):
+            return None                  # a borrower cannot finish with any offered help
+        return lend_earliest, borrow_latest
+
+    def _borrowers_first(self, lenders: List[str], borrowers: List[str], horizon: int,
+                         first_arrival: int) -> Optional[Tuple[List[Row], List[Row]]]:
+        """Exact latest borrows; earliest lends only among the departures the deadlines
+        allow. None when some borrower cannot be served."""
+        types, bounds = self.factory.types, self.factory.transfer.max_robots
+        self.progress(f"L = {horizon}: asking {len(borrowers)} borrower(s), then "
+                      f"{len(lenders)} lender(s) at the borrowers' deadlines")
+        keys = [(x, m, range(first_arrival, horizon + 1)) for x in types
+                for m in range(1, bounds[x] + 1)]
+        borrow_latest = self._boundaries({j: keys for j in borrowers}, Q3, horizon,
+                                         want_min=False)
+        if {row[0] for row in borrow_latest} != set(borrowers):
+            return None                  # a borrower cannot finish with any help
+        needed = {row[2] for row in borrow_latest}
+        # A lend after the last step that still meets a deadline is of no use.
+        departures = {(i, x): sorted({l - self.factory.delay(i, j, x)
+                                      for j, _m, y, l in borrow_latest if y == x}
+                                     & set(range(self.from_step, horizon + 1)))
+                      for i in lenders for x in needed}
+        lend_earliest = self._boundaries(
+            {i: [(x, m, departures[(i, x)]) for x in types if x in needed
+                 for m in range(1, bounds[x] + 1)] for i in lenders}, Q2, horizon, want_min=True)
+        return lend_earliest, borrow_latest
+
+    def _earliest_lends(self, horizon: int, transfers: List[Tuple[str, str, int, int, str]]
+                        ) -> List[Tuple[str, str, int, int, str]]:
+        """The transfers with each lender's batch at its earliest lend step for its total
+        (W1). Asked of the collaboration's lenders only, and only when they were asked at the
+        borrowers' deadlines (a step they can lend at, not always their earliest); after an
+        exact search every answer is known already and nothing is asked."""
+        totals: Dict[str, Tuple[str, int, int]] = {}          # lender -> type, total, step
+        for lender, _borrower, step, count, x in transfers:
+            _x, total, _step = totals.get(lender, (x, 0, step))
+            totals[lender] = (x, total + count, min(step, _step))
+        searches = {lender: [_Search(lambda l, x=x, m=total: Query(Q2, horizon, x, m, l,
+                                                                  self.from_step),
+                                     range(self.from_step, step + 1), want_min=True)]
+                    for lender, (x, total, step) in totals.items()}
+        self._run_searches(searches)        # the answers known already are not asked again
+        earliest = {lender: search[0].found for lender, search in searches.items()}
+        return sorted((i, j, earliest[i] if earliest[i] is not None else l, u, x)
+                      for i, j, l, u, x in transfers)
+
+    def _ask_round(self, questions: Dict[str, List[Query]]) -> Dict[str, List[bool]]:
+        """One round: each team's questions as one batch, the teams side by side (a round
+        whose answers were all known asks nobody and is not counted)."""
+        asked = sum(self.stats.queries.values())
+        answers = self._parallel({team: (lambda t=team: self.books[t].ask(questions[t]))
+                                  for team in questions})
+        if sum(self.stats.queries.values()) > asked:
+            self.stats.rounds += 1
+            self._add_distributed([self.books[team].last_cpu_s for team in questions])
+        return answers
+
+    def _boundaries(self, keys: Dict[str, List[Tuple[str, int, Sequence[int]]]], kind: str,
                     horizon: int, want_min: bool) -> List[Tuple[str, int, str, int]]:
-        """Earliest lend (Q2, want_min) or latest borrow (Q3) step per team, type and count:
-        rows (team, m, x, l) for the searches that found a step."""
+        """Earliest lend (Q2, want_min) or latest borrow (Q3) step per team, type and count
+        among the candidate steps of each key (x, m, steps): rows (team, m, x, l) for the
+        searches that found a step."""
         s = self.from_step
-        # from step s: no lend before s, no arrival before s + 1 (both are under way or history)
-        first = s + 1 if s and kind == Q3 else s
-        searches = {team: [_Search(lambda l, m=m, x=x: Query(kind, horizon, x, m, l, s), first,
-                                   horizon, want_min=want_min) for x, m in keys]
-                    for team in teams}
+        searches = {team: [_Search(lambda l, m=m, x=x: Query(kind, horizon, x, m, l, s), steps,
+                                   want_min=want_min) for x, m, steps in team_keys]
+                    for team, team_keys in keys.items()}
         self._run_searches(searches)
-        return [(team, m, x, s.found) for team, ss in searches.items()
-                for (x, m), s in zip(keys, ss) if s.found is not None]
+        return [(team, m, x, search.found) for team, team_searches in searches.items()
+                for (x, m, _steps), search in zip(keys[team], team_searches)
+                if search.found is not None]
 
     # -- local plans ---------------------------------------------------------------------------
 
