@@ -240,6 +240,22 @@ def test_fewer_borrowers_lenders_are_asked_only_at_the_deadlines_of_the_borrower
             assert q.step in {l - delay for l in deadlines if l is not None}, q
 
 
+def test_lenders_asked_at_deadlines_still_lend_at_their_earliest_step():
+    # team3 accepts the step the deadline gives (2) and can lend from step 0: the transfer
+    # leaves at 0, its earliest lend for the total it lends (W1), as an exact search gives
+    teams = [ModelTeam("team1", {"wet": 1}, 14, ["wet"]),
+             ModelTeam("team2", {"wet": 1}, 9, ["wet"]),
+             ModelTeam("team3", {"wet": 2}, 6, ["wet"])]
+    mediator = Mediator(factory(teams, {"wet": 2}, 12, delay=2), teams)
+    coordination = mediator.coordinate()
+    mediator.close()
+    assert coordination.makespan == 9 and coordination.transfers
+    by_name = {t.name: t for t in teams}
+    for lender, _borrower, step, _count, _x in coordination.transfers:
+        total = sum(c for i, _j, _l, c, _y in coordination.transfers if i == lender)
+        assert step == _boundary(by_name[lender], Q2, coordination.makespan, total) == 0
+
+
 def test_no_help_possible_keeps_own_makespans():
     teams = [ModelTeam("team1", {"wet": 2}, 8, ["wet"]), ModelTeam("team2", {"wet": 2}, 8, ["wet"])]
     mediator = Mediator(factory(teams, {"wet": 1}, 10, delay=3), teams)
