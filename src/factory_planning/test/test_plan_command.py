@@ -36,6 +36,10 @@ def test_plan_beats_the_worst_team_alone_and_validates(path, tmp_path, capsys):
     assert plan["makespan"] < max(alone.values())
     assert plan["transfers"] and all(t["robots"] for t in plan["transfers"])
     assert f"global makespan {plan['makespan']}" in stdout
+    # the end-to-end figure holds every part of the run
+    stats = plan["stats"]
+    parts = stats["setup_s"] + stats["t_query_s"] + stats["t_coord_s"] + stats["t_local_s"]
+    assert parts <= stats["total_s"] + 0.01 and f"end to end {stats['total_s']:.2f} s" in stdout
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert main(["validate", str(path), str(out)]) == 0
 

@@ -47,6 +47,7 @@ def global_plan(scenario: Scenario, jobs: int = 1, optimize: Optional[str] = Non
     The mediator gets only answers and makespans; this function owns every team (their
     worker processes), so it assembles the full plan from the mediator's summary and the
     teams' own plans, as an operator's `assemble_plan` does over ROS."""
+    started = time.monotonic()
     progress(f"grounding {len(scenario.teams)} team planner(s)")
     clients: List[ProcessTeamClient] = []
     try:
@@ -54,6 +55,7 @@ def global_plan(scenario: Scenario, jobs: int = 1, optimize: Optional[str] = Non
             clients.append(ProcessTeamClient(scenario, team, jobs=jobs, optimize=optimize,
                                              timeout_s=timeout_s))
         setup = [client.last_cpu_s for client in clients]     # each team's grounding
+        setup_s = time.monotonic() - started
         mediator = Mediator(PublicFactory.from_view(public_view(scenario)), clients,
                             progress=progress)
         try:
@@ -66,6 +68,9 @@ def global_plan(scenario: Scenario, jobs: int = 1, optimize: Optional[str] = Non
             plan["stats"]["own_makespans"] = coordination.own
             plan["stats"]["distributed_setup_s"] = (None if None in setup
                                                     else round(max(setup), 3))
+            # wall clock from the start: the planners' start-up and grounding included
+            plan["stats"]["setup_s"] = round(setup_s, 3)
+            plan["stats"]["total_s"] = round(time.monotonic() - started, 3)
             return plan
         finally:
             mediator.close()
@@ -106,7 +111,9 @@ def summary(plan: Dict[str, Any]) -> str:
                      + f"; {optimality(entry)}")
     stats = plan["stats"]
     lines.append(f"  {stats['queries']} questions, T_query {stats['t_query_s']:.2f} s, "
-                 f"T_coord {stats['t_coord_s']:.2f} s, local plans {stats['t_local_s']:.2f} s")
+                 f"T_coord {stats['t_coord_s']:.2f} s, local plans {stats['t_local_s']:.2f} s"
+                 + (f"; end to end {stats['total_s']:.2f} s (start-up and grounding "
+                    f"{stats['setup_s']:.2f} s)" if "total_s" in stats else ""))
     return "\n".join(lines)
 
 
