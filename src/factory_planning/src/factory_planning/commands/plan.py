@@ -68,7 +68,8 @@ def global_plan(scenario: Scenario, jobs: int = 1, optimize: Optional[str] = Non
             plan["stats"]["own_makespans"] = coordination.own
             plan["stats"]["distributed_setup_s"] = (None if None in setup
                                                     else round(max(setup), 3))
-            # wall clock from the start: the planners' start-up and grounding included
+            # wall clock from the start, the team processes' start-up included (they ground
+            # lazily, with their first questions)
             plan["stats"]["setup_s"] = round(setup_s, 3)
             plan["stats"]["total_s"] = round(time.monotonic() - started, 3)
             return plan
@@ -112,7 +113,7 @@ def summary(plan: Dict[str, Any]) -> str:
     stats = plan["stats"]
     lines.append(f"  {stats['queries']} questions, T_query {stats['t_query_s']:.2f} s, "
                  f"T_coord {stats['t_coord_s']:.2f} s, local plans {stats['t_local_s']:.2f} s"
-                 + (f"; end to end {stats['total_s']:.2f} s (start-up and grounding "
+                 + (f"; end to end {stats['total_s']:.2f} s (team planners' start-up "
                     f"{stats['setup_s']:.2f} s)" if "total_s" in stats else ""))
     return "\n".join(lines)
 
