@@ -412,6 +412,16 @@ void Executor::adopt(const PlanData& plan, const StepSchedule& s)
   schedule_ = s;
 }
 
+std::string Executor::adoptWithCommitments(const PlanData& plan, const StepSchedule& s)
+{
+  const std::string changed = compareCommitments(commitments_, plan.commitments);
+  commitments_ = plan.commitments;
+  if (!plan.robot_types.empty())
+    robot_types_ = plan.robot_types;
+  adopt(plan, s);
+  return changed;
+}
+
 // ---------------------------------------------------------------- run store (restarts)
 
 void Executor::keep(int t)
@@ -551,13 +561,9 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
     const std::string problem = checkPlan(latched, s, t, latched.commitments);
     if (problem.empty())
     {
-      const std::string changed = compareCommitments(commitments_, latched.commitments);
+      const std::string changed = adoptWithCommitments(latched, s);
       if (!changed.empty())
         io_.log(LogLevel::WARN, settings_.team + ": the later plan changes the team's commitments: " + changed);
-      commitments_ = latched.commitments;
-      if (!latched.robot_types.empty())
-        robot_types_ = latched.robot_types;
-      adopt(latched, s);
       history_ += " with a later plan";
       io_.log(LogLevel::WARN, at + ": took the later latched plan, makespan " + std::to_string(latched.makespan));
     }
@@ -783,13 +789,9 @@ Executor::Next Executor::takeOfferedPlan(int t)
                                 ") arrived while executing step " + std::to_string(t) + "; it is ignored: " + problem);
     return Next::GO;
   }
-  const std::string changed = compareCommitments(commitments_, p.commitments);
+  const std::string changed = adoptWithCommitments(p, s);
   if (!changed.empty())
     io_.log(LogLevel::WARN, settings_.team + ": the new plan changes the team's commitments: " + changed);
-  commitments_ = p.commitments;
-  if (!p.robot_types.empty())
-    robot_types_ = p.robot_types;
-  adopt(p, s);
   history_ += "; new plan taken at step " + std::to_string(t);
   io_.log(LogLevel::INFO,
           settings_.team + ": step " + std::to_string(t) + ": took a new plan, makespan " + std::to_string(p.makespan));
@@ -1524,11 +1526,7 @@ std::string Executor::adoptRecoordinated(const PlanData& p, int t, int from)
     given_up_ = given_up;
     return problem;
   }
-  const std::string changed = compareCommitments(commitments_, p.commitments);
-  commitments_ = p.commitments;
-  if (!p.robot_types.empty())
-    robot_types_ = p.robot_types;
-  adopt(p, sched);
+  const std::string changed = adoptWithCommitments(p, sched);
   ++recoordinations_;
   history_ += "; re-coordinated from step " + std::to_string(from) + " at step " + std::to_string(t);
   io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) +

@@ -335,6 +335,9 @@ private:
   std::string checkPlan(const PlanData& plan, const StepSchedule& s, int t,
                         const std::vector<Commitment>& commitments) const;
   void adopt(const PlanData& plan, const StepSchedule& s);
+  // Adopts a plan that brings its own commitments (and robot types): a new or later latched plan,
+  // a re-coordinated one. Returns how the commitments changed, empty if they did not.
+  std::string adoptWithCommitments(const PlanData& plan, const StepSchedule& s);
 
   bool processArrivals(int t);
   void dropRobot(const std::string& plan_name, const std::string& why);

@@ -484,7 +484,7 @@ class Mediator:
         return answers
 
     def _boundaries(self, keys: Dict[str, List[Tuple[str, int, Sequence[int]]]], kind: str,
-                    horizon: int, want_min: bool) -> List[Tuple[str, int, str, int]]:
+                    horizon: int, want_min: bool) -> List[Row]:
         """Earliest lend (Q2, want_min) or latest borrow (Q3) step per team, type and count
         among the candidate steps of each key (x, m, steps): rows (team, m, x, l) for the
         searches that found a step."""
