@@ -31,6 +31,7 @@ COMMAND_MODULES = (
     "factory_planning.commands.view",
     "factory_planning.commands.plan_team",
     "factory_planning.commands.bench",
+    "factory_planning.commands.generate",
 )
 
 
