@@ -6,6 +6,7 @@ find_package(catkin REQUIRED COMPONENTS actionlib_msgs geometry_msgs message_gen
 add_message_files(FILES
   Cell.msg
   Commitment.msg
+  CoordinationProgress.msg
   ExecutionStatus.msg
   GlobalPlan.msg
   ObstacleGrid.msg

@@ -247,8 +247,8 @@ def test_the_summary_says_what_the_bag_holds(tmp_path):
     report = read_bag(write(str(tmp_path / "two.bag"), two_team_entries()))
     assert summary(report, report.global_plan).splitlines()[1] == (
         "recorded: global plan (1), team plans (2), execution statuses (8), transfer events (3), "
-        "obstacle grids (4), workspace frames (2 team(s)); not in the bag: robot poses, "
-        "workspace markers")
+        "obstacle grids (4), workspace frames (2 team(s)); not in the bag: coordination "
+        "progress, robot poses, workspace markers")
 
 
 def test_obstacle_changes_and_faults_are_summarised(tmp_path):

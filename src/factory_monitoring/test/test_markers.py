@@ -4,9 +4,10 @@ import pytest
 from geometry_msgs.msg import Point
 from visualization_msgs.msg import Marker
 
-from factory_monitoring.markers import (ARRIVED, IN_FLIGHT, START_ALPHA, TransferState,
-                                        path_markers, planned_paths, robot_markers,
-                                        team_markers, transfer_markers, workspace_markers)
+from factory_monitoring.markers import (ARRIVED, IN_FLIGHT, PLAN_LABEL_ID, START_ALPHA,
+                                        TransferState, path_markers, planned_paths,
+                                        progress_marker, robot_markers, team_markers,
+                                        transfer_markers, workspace_markers)
 from factory_planning.scenario import parse_scenario_text
 
 SCENARIO = """
@@ -128,3 +129,29 @@ def test_transfers_are_arrows_between_pit_stops_orange_until_they_arrive():
     assert len(done) == 2                       # the transfer to an unknown pit stop is left out
     assert done[0].color.r == ARRIVED.r and done[1].text == "w2: a -> b (arrived)"
     assert done[0].scale.x < arrow.scale.x
+
+
+def plan_label_text(array):
+    return {(m.ns, m.id): m for m in array.markers}[("team1", PLAN_LABEL_ID)].text
+
+
+def test_the_plan_label_says_whether_the_cost_is_proven_or_capped(team):
+    assert plan_label_text(team_markers(team)) == "team1: no plan yet"
+    proven = {"makespan": 12, "cost": {"actions": 23}, "optimal": True, "actions": []}
+    assert plan_label_text(team_markers(team, plan=proven)) == \
+        "team1: plan makespan 12, actions 23 (proven optimal)"
+    capped = {"makespan": 12, "cost": {"actions": 66}, "optimal": False,
+              "cost_bound": {"actions": 47}, "cost_gap": {"actions": 0.288},
+              "cost_cap_s": 60.0, "actions": []}
+    assert plan_label_text(team_markers(team, plan=capped)) == \
+        "team1: plan makespan 12, actions 66 (cost search capped at 60 s; bound 47, gap 29 %)"
+
+
+def test_the_mediators_progress_is_one_text_in_map():
+    from factory_planning.coordination_progress import Snapshot
+    marker = progress_marker(Snapshot(phase="searching", horizon=19, lowest=18, highest=20,
+                                      questions=57, elapsed_s=14.0))
+    assert (marker.ns, marker.header.frame_id, marker.type) == \
+        ("coordination", "map", Marker.TEXT_VIEW_FACING)
+    assert marker.text == ("mediator: trying global makespan L = 19 (open 18..20); 57 "
+                           "question(s) answered (at 14 s)")

@@ -109,16 +109,16 @@ def test_report_reads_global_plan_team_plans_and_timeline(tmp_path):
 def test_summary_gives_makespans_transfers_and_status_times(tmp_path):
     report = read_bag(factory_bag(str(tmp_path / "f.bag")))
     lines = summary(report, require_plan(report)).splitlines()
-    assert lines[1] == ("recorded: global plan (1), team plans (2); not in the bag: execution "
-                        "statuses, transfer events, robot poses, obstacle grids, workspace "
-                        "frames, workspace markers")
+    assert lines[1] == ("recorded: global plan (1), team plans (2); not in the bag: "
+                        "coordination progress, execution statuses, transfer events, robot "
+                        "poses, obstacle grids, workspace frames, workspace markers")
     assert lines[2] == ("run: no execution recorded (planning only, or the bag was closed "
                         "before the teams started) and no watchdog verdict")
     assert lines[3] == "toy_factory: global makespan 12, 1 transfer(s)"
     assert lines[4] == ("  transfer: team1 lends 1 wet_worker (w2) at step 4, arriving at "
                         "team2 at step 6")
-    assert lines[5] == "  team1: makespan 11, 2 actions, actions 2"
-    assert lines[6] == "  team2: makespan 12, 2 actions, early 9"
+    assert lines[5] == "  team1: makespan 11, 2 actions, actions 2 (proven optimal)"
+    assert lines[6] == "  team2: makespan 12, 2 actions, early 9 (proven optimal)"
     assert lines[7].startswith("status timeline")
     assert lines[8].split() == ["0.0", "mediator:", "coordinating"]
     assert lines[-1].split()[:3] == ["3.1", "mediator:", "done:"]
@@ -132,8 +132,8 @@ def test_replans_and_mismatching_team_plans_are_pointed_out(tmp_path):
                          detail="w2 blocked"))])
     report = read_bag(bag)
     text = summary(report, require_plan(report))
-    assert "team2: makespan 12, 2 actions, early 9; /team2/plan: makespan 14, 2 plan(s) " \
-           "published" in text
+    assert "team2: makespan 12, 2 actions, early 9 (proven optimal); /team2/plan: makespan " \
+           "14, 2 plan(s) published" in text
     assert "team2: execution replanning, step 5/12 (w2 blocked)" in text
 
 
@@ -352,11 +352,11 @@ def solo_plan_msg(stamp_s, actions=SOLO_ACTIONS, makespan=3):
     return msg
 
 
-def global_plan_msg(stamp_s):
+def global_plan_msg(stamp_s, optimal=True):
     from factory_msgs.msg import GlobalPlan, TeamOutcome
     msg = GlobalPlan(scenario="solo_factory", makespan=3, makespan_optimal=True, queries=2,
                      teams=[TeamOutcome(team="solo", makespan=3, own_makespan=3,
-                                        optimal=True)])
+                                        optimal=optimal)])
     msg.header.stamp = genpy.Time.from_sec(stamp_s)
     return msg
 
@@ -422,3 +422,50 @@ def test_the_optimality_claim_after_a_recoordination_is_for_the_remaining_proble
     assert "re-coordinated from step 6" in line
     assert "optimal for the remaining problem from step 6 under the transfers kept" in line
     assert "not proven optimal for the whole run" in line
+
+
+def test_a_capped_local_plan_is_reported_with_its_cap_bound_and_gap(tmp_path):
+    capped = solo_plan_msg(T0 + 1.0)
+    capped.optimal, capped.cost_bounds, capped.cost_cap_s = False, [2.0], 60.0
+    bag = write_bag(str(tmp_path / "f.bag"), [
+        (1.0, "/solo/plan", capped),
+        (2.0, "/mediator/plan", global_plan_msg(T0 + 2.0, optimal=False))])
+    report = read_bag(bag)
+    text = summary(report, require_plan(report))
+    assert "  solo: makespan 3, 3 actions, actions 3 (cost search capped at 60 s; bound 2, " \
+           "gap 33 %)" in text.splitlines()
+
+
+def progress_msg(phase, **fields):
+    from factory_msgs.msg import CoordinationProgress
+    return CoordinationProgress(phase=phase, **fields)
+
+
+def test_the_mediators_progress_is_in_the_timeline_at_each_change_and_summed_up(tmp_path):
+    bag = factory_bag(str(tmp_path / "f.bag"), extra=[
+        (0.5, "/mediator/progress", progress_msg("own_makespans", questions=4,
+                                                 teams_asked=["team1", "team2"])),
+        (1.0, "/mediator/progress", progress_msg("searching", horizon=12, lowest=10,
+                                                 highest=13, questions=9)),
+        (1.5, "/mediator/progress", progress_msg("searching", horizon=12, lowest=10,
+                                                 highest=13, questions=15)),   # same bound
+        (2.0, "/mediator/progress", progress_msg("assigning", best=12, questions=20,
+                                                 teams_planning=["team1", "team2"])),
+        (2.6, "/mediator/progress", progress_msg("assigning", best=12, questions=20,
+                                                 teams_planning=["team1"],
+                                                 teams_planned=["team2"])),
+        (3.0, "/mediator/progress", progress_msg("done", best=12, questions=20,
+                                                 teams_planned=["team2", "team1"],
+                                                 elapsed_s=2.9))])
+    report = read_bag(bag)
+    assert len(report.progress) == 6
+    coordination = [(e.time_s, e.text) for e in report.events
+                    if e.text.startswith("coordination: ")]
+    assert [t for t, _ in coordination] == [0.5, 1.0, 2.0, 2.6, 3.0]   # 1.5 asked, no news
+    assert coordination[1][1].startswith("coordination: trying global makespan L = 12 "
+                                         "(open 10..13); 9 question(s) answered")
+    assert "still planning team1 (team2 ready)" in coordination[3][1]
+    lines = summary(report, require_plan(report)).splitlines()
+    assert lines[1].startswith("recorded: global plan (1), coordination progress (6), ")
+    assert ("  coordination (6 progress update(s), the last at 3.0 s): done: global makespan "
+            "12, every local plan ready; 20 question(s) answered (at 3 s)") in lines

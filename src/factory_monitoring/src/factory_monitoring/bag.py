@@ -3,7 +3,8 @@ global plan (the mediator's GlobalPlan with the teams' own plans assembled into 
 5, or the JSON plan of older bags), every plan each team published, execution statuses,
 transfer events, obstacle grids and the perceived obstacles as they changed (with the replans
 that followed), workspace and pit stop frames (tf_static), robot trajectories (tf map ->
-<robot>/base_link) and the warnings and errors of /rosout_agg. Times are seconds since the
+<robot>/base_link), the mediator's progress while it coordinated (/mediator/progress) and the
+warnings and errors of /rosout_agg. Times are seconds since the
 start of the bag.
 
 Needs no roscore: messages are decoded from the definitions stored in the bag, and fields are
@@ -22,6 +23,7 @@ from typing import Any, Callable, Dict, List, Optional, Tuple
 import rosbag
 
 from factory_monitoring import topics
+from factory_planning.coordination_progress import Snapshot, progress_text
 from factory_planning.assembly import (AssemblyError, assemble, summary_from_fields,
                                        team_entry_from_fields)
 
@@ -30,6 +32,7 @@ PLAN_TYPE = "factory_msgs/Plan"
 EXECUTION_TYPE = "factory_msgs/ExecutionStatus"
 OBSTACLES_TYPE = "factory_msgs/ObstacleGrid"
 TRANSFER_TYPE = "factory_msgs/TransferEvent"
+PROGRESS_TYPE = "factory_msgs/CoordinationProgress"
 STRING_TYPE = "std_msgs/String"
 TF_TYPE = "tf2_msgs/TFMessage"
 LOG_TYPE = "rosgraph_msgs/Log"
@@ -177,6 +180,8 @@ class BagReport:
     problems: List[LogRecord] = field(default_factory=list)         # WARN and worse
     run_states: List[Tuple[float, str]] = field(default_factory=list)  # /factory/run (watchdog)
     step_duration_s: Optional[float] = None              # the scenario's, when given
+    # /mediator/progress: (time [s] since the bag start, the mediator's snapshot)
+    progress: List[Tuple[float, Snapshot]] = field(default_factory=list)
 
     @property
     def last_mediator_status(self) -> str:
@@ -226,6 +231,8 @@ def _wanted(topic: str, msg_type: str) -> bool:
     if topic == topics.MEDIATOR_PLAN and msg_type in (GLOBAL_PLAN_TYPE, STRING_TYPE):
         return True
     if topic in (topics.MEDIATOR_STATUS, topics.FACTORY_RUN) and msg_type == STRING_TYPE:
+        return True
+    if topic == topics.MEDIATOR_PROGRESS and msg_type == PROGRESS_TYPE:
         return True
     if msg_type in (PLAN_TYPE, EXECUTION_TYPE, OBSTACLES_TYPE, TRANSFER_TYPE):
         return True
@@ -281,6 +288,8 @@ class _Reader:
             self.report.events.append(Event(time_s, "mediator", msg.data))
         elif topic == topics.FACTORY_RUN and msg_type == STRING_TYPE:
             self.report.run_states.append((time_s, msg.data))
+        elif msg_type == PROGRESS_TYPE:
+            self.progress(msg, time_s)
         elif msg_type == PLAN_TYPE:
             self.plan(topic, msg, time_s)
         elif msg_type == EXECUTION_TYPE:
@@ -319,6 +328,20 @@ class _Reader:
                               "document (DESIGN section 5: makespan, transfers, teams)")
         self.report.global_plan = plan
         self.report.events.append(Event(time_s, "mediator", "global plan published"))
+
+    def progress(self, msg: Any, time_s: float) -> None:
+        """A timeline line when the phase, the bound tried or the plans ready change (not
+        for every round of questions)."""
+        snapshot = Snapshot(**{f: getattr(msg, f) for f in Snapshot.__dataclass_fields__
+                               if hasattr(msg, f)})      # fields by name: any message version
+        last = self.report.progress[-1][1] if self.report.progress else None
+        self.report.progress.append((time_s, snapshot))
+
+        def key(p: Snapshot) -> Tuple[Any, ...]:
+            return p.phase, p.horizon, p.from_step, tuple(p.teams_planned)
+        if last is None or key(last) != key(snapshot):
+            self.report.events.append(Event(time_s, "mediator",
+                                            f"coordination: {progress_text(snapshot)}"))
 
     def plan(self, topic: str, msg: Any, time_s: float) -> None:
         team = _team_of(topic, msg.team)

@@ -1,19 +1,22 @@
 """rviz markers of one team's workspace (DESIGN §3 geometry): the cell grid, the pit stop,
 static and perceived obstacles, the line slots with their toys, and each robot's start cell;
-the team's robots where tf has them and its planned paths; and the factory's transfers between
-pit stops. The workspace markers are in the `<team>/workspace` frame, where cell (x, y) spans
-[(x-1)·s, x·s) × [(y-1)·s, y·s) for cell size s (the same layout as the team's OccupancyGrid;
-the conversions are `scenario.Workspace`'s). Uses message types only, no rospy, so it is
-tested without a roscore."""
+the team's robots where tf has them, its planned paths and its plan's label; the factory's
+transfers between pit stops, and the mediator's progress while it coordinates. The workspace
+markers are in the `<team>/workspace` frame, where cell (x, y) spans [(x-1)·s, x·s) ×
+[(y-1)·s, y·s) for cell size s (the same layout as the team's OccupancyGrid; the conversions
+are `scenario.Workspace`'s). Uses message types only, no rospy, so it is tested without a
+roscore."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, FrozenSet, Iterable, List, Sequence
+from typing import Any, Dict, FrozenSet, Iterable, List, Optional, Sequence
 
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from factory_planning.coordination_progress import progress_text
+from factory_planning.plan_io import cost_text
 from factory_planning.scenario import Cell, Team, Workspace
 
 GRID = ColorRGBA(0.6, 0.6, 0.6, 1.0)
@@ -179,12 +182,34 @@ def path_markers(team: Team, actions: Sequence[Dict], known: Sequence[str] = ())
     return markers
 
 
+PLAN_LABEL_ID = 5        # marker id of a team's plan label in its namespace
+
+
+def plan_label(team: Team, entry: Optional[Dict[str, Any]]) -> Marker:
+    """One line south of the workspace: the team's plan, its makespan and cost, and what is
+    proven of the cost (a capped cost search: its cap, bound and gap; `plan_io.cost_text`)."""
+    ws = team.workspace
+    label = _marker(team, PLAN_LABEL_ID, Marker.TEXT_VIEW_FACING, TEXT)
+    label.scale.z = 0.22 * ws.cell_size                    # [m] text height
+    label.pose.position = Point(ws.width * ws.cell_size / 2.0, -0.3 * ws.cell_size, 0.1)
+    if entry is None:
+        label.text = f"{team.name}: no plan yet"
+    else:
+        costs = cost_text(entry)
+        label.text = f"{team.name}: plan makespan {entry['makespan']}" + \
+            (f", {costs}" if costs else "")
+    return label
+
+
 def team_markers(team: Team, perceived: FrozenSet[Cell] = frozenset(),
-                 actions: Sequence[Dict] = (), known_paths: Sequence[str] = ()) -> MarkerArray:
+                 actions: Sequence[Dict] = (), known_paths: Sequence[str] = (),
+                 plan: Optional[Dict[str, Any]] = None) -> MarkerArray:
     """Everything one team's plan_markers latches on /factory/markers, in one array (a latched
-    topic keeps one message per publisher): workspace, moving robots, planned paths."""
+    topic keeps one message per publisher): workspace, moving robots, planned paths and the
+    plan's label (`plan`: its `teams.<name>` entry, None before the first plan)."""
     array = workspace_markers(team, perceived)
     array.markers += robot_markers(team) + path_markers(team, actions, known_paths)
+    array.markers.append(plan_label(team, plan))
     return array
 
 
@@ -235,3 +260,20 @@ def transfer_markers(transfers: Sequence[TransferState], pit_stops: Dict[str, Po
                          f" (lent at step {transfer.step}, in transit)"))
         markers += [arrow, label]
     return MarkerArray(markers=markers)
+
+
+PROGRESS_POSITION = Point(0.0, -0.5, 0.5)     # [m] in map: south of the map origin
+
+
+def progress_marker(progress: Any) -> Marker:
+    """The mediator's progress while it coordinates (a CoordinationProgress, or anything with
+    its fields) as one text in map, namespace `coordination`: the phase, the global makespan
+    tried, the questions answered, the teams still planning (`progress_text`)."""
+    label = Marker(type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, id=0, ns="coordination",
+                   color=TEXT)
+    label.header.frame_id = "map"
+    label.pose.orientation.w = 1.0
+    label.pose.position = Point(PROGRESS_POSITION.x, PROGRESS_POSITION.y, PROGRESS_POSITION.z)
+    label.scale.z = 0.12                                     # [m] text height
+    label.text = f"mediator: {progress_text(progress)}"
+    return label

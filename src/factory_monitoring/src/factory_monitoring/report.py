@@ -19,6 +19,8 @@ from factory_monitoring.bag import (LOG_ERROR, BagReport, ReportError, Throttled
 from factory_monitoring.execution import (TeamExecution, TransferOutcome, team_executions,
                                           transfer_outcomes)
 from factory_monitoring.watchdog import END_KINDS, parse_run_status
+from factory_planning.coordination_progress import progress_text
+from factory_planning.plan_io import cost_text
 
 __all__ = ["ReportError", "ThrottledProgress", "read_bag", "require_plan", "summary",
            "write_report", "full_plan"]
@@ -57,6 +59,7 @@ def _transfer_line(t: TransferOutcome) -> str:
 def recorded_line(report: BagReport) -> str:
     """What the bag holds of what the report and a replay use, and what it lacks."""
     kinds = [("global plan", 1 if report.global_plan else 0),
+             ("coordination progress", len(report.progress)),
              ("team plans", sum(len(v) for v in report.plans.values())),
              ("execution statuses", sum(len(v) for v in report.statuses.values())),
              ("transfer events", len(report.transfers)),
@@ -131,12 +134,16 @@ def summary(report: BagReport, plan: Dict[str, Any],
     claim = optimality_line(report.global_summary)
     if claim:
         lines.append(claim)
+    if report.progress:
+        time_s, last = report.progress[-1]
+        lines.append(f"  coordination ({len(report.progress)} progress update(s), the last at "
+                     f"{time_s:.1f} s): {progress_text(last)}")
     for t in plan.get("transfers", []):
         robots = f" ({', '.join(t['robots'])})" if t.get("robots") else ""
         lines.append(f"  transfer: {t['from']} lends {t['count']} {t['type']}{robots} at step "
                      f"{t['lend_step']}, arriving at {t['to']} at step {t['arrive_step']}")
     for team, entry in plan["teams"].items():
-        costs = ", ".join(f"{k} {v:g}" for k, v in (entry.get("cost") or {}).items())
+        costs = cost_text(entry)       # a capped cost search: its cap, bound and gap
         actions = f", {len(entry['actions'])} actions" if entry.get("actions") else ""
         line = f"  {team}: makespan {entry.get('makespan', '?')}{actions}" + \
             (f", {costs}" if costs else "")

@@ -11,6 +11,7 @@ from typing import List, Tuple
 # factory-wide
 MEDIATOR_PLAN = "/mediator/plan"              # global plan (latched)
 MEDIATOR_STATUS = "/mediator/status"          # coordinating | done: ... | error: ... (latched)
+MEDIATOR_PROGRESS = "/mediator/progress"      # factory_msgs/CoordinationProgress (latched, 2 Hz)
 FACTORY_RUN = "/factory/run"                  # the watchdog: running | how the run ended (latched)
 TRANSFER_EVENTS = "/transfer_events"          # factory_msgs/TransferEvent
 FACTORY_MARKERS = "/factory/markers"          # every team's markers, one namespace per team
@@ -55,6 +56,8 @@ TEAM_RECORDED = (PLAN, OBSTACLES, OBSTACLE_GRID, OBSTACLE_MARKERS, EXECUTION_STA
 RECORD: Tuple[Recorded, ...] = (
     Recorded(MEDIATOR_PLAN, "the global plan: makespans and transfers (report: planned side)"),
     Recorded(MEDIATOR_STATUS, "coordination result and errors (report: timeline)"),
+    Recorded(MEDIATOR_PROGRESS, "what the mediator did while it coordinated: bounds tried, "
+                                "questions, teams planning (report: coordination, timeline)"),
     Recorded(FACTORY_RUN, "how the run ended, naming what failed, where and when (report)"),
     Recorded(TRANSFER_EVENTS, "transfers as they happen (report: actual transfer steps; "
                               "replay: transfers in flight)"),

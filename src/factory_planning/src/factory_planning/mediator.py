@@ -34,12 +34,16 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Protocol, Seque
 from factory_planning import limits
 from factory_planning.assembly import borrowed_slots
 from factory_planning.collaboration import CollaborationInstance, solve
+from factory_planning.coordination_progress import (ASSIGNING, DONE, EARLIEST_LENDS,
+                                                    OWN_MAKESPANS, SEARCHING, ProgressTracker,
+                                                    Snapshot)
 from factory_planning.inputs import describe
 from factory_planning.plan_schema import is_name
 from factory_planning.protocol import BORROW, LEND, Q1, Q2, Q3, AnswerCache, Commitment, Query
 from factory_planning.scenario import DelayOverride, TransferSpec, transfer_delay
 
 Progress = Callable[[str], None]
+OnProgress = Callable[[Snapshot], None]     # typed progress (/mediator/progress)
 Row = Tuple[str, int, str, int]       # (team, count, type, step) of lend_earliest / borrow_latest
 
 
@@ -278,10 +282,13 @@ class _Search:
 class Mediator:
     """`from_step` s > 0: a re-coordination; every question is asked from step s (the teams
     answer about the remaining problem from their own state at s), lend steps are searched in
-    s..L and arrivals in s+1..L (docs/coordination.md)."""
+    s..L and arrivals in s+1..L (docs/coordination.md). `progress` gets a line for the log at
+    each milestone; `on_progress` a `coordination_progress.Snapshot` at every change (the
+    bound tried, each round of questions, each local plan ready)."""
 
     def __init__(self, factory: PublicFactory, clients: Sequence[TeamClient],
-                 progress: Optional[Progress] = None, from_step: int = 0):
+                 progress: Optional[Progress] = None, from_step: int = 0,
+                 on_progress: Optional[OnProgress] = None):
         names = [c.name for c in clients]
         if sorted(names) != sorted(factory.teams):
             raise MediatorError(f"teams {', '.join(factory.teams)} expected, clients for "
@@ -293,6 +300,12 @@ class Mediator:
         self.progress = progress or (lambda message: None)
         self.pool = ThreadPoolExecutor(max_workers=max(1, len(clients)))
         self.from_step = from_step
+        self.tracker = ProgressTracker(on_progress, from_step)
+
+    def _counted(self, **changes: Any) -> None:
+        """A progress update with the questions counted so far."""
+        self.tracker.update(questions=sum(self.stats.queries.values()),
+                            inferred=self.stats.inferred, rounds=self.stats.rounds, **changes)
 
     # -- answering in parallel across teams ----------------------------------------------------
 
@@ -336,6 +349,7 @@ class Mediator:
 
     def coordinate(self) -> Coordination:
         started = time.monotonic()
+        self._counted(phase=OWN_MAKESPANS)
         own = self.own_makespans()
         k = self.factory.max_makespan
         self.progress("own makespans: " + ", ".join(
@@ -348,6 +362,8 @@ class Mediator:
         hi = best.makespan - 1 if best else k
         while lo <= hi:
             horizon = (lo + hi) // 2
+            self._counted(phase=SEARCHING, horizon=horizon, lowest=lo, highest=hi,
+                          best=best.makespan if best else 0)
             self.stats.horizons.append(horizon)
             transfers = self._collaboration_at(horizon, own)
             if transfers is None:
@@ -358,6 +374,8 @@ class Mediator:
                 best = Coordination(horizon, own, transfers)
                 hi = horizon - 1
         if best is not None and best.transfers:
+            self._counted(phase=EARLIEST_LENDS, horizon=0, lowest=1, highest=0,
+                          best=best.makespan)
             best.transfers = self._earliest_lends(best.makespan, best.transfers)
         self.stats.t_query_s = time.monotonic() - started - self.stats.t_coord_s
         if best is None:
@@ -476,11 +494,13 @@ class Mediator:
         """One round: each team's questions as one batch, the teams side by side (a round
         whose answers were all known asks nobody and is not counted)."""
         asked = sum(self.stats.queries.values())
+        self._counted(teams_asked=list(questions))
         answers = self._parallel({team: (lambda t=team: self.books[t].ask(questions[t]))
                                   for team in questions})
         if sum(self.stats.queries.values()) > asked:
             self.stats.rounds += 1
             self._add_distributed([self.books[team].last_cpu_s for team in questions])
+        self._counted(teams_asked=[])
         return answers
 
     def _boundaries(self, keys: Dict[str, List[Tuple[str, int, Sequence[int]]]], kind: str,
@@ -508,10 +528,10 @@ class Mediator:
         commitments = coordination.commitments(self.factory)
         self.progress(f"assigning: global makespan {coordination.makespan}")
 
-        replies = self._parallel({
+        replies = self._local_plans({
             team: (lambda t=team: checked_assign(self.clients[t], t, commitments[t],
                                                  coordination.makespan))
-            for team in self.factory.teams})
+            for team in self.factory.teams}, coordination.makespan)
         self.stats.t_local_s = time.monotonic() - started
         local = [getattr(client, "last_cpu_s", None) for client in self.clients.values()]
         self.stats.distributed_local_s = None if None in local else max(local)
@@ -531,8 +551,37 @@ class Mediator:
                           for team in self.factory.teams},
                 "stats": self.stats.to_dict()}
 
+    def _local_plans(self, work: Dict[str, Callable[[], Assignment]], makespan: int
+                     ) -> Dict[str, Assignment]:
+        """The teams' assignments side by side, each team's progress told as it finishes."""
+        self._counted(phase=ASSIGNING, horizon=0, lowest=1, highest=0, best=makespan,
+                      teams_asked=[], teams_planning=list(work), teams_planned=[])
+
+        def tracked(team: str, job: Callable[[], Assignment]) -> Assignment:
+            try:
+                return job()
+            finally:
+                self.tracker.planned(team)
+        replies = self._parallel({team: (lambda t=team, j=job: tracked(t, j))
+                                  for team, job in work.items()})
+        self._counted(phase=DONE)
+        return replies
+
     def close(self) -> None:
         self.pool.shutdown(wait=True)
+
+
+def done_text(summary: Mapping[str, Any]) -> str:
+    """The mediator's `done: …` status of a summary (`assign_all`), naming the teams whose
+    local cost search stopped at its time cap (their cap, bound and gap are on their own
+    `<team>/plan`: the mediator learns only that the cost is not proven)."""
+    text = (f"done: global makespan {summary['makespan']}, "
+            f"{len(summary['transfers'])} transfer(s)")
+    capped = [team for team, v in summary["teams"].items() if not v.get("optimal", True)]
+    if capped:
+        text += (f"; local cost not proven optimal for {', '.join(capped)} (cost search "
+                 "capped; the bound is on its plan)")
+    return text
 
 
 def checked_assign(client: TeamClient, team: str, commitments: Sequence[Commitment],
@@ -622,7 +671,8 @@ def team_commitments(factory: PublicFactory, transfers: Sequence[Dict[str, Any]]
 def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
                  summary: Dict[str, Any], from_step: int, reporter: str,
                  broken: Sequence[Commitment], progress: Optional[Progress] = None,
-                 also: Optional[Mapping[str, Sequence[Commitment]]] = None) -> Dict[str, Any]:
+                 also: Optional[Mapping[str, Sequence[Commitment]]] = None,
+                 on_progress: Optional[OnProgress] = None) -> Dict[str, Any]:
     """Re-coordination from step s = `from_step` after `reporter` reported it cannot keep
     `broken` (docs/coordination.md). The teams still working at s (the reporter, and every team
     whose plan ends after s) are asked again, from their own states at s; transfers under way at
@@ -647,7 +697,7 @@ def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
     sub = PublicFactory(name=factory.name, max_makespan=factory.max_makespan,
                         transfer=factory.transfer, teams=working)
     wrapped = [_FromStep(clients[t], s, kept.get(t, [])) for t in working]
-    mediator = Mediator(sub, wrapped, progress=progress, from_step=s)
+    mediator = Mediator(sub, wrapped, progress=progress, from_step=s, on_progress=on_progress)
     try:
         coordination = mediator.coordinate()
         new = coordination.commitments(sub)
@@ -660,10 +710,10 @@ def recoordinate(factory: PublicFactory, clients: Dict[str, TeamClient],
         progress(f"re-coordinated from step {s}: global makespan {coordination.makespan}; "
                  f"assigning {', '.join(affected)}")
 
-        replies = mediator._parallel({
+        replies = mediator._local_plans({
             t: (lambda t=t: checked_assign(wrapped[working.index(t)], t, commitments[t],
                                            coordination.makespan, from_step=s))
-            for t in affected})
+            for t in affected}, coordination.makespan)
     finally:
         mediator.close()
     transfers = stay + [{"from": i, "to": j, "type": x, "count": u, "lend_step": l,

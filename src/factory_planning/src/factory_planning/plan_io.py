@@ -35,6 +35,28 @@ def cost_gap(cost: float, bound: float) -> float:
     return round((cost - bound) / cost, 3) if cost > 0 else 0.0
 
 
+def cost_text(entry: Dict[str, Any]) -> str:
+    """A `teams.<name>` entry's cost for people, saying what is proven: `actions 23 (proven
+    optimal)`, or when a time cap stopped the cost search `actions 66 (cost search capped at
+    60 s; bound 47, gap 29 %)`. Empty when the plan has no secondary cost. The team planner's
+    log, the factory report and the rviz plan label all say it this way."""
+    costs = entry.get("cost") or {}
+    if entry.get("optimal", True):
+        return ", ".join(f"{k} {v:g}" for k, v in costs.items()) + \
+            (" (proven optimal)" if costs else "")
+    bounds = entry.get("cost_bound") or {}
+    cap = entry.get("cost_cap_s")
+    capped = f"cost search capped at {cap:g} s" if cap else "cost search stopped early"
+    parts = []
+    for k, v in costs.items():
+        if k in bounds:
+            gap = (entry.get("cost_gap") or {}).get(k, cost_gap(v, bounds[k]))
+            parts.append(f"{k} {v:g} ({capped}; bound {bounds[k]:g}, gap {gap * 100:.0f} %)")
+        else:
+            parts.append(f"{k} {v:g} ({capped}; no bound known)")
+    return ", ".join(parts)
+
+
 def team_plan_to_json(plan: TeamPlan) -> Dict[str, Any]:
     """The `teams.<name>` entry of DESIGN §5: makespan, cost, `optimal` (makespan and cost
     proven optimal) and, when a time cap stopped the cost search, `cost_bound` (the best
