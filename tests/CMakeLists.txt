@@ -7,6 +7,11 @@ install(PROGRAMS scripts/fault_matrix scripts/lint scripts/run_all_tests scripts
         DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  # ROS-free: the set-up installs every module and library the project uses (setup_check.py),
+  # with its unit tests; after `tests`, so every test binary is there to be read.
+  catkin_run_tests_target(pytest setup_check pytest-setup_check.xml
+    COMMAND "env PYTHONDONTWRITEBYTECODE=1 ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/unit --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-setup_check.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   find_package(rostest REQUIRED)
   # Test nodes get devel-space relays running the workspace's Python (the venv).
   catkin_install_python(PROGRAMS
