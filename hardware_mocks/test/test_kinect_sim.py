@@ -125,3 +125,17 @@ def test_camera_info_reading_names_what_is_wrong():
     assert m == PinholeModel()
     with pytest.raises(ValueError, match="k.yaml: not a camera calibration"):
         PinholeModel.from_camera_info({"image_width": 640}, "k.yaml")
+
+
+@pytest.mark.parametrize("width, height", [(3.0, 2.0), (4.0, 2.5), (2.4, 2.4)])
+def test_a_floor_too_large_for_the_south_mounting_is_seen_from_above_within_range(width, height):
+    pose = default_body_pose(width, height)
+    uvz = KinectSim(PinholeModel(), pose).project(
+        np.array([[0, 0, 0], [width, 0, 0], [0, height, 0], [width, height, 0]]))
+    assert np.all((uvz[:, 0] > 0) & (uvz[:, 0] < 640) & (uvz[:, 1] > 0) & (uvz[:, 1] < 480))
+    assert np.all(uvz[:, 2] < 4.0)
+
+
+def test_a_floor_no_kinect_sees_whole_is_refused_naming_it():
+    with pytest.raises(ValueError, match=r"no Kinect mounting sees all of a 6 x 4\.5 m floor"):
+        default_body_pose(6.0, 4.5)

@@ -3,6 +3,8 @@ and tools read it: every node of every team, each on the machine the machines fi
 team node given only its own team's share, node options from the top; factory.launch refuses
 a bad machines file with one line; with localization:=camera, each team's overhead camera and
 ar_localization, the one source of the robots' tf. No roscore: roslaunch only parses here."""
+import itertools
+import math
 import os
 import re
 import subprocess
@@ -14,10 +16,13 @@ import roslaunch.config
 import roslaunch.xmlloader
 import yaml
 
-from factory_bringup.factory_launch import (LaunchError, LaunchSettings, load_cameras, prune,
-                                            write_launch)
+from factory_bringup.factory_launch import (PARK_MARGIN_M, TAG_PITCH_M, LaunchError,
+                                            LaunchSettings, executor_floor, floor_documents,
+                                            floor_files,
+                                            launch_xml, load_cameras, parking_spots,
+                                            pit_stop_slots, prune, write_launch)
 from factory_bringup.machines import parse_machines
-from factory_planning.scenario import load_scenario
+from factory_planning.scenario import load_scenario, parse_scenario_text
 
 PACKAGES = rospkg.RosPack()
 TINY = os.path.join(PACKAGES.get_path("factory_tests"), "scenarios", "tiny_two_teams.yaml")
@@ -102,7 +107,11 @@ def test_every_node_of_the_factory_is_declared(default_launch):
         "generated.launch", "workspaces.yaml", "workspace_busy.yaml", "workspace_idle.yaml",
         # the cameras' (every robot has a tag)
         "slots.yaml", "robot_tags_all.yaml", "robot_tags_busy.yaml", "robot_tags_idle.yaml",
-        "camera_busy.yaml", "camera_idle.yaml"}
+        "camera_busy.yaml", "camera_idle.yaml",
+        # each team's Kinect mounting (placed for the mock Kinect)
+        "kinect_busy.yaml", "kinect_idle.yaml",
+        # the tag list derived from the scenario
+        "tags.yaml"}
 
 
 def test_the_machines_file_places_each_teams_nodes_and_the_mediator(placed_launch):
@@ -114,9 +123,9 @@ def test_the_machines_file_places_each_teams_nodes_and_the_mediator(placed_launc
         for robot in robots:
             assert placed[f"/{robot}/driver"] == placed[f"/{robot}/mock_youbot"] == team
     assert placed["/mediator"] == "mediator"
-    # the detector keeps its share in its run store: respawned (the mock Kinect is hardware)
+    # the detector keeps its share in its run store, the mock Kinect keeps nothing: respawned
     nodes = by_name(config)
-    assert nodes["/busy/obstacle_detector"].respawn and not nodes["/busy/mock_kinect"].respawn
+    assert nodes["/busy/obstacle_detector"].respawn and nodes["/busy/mock_kinect"].respawn
     assert {placed[n] for n in FLOOR} == {""}          # the floor runs where roslaunch runs
     machines = config.machines
     assert (machines["busy"].address, machines["busy"].user, machines["busy"].env_loader) == \
@@ -248,12 +257,15 @@ def test_roslaunch_lists_every_node_and_parameter_of_factory_launch(tmp_path):
     assert params["/factory/generated"] == "tiny_two_teams: busy, idle"
     # no parameter holds the scenario's path (docs/security.md)
     assert not [k for k, v in params.items() if TINY in str(v)]
-    (generated,) = os.listdir(tmp_path / "generated")
+    (generated,) = [n for n in os.listdir(tmp_path / "generated") if n != "package.xml"]
     assert generated.startswith("factory")
     assert os.path.isfile(tmp_path / "generated" / generated / "generated.launch")
     # roslaunch-check on factory.launch (it takes no args: the default scenario, the toy
-    # factory): the generated file is included, so every node's package and program is checked
+    # factory, and the default launch_dir in ROS_HOME, where a launch writes it first): the
+    # generated file is included, so every node's package and program is checked
     env = dict(os.environ, ROS_HOME=str(tmp_path / "ros_home"))
+    subprocess.run(["roslaunch", "--nodes", "factory_bringup", "factory.launch"], env=env,
+                   capture_output=True, timeout=300, check=True)
     check = subprocess.run(["rosrun", "roslaunch", "roslaunch-check", "-o",
                             str(tmp_path / "check.xml"), os.path.join(
                                 PACKAGES.get_path("factory_bringup"), "launch", "factory.launch")],
@@ -370,6 +382,100 @@ def test_robots_sharing_a_pit_stop_park_apart_with_cameras(camera_launch):
         assert max(abs(v) for v in slot) < 0.25          # within half a 0.5 m cell
 
 
+@pytest.mark.parametrize("cell", [0.3, 0.4, 0.5, 0.7, 1.0])
+def test_parking_spots_keep_any_two_tags_apart_inside_the_cell(cell):
+    spots = parking_spots(cell)
+    assert len(spots) == len(set(spots)) >= 4
+    for a, b in itertools.combinations(spots, 2):
+        assert math.dist(a, b) >= TAG_PITCH_M - 1e-9     # tags turned any way do not touch
+    assert max(abs(v) for spot in spots for v in spot) <= cell / 2 - PARK_MARGIN_M + 1e-9
+
+
+def crowded(robots_per_team, teams=3, cell=0.5):
+    """A scenario text: `teams` teams, each with `robots_per_team` wet workers and a charger."""
+    text = ["factory: {name: crowd, max_makespan: 20}",
+            "robot_types:",
+            "  wet_worker: {exchangeable: true, can: [cut]}",
+            "  charger: {exchangeable: false, can: [charge]}",
+            "teams:"]
+    tag = 0
+    for t in range(teams):
+        text += [f"  - name: t{t}", "    stages: [cut]",
+                 f"    workspace: {{size: [4, 3], pit_stop: [1, 1], cell_size: {cell}, "
+                 f"origin: [{t * 10}, 0, 0]}}",
+                 "    toys: [{id: " + f"y{t}" + ", slot: 2}]", "    robots:"]
+        for r in range(robots_per_team + 1):
+            kind = "charger" if r == robots_per_team else "wet_worker"
+            text.append(f"      - {{name: r{t}_{r}, type: {kind}, start: [1, 1], tag: {tag}}}")
+            tag += 1
+    return parse_scenario_text("\n".join(text) + "\n", "crowd.yaml")
+
+
+def test_robots_that_may_meet_in_a_pit_stop_never_share_a_spot():
+    scenario = crowded(2)                # 6 visitors + 1 charger at home: 7 of 9 spots
+    slots, why = pit_stop_slots(scenario)
+    assert why == ""
+    visitors = [f"r{t}_{r}" for t in range(3) for r in range(2)]
+    for team in range(3):
+        meeting = visitors + [f"r{team}_2"]
+        assert len({slots[name] for name in meeting}) == len(meeting)
+    # the teams' chargers never meet: they may share a spot
+    assert slots["r0_2"] == slots["r1_2"] == slots["r2_2"]
+
+
+def test_a_pit_stop_too_small_for_the_robots_that_may_meet_there_is_named():
+    slots, why = pit_stop_slots(crowded(3))          # 9 visitors + 1 charger > 9 spots
+    assert slots == {}
+    assert why.startswith("up to 10 robots may stand in one pit stop at once (9 exchangeable")
+    assert "use cells of at least 0.7 m" in why
+    assert pit_stop_slots(crowded(3, cell=0.7)) [1] == ""
+
+
+def test_a_floor_no_kinect_sees_whole_is_refused_with_perception_only(tmp_path):
+    big = crowded(1, teams=2, cell=1.5)              # 6 x 4.5 m: too large for one Kinect
+    documents = floor_documents(big)
+    assert "kinect_t0.yaml" not in documents
+    text = launch_xml("crowd.yaml", big, {}, floor_files(str(tmp_path), big, documents))
+    assert "--unseen-floors 't0 t1'" in text
+    with pytest.raises(LaunchError, match=re.escape(
+            "perception:=true: no Kinect mounting sees the whole floor of t0, t1")):
+        LaunchSettings(perception=True, unseen_floors=("t0", "t1")).check()
+    LaunchSettings(perception=False, unseen_floors=("t0", "t1")).check()
+    # a mounting from the cameras file is taken as given
+    given = {"t0": {"kinect_pose": [2.0, 1.5, 4.0, 0.0, 1.5708, 1.5708]}}
+    documents = floor_documents(big, given)
+    assert documents["kinect_t0.yaml"] == {"kinect_pose": [2.0, 1.5, 4.0, 0.0, 1.5708, 1.5708]}
+
+
+def test_the_executors_floor_file_has_its_pit_stop_and_the_scenarios_batteries():
+    scenario = parse_scenario_text("""
+factory: {name: b, max_makespan: 20}
+robot_types:
+  wet_worker: {exchangeable: true, can: [cut]}
+  dry_worker: {exchangeable: true, can: [cut]}
+teams:
+  - name: t0
+    stages: [cut]
+    workspace: {size: [4, 3], pit_stop: [2, 1]}
+    toys: [{id: y, slot: 2}]
+    robots:
+      - {name: a, type: wet_worker, start: [1, 1], battery: 9}
+      - {name: b, type: wet_worker, start: [3, 1], battery: 14}
+      - {name: c, type: dry_worker, start: [4, 1]}
+""", "b.yaml")
+    document = executor_floor(scenario.team("t0"))
+    assert document["pit_stop"] == [2, 1]
+    assert document["batteries"] == {"a": 9, "b": 14}
+    # a borrowed wet worker arrives full at the team's largest wet-worker battery (the planner's)
+    assert document["borrowed_batteries"] == {"wet_worker": 14}
+
+
+def test_each_mock_kinect_is_given_a_mounting_that_sees_its_floor(placed_launch):
+    for team in ROBOTS:
+        pose = placed_launch.params[f"/{team}/mock_kinect/kinect_pose"].value
+        assert len(pose) == 6 and 1.0 < pose[2] < 4.0     # above the floor, within range
+
+
 def test_private_team_data_stays_out_of_the_cameras_parameters(camera_launch):
     """docs/security.md: a team's ar_localization and the floor's mock cameras get no other
     team's toys, stages, obstacles or plan; the transport gets robot names and spots only."""
@@ -446,6 +552,8 @@ def test_a_bad_cameras_file_is_refused_with_one_line(tmp_path, text, message):
      "localization:=camera needs a `tag:` on every robot; w1, w2 have none"),
     ({"localization": "camera", "hardware": "real", "placed_cameras": ("team2",)},
      "hardware:=real localization:=camera: no camera for team2 in the cameras file"),
+    ({"localization": "camera", "crowded_pit_stops": "up to 12 robots may stand"},
+     "localization:=camera: up to 12 robots may stand"),
 ])
 def test_what_the_cameras_would_lack_is_refused(settings, message):
     with pytest.raises(LaunchError, match=re.escape(message)):

@@ -110,25 +110,36 @@ def project(model: PinholeModel, body_pose: Sequence[float], points: np.ndarray)
 
 
 def default_body_pose(width_m: float, height_m: float, model: PinholeModel = PinholeModel(),
-                      max_depth_m: float = 3.5) -> Pose6:
-    """A mounting that sees the whole grid: south of it, centred, looking north at its middle,
-    with the nearest farthest corner (depth noise grows with z^2). Deterministic."""
-    best = None
+                      max_depth_m: float = 3.5, far_depth_m: float = 4.0) -> Pose6:
+    """A mounting that sees the whole grid, deterministic. First south of it, centred, looking
+    north at its middle with the nearest farthest corner (depth noise grows with z^2), every
+    corner within max_depth_m; a floor too large for that gets a mounting anywhere from south
+    of it to straight above its middle, looking at its middle, every corner within
+    far_depth_m. Raises ValueError when no mounting sees the whole floor within far_depth_m."""
     corners = np.array([[0, 0, 0], [width_m, 0, 0], [0, height_m, 0], [width_m, height_m, 0]])
-    for h10 in range(15, 60):
-        h = h10 / 10.0
-        for back10 in range(4, 16, 2):
-            back = back10 / 10.0
-            pose = (width_m / 2, -back, h, 0.0, math.atan2(h, back + height_m / 2), math.pi / 2)
-            uvz = project(model, pose, corners)
-            if np.all((uvz[:, 2] > 0) & (uvz[:, 2] < max_depth_m) & (uvz[:, 0] > 10)
-                      & (uvz[:, 0] < model.width - 10) & (uvz[:, 1] > 5) & (uvz[:, 1] < model.height - 5)):
-                if best is None or uvz[:, 2].max() < best[0] - 1e-9:
-                    best = (uvz[:, 2].max(), pose)
-    if best:
-        return tuple(round(v, 4) for v in best[1])
-    raise ValueError(f"no Kinect mounting below 6 m sees a {width_m} x {height_m} m grid; "
-                     "give ~kinect_pose from a calibration")
+
+    def nearest(backs: Sequence[float], depth_limit: float) -> Optional[Pose6]:
+        best = None
+        for h10 in range(15, 60):
+            h = h10 / 10.0
+            for back in backs:
+                pose = (width_m / 2, -back, h, 0.0, math.atan2(h, back + height_m / 2), math.pi / 2)
+                uvz = project(model, pose, corners)
+                if np.all((uvz[:, 2] > 0) & (uvz[:, 2] < depth_limit) & (uvz[:, 0] > 10)
+                          & (uvz[:, 0] < model.width - 10) & (uvz[:, 1] > 5)
+                          & (uvz[:, 1] < model.height - 5)):
+                    if best is None or uvz[:, 2].max() < best[0] - 1e-9:
+                        best = (uvz[:, 2].max(), pose)
+        return tuple(round(v, 4) for v in best[1]) if best else None
+
+    pose = nearest([b / 10.0 for b in range(4, 16, 2)], max_depth_m)
+    if pose is None:
+        # back = -height/2 is straight above the middle, looking down
+        pose = nearest([b / 20.0 for b in range(-int(round(height_m * 10)), 33)], far_depth_m)
+    if pose is None:
+        raise ValueError(f"no Kinect mounting sees all of a {width_m:g} x {height_m:g} m floor "
+                         f"within its {far_depth_m:g} m range")
+    return pose
 
 
 class KinectSim:

@@ -5,28 +5,23 @@
        `obstacles` the team's planner and executor take (scenario + perceived cells),
        `obstacle_grid` and `obstacle_markers`. With it, workspace_publisher's static obstacles
        move to `static_obstacles` (team.launch), so `obstacles` has one publisher. -->
-  <arg name="scenario"/>                                 <!-- scenario YAML file -->
-  <arg name="team"/>                                     <!-- team name, also the namespace -->
-  <arg name="hardware" default="mock"/>                  <!-- mock | real -->
-  <!-- mounting calibration of this team's Kinect; empty: mock_kinect mounts itself where it
-       sees the whole grid (a real Kinect needs one) -->
-  <arg name="kinect_pose" default=""/>
-  <arg name="camera_info" default="$(find factory_config)/perception/kinect_depth.yaml"/>
-  <arg name="robot_pose_source" default="tf"/>           <!-- tf | robot_poses | ground_truth | none -->
-  <arg name="rate" default="10.0"/>                      <!-- [Hz] mock Kinect frames -->
-  <arg name="seed" default="1"/>                         <!-- mock Kinect noise seed -->
-  <arg name="machine" default=""/>        <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- restart kinect_node and the obstacle detector when they die (2 s later): the detector
-       deletes its share of the scenario from the parameter server once read and keeps it in its
-       run store, where the restarted detector finds it (docs/reliability.md); its perceived map
-       is rebuilt from the next clouds. mock_kinect stands for hardware: not restarted -->
-  <arg name="respawn" default="false"/>
-  <arg name="output" default=""/>         <!-- screen | log for every node; empty: each node's own -->
-  <arg name="launch_prefix" default=""/>
+  <arg name="scenario" doc="scenario YAML file"/>
+  <arg name="team" doc="team name, also the namespace"/>
+  <arg name="hardware" default="mock" doc="mock | real"/>
+  <arg name="kinect_pose" default="" doc="mounting calibration of this team's Kinect; empty: mock_kinect mounts itself where it sees the whole grid (a real Kinect needs one)"/>
+  <arg name="camera_info" default="$(find factory_config)/perception/kinect_depth.yaml" doc="the depth camera's intrinsics, YAML"/>
+  <arg name="robot_pose_source" default="tf" doc="tf | robot_poses | ground_truth | none"/>
+  <arg name="rate" default="10.0" doc="[Hz] mock Kinect frames"/>
+  <arg name="seed" default="1" doc="mock Kinect noise seed"/>
+  <arg name="machine" default="" doc="roslaunch &lt;machine&gt; of the team; empty: local"/>
+  <arg name="respawn" default="false" doc="restart kinect_node and the obstacle detector when they die (2 s later): the detector deletes its share of the scenario from the parameter server once read and keeps it in its run store, where the restarted detector finds it (docs/reliability.md); its perceived map is rebuilt from the next clouds. mock_kinect too: it keeps nothing but the obstacles added at run time through its services"/>
+  <arg name="output" default="" doc="screen | log for every node; empty: each node's own"/>
+  <arg name="launch_prefix" default="" doc="put before every node's command, e.g. nice -n 5"/>
 
   <group ns="$(arg team)">
     <node if="$(eval hardware == 'mock')" name="mock_kinect" pkg="factory_hardware_mocks" type="mock_kinect"
-          clear_params="true" machine="$(arg machine)" output="$(eval output or 'log')">
+          clear_params="true" machine="$(arg machine)" output="$(eval output or 'log')"
+          respawn="$(arg respawn)" respawn_delay="2.0">
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_kinect.yaml"/>
       <rosparam command="load" file="$(arg camera_info)" ns="camera_info"/>
       <rosparam if="$(eval kinect_pose != '')" command="load" file="$(arg kinect_pose)"/>

@@ -4,27 +4,25 @@
        (localization:=camera) its overhead camera and AprilTag localisation, in namespace /<team>. Every node gets only the team's share
        of the scenario. The generated factory launch file includes this once per team and
        includes/robot.launch once per robot of the team, on the team's machine. -->
-  <arg name="scenario"/>                 <!-- scenario YAML file -->
-  <arg name="team"/>                     <!-- team name, also the namespace -->
-  <arg name="jobs" default="1"/>         <!-- planner worker processes for query batches -->
-  <arg name="markers" default="true"/>   <!-- rviz markers of the workspace on /factory/markers -->
-  <arg name="hardware" default="mock"/>  <!-- mock | real: robot backends (robot.launch) -->
-  <arg name="execute" default="true"/>   <!-- run the executor (false: plan only) -->
-  <arg name="step_duration" default="2.0"/>  <!-- [s] scenario factory.step_duration -->
-  <arg name="workspaces" default=""/>    <!-- generated workspaces.yaml; empty: no deviation checks -->
-  <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- restart the planner, the markers and the executor when they die (2 s later): they keep
-       their share of the scenario, the planner its commitments and plan, the executor its
-       progress (step, tracked state, bindings, lends, replans, the plan it runs) in their run
-       store (docs/reliability.md); a restarted executor resumes at the step in flight -->
-  <arg name="respawn" default="false"/>
-  <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
-  <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" or "valgrind" -->
-  <arg name="perception" default="false"/>  <!-- Kinect obstacle detection (includes/obstacle_detection.launch) -->
-  <arg name="localization" default="ground_truth"/>  <!-- ground_truth (the mocks' tf) | camera (includes/camera.launch) -->
-  <arg name="camera" default=""/>        <!-- localization:=camera: the team's camera YAML -->
-  <arg name="robot_tags" default=""/>    <!-- localization:=camera: robot_tags this team's camera may see -->
-  <arg name="mock_robot_tags" default=""/>  <!-- localization:=camera, mock: robot_tags of every robot -->
+  <arg name="scenario" doc="scenario YAML file"/>
+  <arg name="team" doc="team name, also the namespace"/>
+  <arg name="jobs" default="1" doc="planner worker processes for query batches"/>
+  <arg name="markers" default="true" doc="rviz markers of the workspace on /factory/markers"/>
+  <arg name="hardware" default="mock" doc="mock | real: robot backends (robot.launch)"/>
+  <arg name="execute" default="true" doc="run the executor (false: plan only)"/>
+  <arg name="step_duration" default="2.0" doc="[s] scenario factory.step_duration"/>
+  <arg name="workspaces" default="" doc="generated workspaces.yaml; empty: no deviation checks"/>
+  <arg name="machine" default="" doc="roslaunch &lt;machine&gt; of the team; empty: local"/>
+  <arg name="respawn" default="false" doc="restart the planner, the markers and the executor when they die (2 s later): they keep their share of the scenario, the planner its commitments and plan, the executor its progress (step, tracked state, bindings, lends, replans, the plan it runs) in their run store (docs/reliability.md); a restarted executor resumes at the step in flight"/>
+  <arg name="output" default="" doc="screen | log for every node; empty: each node's own"/>
+  <arg name="launch_prefix" default="" doc="e.g. &quot;nice -n 5&quot; or &quot;valgrind&quot;"/>
+  <arg name="perception" default="false" doc="Kinect obstacle detection (includes/obstacle_detection.launch)"/>
+  <arg name="localization" default="ground_truth" doc="ground_truth (the mocks' tf) | camera (includes/camera.launch)"/>
+  <arg name="camera" default="" doc="localization:=camera: the team's camera YAML"/>
+  <arg name="robot_tags" default="" doc="localization:=camera: robot_tags this team's camera may see"/>
+  <arg name="mock_robot_tags" default="" doc="localization:=camera, mock: robot_tags of every robot"/>
+  <arg name="tags" default="" doc="localization:=camera: the run's tag list (tag sizes and mounts, generated from the scenario); empty: camera.launch's default"/>
+  <arg name="kinect_pose" default="" doc="perception:=true: YAML with the team's kinect_pose; empty: the mock mounts itself"/>
 
   <include file="$(find factory_bringup)/launch/includes/workspace.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -39,6 +37,7 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="hardware" value="$(arg hardware)"/>
+    <arg name="kinect_pose" value="$(arg kinect_pose)"/>
     <arg name="machine" value="$(arg machine)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="output" value="$(arg output)"/>
@@ -52,6 +51,7 @@
     <arg name="camera" value="$(arg camera)"/>
     <arg name="robot_tags" value="$(arg robot_tags)"/>
     <arg name="mock_robot_tags" value="$(eval mock_robot_tags or robot_tags)"/>
+    <arg if="$(eval tags != '')" name="tags" value="$(arg tags)"/>
     <arg name="machine" value="$(arg machine)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="output" value="$(arg output)"/>

@@ -25,7 +25,9 @@ floor files hold what they need, from the scenario and the cameras file only: ea
 camera YAML (`camera_<team>.yaml`: its entry of the cameras file, or on mock hardware a camera
 placed straight above the workspace), `robot_tags_<team>.yaml` (the tags of the robots that
 can stand in that team's workspace: its own and the other teams' exchangeable ones),
-`robot_tags_all.yaml` (every robot's tag, for the mock cameras, which draw the world) and
+`robot_tags_all.yaml` (every robot's tag, for the mock cameras, which draw the world),
+`tags.yaml` (the run's tag list: each robot's tag id and name with the size and mount of its
+hardware kind from config/perception/tag_mounts.yaml, so any id works unedited) and
 `slots.yaml` (each robot's own spot in a shared pit stop, so that no tag hides another; the
 transport's ~slots, the drivers' ~pit_stop_slot). What localization:=camera would lack (a robot
 without a tag, a team without a camera in the file on real hardware) is refused when roslaunch
@@ -47,7 +49,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import yaml
 
 from factory_bringup.machines import MEDIATOR, Machine
-from factory_planning.scenario import Scenario, Team
+from factory_planning.scenario import (HARDWARE_KINDS, Scenario, Team, camera_needs_tags,
+                                       untagged_robots)
 
 HARDWARE = ("mock", "real")
 LOCALIZATIONS = ("ground_truth", "camera")
@@ -62,12 +65,18 @@ PRUNE_AGE_S = 24 * 3600.0
 # Cameras: the mock calibration (factory_config/perception) a placed camera uses, and the
 # highest tag above the floor its placement allows for [m].
 MOCK_CALIBRATION = "overhead_camera_640x480.yaml"
+TAG_MOUNTS = "tag_mounts.yaml"       # the tag mount per hardware kind (the run's tag list)
 TAG_HEIGHT = 0.15
-# Parking spots in a shared pit stop, from its centre in fractions of the factory's smallest
-# cell: 0.11 m on 0.5 m cells, so 12 cm tags do not overlap and each spot is within half a cell
-# (the executor's deviation tolerance and the drivers' check).
-PIT_STOP_SLOTS = ((0.0, 0.0), (0.22, 0.22), (-0.22, 0.22), (-0.22, -0.22), (0.22, -0.22))
+# Parking spots in a shared pit stop: a tag's footprint is its black square (the shipped tags
+# are 12 cm, config/perception/tags.yaml) with tag36h11's white border (10 bits for 8), turned
+# any way (its diagonal), so spots this far apart never let one tag cover another; a parked
+# robot keeps PARK_MARGIN_M from its cell's edge (driving error: the executor and the drivers
+# want it inside its cell).
+TAG_EDGE_M = 0.12
+TAG_PITCH_M = TAG_EDGE_M * 10 / 8 * math.sqrt(2)
+PARK_MARGIN_M = 0.03
 CAMERA_KEYS = ("camera_pose", "camera_info_url")
+KINECT_KEY = "kinect_pose"     # a team's Kinect mounting in the cameras file (optional)
 
 
 class LaunchError(Exception):
@@ -93,6 +102,12 @@ class LaunchSettings:
     # placed (no entry in the cameras file). localization:=camera is refused with either.
     untagged: Tuple[str, ...] = ()
     placed_cameras: Tuple[str, ...] = ()
+    # teams whose floor no mock Kinect mounting sees whole, and that the cameras file gives no
+    # kinect_pose: perception:=true on mock hardware is refused with them
+    unseen_floors: Tuple[str, ...] = ()
+    # why the pit stops cannot keep the robots' tags apart ("" when they can, pit_stop_slots):
+    # localization:=camera is refused with it
+    crowded_pit_stops: str = ""
 
     def check(self) -> None:
         if self.hardware not in HARDWARE:
@@ -112,10 +127,15 @@ class LaunchSettings:
             raise LaunchError(f"localization:={self.localization}: use one of "
                               f"{', '.join(LOCALIZATIONS)}")
         if self.localization == "camera" and self.untagged:
-            verb = "has" if len(self.untagged) == 1 else "have"
-            raise LaunchError(f"localization:=camera needs a `tag:` on every robot; "
-                              f"{', '.join(self.untagged)} {verb} none (add tag: ID to each "
-                              "in the scenario)")
+            raise LaunchError(camera_needs_tags(self.untagged))     # as check-scenario
+        if self.localization == "camera" and self.crowded_pit_stops:
+            raise LaunchError(f"localization:=camera: {self.crowded_pit_stops}")
+        if self.perception and self.hardware == "mock" and self.unseen_floors:
+            raise LaunchError(
+                f"perception:=true: no Kinect mounting sees the whole floor of "
+                f"{', '.join(self.unseen_floors)} within the Kinect's range (about 3.6 x 2.6 m "
+                "at most); give each such team a kinect_pose in cameras:=FILE "
+                "(config/perception/cameras_example.yaml) or use smaller cells")
         if self.localization == "camera" and self.hardware == "real" and self.placed_cameras:
             raise LaunchError(
                 f"hardware:=real localization:=camera: no camera for "
@@ -132,8 +152,12 @@ class FloorFiles:
     # the cameras' (written when every robot has a tag; localization:=camera is refused else)
     slots: str = ""                                   # the transport's parking spots
     robot_tags_all: str = ""                          # every robot's tag (mock cameras)
+    tags: str = ""                                    # the run's tag list (tag_list_document)
     robot_tags: Dict[str, str] = field(default_factory=dict)    # what a team's camera may see
     cameras: Dict[str, str] = field(default_factory=dict)       # a team's camera YAML
+    # a team's Kinect mounting (kinect_pose): from the cameras file, else placed for the mock
+    kinects: Dict[str, str] = field(default_factory=dict)
+    given_kinects: Tuple[str, ...] = ()                         # teams the cameras file gives
 
 
 def workspace_geometry(team: Team) -> Dict:
@@ -142,8 +166,17 @@ def workspace_geometry(team: Team) -> Dict:
             "size": [ws.width, ws.height]}
 
 
-def untagged_robots(scenario: Scenario) -> List[str]:
-    return [r.name for t in scenario.teams for r in t.robots if r.tag is None]
+def executor_floor(team: Team) -> Dict:
+    """A team's own floor file, for its executor: its geometry, its pit stop (where a borrowed
+    robot stands when it arrives) and the battery capacities of its robots and, per type, of
+    the robots it may borrow (the planner's rule: `Team.type_capacities`)."""
+    document: Dict = {"workspaces": {team.name: workspace_geometry(team)},
+                      "pit_stop": list(team.workspace.pit_stop)}
+    batteries = {r.name: r.battery for r in team.robots if r.battery is not None}
+    if batteries:
+        document["batteries"] = batteries
+        document["borrowed_batteries"] = team.type_capacities()
+    return document
 
 
 def load_cameras(path: str, team_names: Sequence[str]) -> Dict[str, Dict]:
@@ -163,16 +196,40 @@ def load_cameras(path: str, team_names: Sequence[str]) -> Dict[str, Dict]:
         if team not in team_names:
             raise LaunchError(f"{path}: {team}: unknown team; the scenario's teams are "
                               f"{', '.join(team_names)}")
-        if not isinstance(entry, dict) or not set(CAMERA_KEYS) <= set(entry):
+        if not isinstance(entry, dict) or not (set(CAMERA_KEYS) <= set(entry)
+                                               or set(entry) == {KINECT_KEY}):
             raise LaunchError(f"{path}: {team}: needs camera_pose: [x, y, z, roll, pitch, yaw] "
-                              "and camera_info_url")
-        pose = entry["camera_pose"]
-        if not isinstance(pose, list) or len(pose) != 6 or not all(
-                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-                for v in pose):
-            raise LaunchError(f"{path}: {team}.camera_pose: {pose!r}: give six numbers "
-                              "[x, y, z, roll, pitch, yaw] (m, rad)")
+                              f"and camera_info_url (or only {KINECT_KEY})")
+        for key in ("camera_pose", KINECT_KEY):
+            pose = entry.get(key, [0.0] * 6)
+            if not isinstance(pose, list) or len(pose) != 6 or not all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                    for v in pose):
+                raise LaunchError(f"{path}: {team}.{key}: {pose!r}: give six numbers "
+                                  "[x, y, z, roll, pitch, yaw] (m, rad)")
     return given
+
+
+def has_camera(cameras: Dict[str, Dict], team: str) -> bool:
+    """Whether the cameras file gives the team's overhead camera (not only its Kinect)."""
+    return "camera_pose" in cameras.get(team, {})
+
+
+def kinect_documents(scenario: Scenario, cameras: Dict[str, Dict]) -> Dict[str, Dict]:
+    """Each team's Kinect mounting file `kinect_<team>.yaml` ({kinect_pose}): the cameras
+    file's, else where a mock Kinect sees the whole floor (none for a floor too large)."""
+    from factory_hardware_mocks.kinect_sim import default_body_pose
+    documents = {}
+    for team in scenario.teams:
+        pose = cameras.get(team.name, {}).get(KINECT_KEY)
+        if pose is None:
+            ws = team.workspace
+            try:
+                pose = list(default_body_pose(ws.width * ws.cell_size, ws.height * ws.cell_size))
+            except ValueError:
+                continue
+        documents[f"kinect_{team.name}.yaml"] = {KINECT_KEY: [float(v) for v in pose]}
+    return documents
 
 
 def mock_camera_pose(team: Team, calibration: Dict) -> List[float]:
@@ -191,25 +248,92 @@ def mock_camera_pose(team: Team, calibration: Dict) -> List[float]:
 
 
 def mock_calibration() -> Dict:
-    import rospkg     # only here: the rest of the module needs no ROS package path
-    path = os.path.join(rospkg.RosPack().get_path("factory_config"), "perception",
-                        MOCK_CALIBRATION)
-    with open(path, encoding="utf-8") as stream:
+    with open(config_path(MOCK_CALIBRATION), encoding="utf-8") as stream:
         return yaml.safe_load(stream)
 
 
-def pit_stop_slots(scenario: Scenario) -> Dict[str, Tuple[float, float]]:
-    """Each robot's own spot [m] in a shared pit stop (its frame), so that an overhead camera
-    sees every tag. Exchangeable robots (they visit the other teams' pit stops) take distinct
-    spots first; with more robots than spots, spots repeat and robots sharing one hide each
-    other's tags."""
+def config_path(name: str) -> str:
+    """A file of factory_config/perception."""
+    import rospkg     # only here: the rest of the module needs no ROS package path
+    return os.path.join(rospkg.RosPack().get_path("factory_config"), "perception", name)
+
+
+def load_tag_mounts(path: str) -> Dict[str, Dict]:
+    """The tag mount per hardware kind (config/perception/tag_mounts.yaml), checked: raises
+    LaunchError naming the file and the key."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            mounts = (yaml.safe_load(stream) or {}).get("tag_mounts")
+    except (OSError, yaml.YAMLError, AttributeError) as err:
+        raise LaunchError(f"{path}: cannot read the tag mounts ({err}); restore "
+                          "config/perception/tag_mounts.yaml") from None
+    for kind in HARDWARE_KINDS:
+        mount = mounts.get(kind) if isinstance(mounts, dict) else None
+        size = mount.get("size") if isinstance(mount, dict) else None
+        offset = mount.get("offset") if isinstance(mount, dict) else None
+        if not (_finite(size) and 0 < size < 2 and isinstance(offset, list) and len(offset) == 4
+                and all(_finite(v) for v in offset)):
+            raise LaunchError(f"{path}: tag_mounts.{kind}: give {{size: EDGE (m, 0..2), offset: "
+                              f"[x, y, z, yaw] (m, rad)}}, found {mount!r}")
+    return mounts
+
+
+def _finite(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def tag_list_document(scenario: Scenario, mounts: Dict[str, Dict]) -> Dict:
+    """The run's tag list (the format of config/perception/tags.yaml): every robot's `tag:` id
+    and name, with the mount of its hardware kind, so no scenario needs the shipped list
+    edited (ar_localization and the mock cameras refuse a tag it does not size)."""
+    robots = sorted((r for t in scenario.teams for r in t.robots), key=lambda r: r.tag)
+    return {"standalone_tags": [
+        {"id": int(r.tag), "size": float(mounts[r.hardware]["size"]), "name": r.name,
+         "offset": [float(v) for v in mounts[r.hardware]["offset"]]} for r in robots]}
+
+
+def parking_spots(cell_size: float) -> List[Tuple[float, float]]:
+    """The spots of a pit stop cell [m from its centre], nearest the centre first: a square grid
+    as wide as the cell less PARK_MARGIN_M on each side, spots at least TAG_PITCH_M apart."""
+    span = cell_size - 2 * PARK_MARGIN_M
+    n = max(1, int(span / TAG_PITCH_M + 1e-9) + 1)
+    offsets = [0.0] if n == 1 else [-span / 2 + i * span / (n - 1) for i in range(n)]
+    spots = [(round(x, 4) + 0.0, round(y, 4) + 0.0) for x in offsets for y in offsets]
+    return sorted(spots, key=lambda p: (round(math.hypot(*p), 6), p))
+
+
+def pit_stop_slots(scenario: Scenario) -> Tuple[Dict[str, Tuple[float, float]], str]:
+    """Each robot's own spot [m] in any pit stop (its frame), so that an overhead camera sees
+    every tag, and "" — or, where the pit stops are too small for that, no spots and one line
+    saying why. Robots that may stand in one pit stop at once get different spots: an
+    exchangeable robot may visit any team, so those take spots of their own; a team's other
+    robots stay home and share the spots left with the other teams' stay-at-home robots."""
     cell = min(t.workspace.cell_size for t in scenario.teams)
-    robots = [r for t in scenario.teams for r in t.robots]
+    spots = parking_spots(cell)
     exchangeable = {name for name, rt in scenario.robot_types.items() if rt.exchangeable}
-    order = [r for r in robots if r.type in exchangeable]
-    order += [r for r in robots if r.type not in exchangeable]
-    spots = [(round(x * cell, 4), round(y * cell, 4)) for x, y in PIT_STOP_SLOTS]
-    return {r.name: spots[i % len(spots)] for i, r in enumerate(order)}
+    visitors = [r.name for t in scenario.teams for r in t.robots if r.type in exchangeable]
+    slots = {name: spots[i] for i, name in enumerate(visitors[:len(spots)])}
+    needed = len(visitors)
+    for team in scenario.teams:
+        home = [r.name for r in team.robots if r.type not in exchangeable]
+        needed = max(needed, len(visitors) + len(home))
+        for i, name in enumerate(home):
+            if len(visitors) + i < len(spots):
+                slots[name] = spots[len(visitors) + i]
+    if needed > len(spots):
+        return {}, (f"up to {needed} robots may stand in one pit stop at once ("
+                    f"{len(visitors)} exchangeable robots visit any team), but a pit stop of "
+                    f"{cell:g} m shows only {len(spots)} tags of {TAG_EDGE_M:g} m apart; use "
+                    f"cells of at least {min_cell_for(needed):g} m or fewer robots")
+    return slots, ""
+
+
+def min_cell_for(robots: int) -> float:
+    """The smallest cell [m, in 5 cm steps] whose pit stop shows `robots` tags apart."""
+    cell = 0.05
+    while len(parking_spots(cell)) < robots:
+        cell = round(cell + 0.05, 2)
+    return cell
 
 
 def camera_documents(scenario: Scenario, cameras: Dict[str, Dict]) -> Dict[str, Dict]:
@@ -222,15 +346,17 @@ def camera_documents(scenario: Scenario, cameras: Dict[str, Dict]) -> Dict[str, 
     # (whose names leave their team anyway when they are lent; docs/security.md).
     exchangeable = {name for name, rt in scenario.robot_types.items() if rt.exchangeable}
     documents = {"robot_tags_all.yaml": {"robot_tags": {r.name: int(r.tag) for r in robots}},
+                 "tags.yaml": tag_list_document(scenario,
+                                                load_tag_mounts(config_path(TAG_MOUNTS))),
                  "slots.yaml": {"slots": {name: list(slot) for name, slot in
-                                          pit_stop_slots(scenario).items()}}}
+                                          pit_stop_slots(scenario)[0].items()}}}
     calibration = None
     for team in scenario.teams:
         documents[f"robot_tags_{team.name}.yaml"] = {"robot_tags": {
             r.name: int(r.tag) for t in scenario.teams for r in t.robots
             if t.name == team.name or r.type in exchangeable}}
-        entry = cameras.get(team.name)
-        if entry is None:
+        entry = {k: v for k, v in cameras.get(team.name, {}).items() if k != KINECT_KEY}
+        if not entry:
             calibration = calibration or mock_calibration()
             entry = {"camera_pose": mock_camera_pose(team, calibration),
                      "camera_info_url": f"package://factory_config/perception/{MOCK_CALIBRATION}"}
@@ -245,13 +371,15 @@ def floor_documents(scenario: Scenario, cameras: Optional[Dict[str, Dict]] = Non
         "workspaces.yaml": {"workspaces": {t.name: workspace_geometry(t) for t in scenario.teams}},
     }
     for team in scenario.teams:
-        documents[f"workspace_{team.name}.yaml"] = {
-            "workspaces": {team.name: workspace_geometry(team)}}
+        documents[f"workspace_{team.name}.yaml"] = executor_floor(team)
     documents.update(camera_documents(scenario, cameras or {}))
+    documents.update(kinect_documents(scenario, cameras or {}))
     return documents
 
 
-def floor_files(directory: str, scenario: Scenario) -> FloorFiles:
+def floor_files(directory: str, scenario: Scenario, documents: Dict[str, Dict],
+                cameras: Optional[Dict[str, Dict]] = None) -> FloorFiles:
+    """The paths of the floor files `documents` (floor_documents) in `directory`."""
     files = FloorFiles(
         workspaces=os.path.join(directory, "workspaces.yaml"),
         team_workspaces={t.name: os.path.join(directory, f"workspace_{t.name}.yaml")
@@ -259,9 +387,14 @@ def floor_files(directory: str, scenario: Scenario) -> FloorFiles:
     if not untagged_robots(scenario):
         files.slots = os.path.join(directory, "slots.yaml")
         files.robot_tags_all = os.path.join(directory, "robot_tags_all.yaml")
+        files.tags = os.path.join(directory, "tags.yaml")
         for team in scenario.teams:
             files.robot_tags[team.name] = os.path.join(directory, f"robot_tags_{team.name}.yaml")
             files.cameras[team.name] = os.path.join(directory, f"camera_{team.name}.yaml")
+    for team in scenario.teams:
+        if f"kinect_{team.name}.yaml" in documents:
+            files.kinects[team.name] = os.path.join(directory, f"kinect_{team.name}.yaml")
+    files.given_kinects = tuple(t for t, entry in (cameras or {}).items() if KINECT_KEY in entry)
     return files
 
 
@@ -361,8 +494,8 @@ class _Builder:
             + "\n"
 
 
-def check_options_command(untagged: Sequence[str] = (),
-                          placed_cameras: Sequence[str] = ()) -> str:
+def check_options_command(untagged: Sequence[str] = (), placed_cameras: Sequence[str] = (),
+                          unseen_floors: Sequence[str] = (), crowded_pit_stops: str = "") -> str:
     """The parameter command of the generated file that checks its args at parse time (with
     the scenario's facts the options depend on)."""
     command = "rosrun factory_bringup generate_launch --check-options " + " ".join(
@@ -371,6 +504,10 @@ def check_options_command(untagged: Sequence[str] = (),
         command += f" --untagged '{' '.join(untagged)}'"
     if placed_cameras:
         command += f" --placed-cameras '{' '.join(placed_cameras)}'"
+    if unseen_floors:
+        command += f" --unseen-floors '{' '.join(unseen_floors)}'"
+    if crowded_pit_stops:
+        command += f" --crowded-pit-stops '{crowded_pit_stops}'"
     return command
 
 
@@ -387,12 +524,15 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
                    "roslaunch FILE [hardware:=real] [respawn:=true] ... (args below)")
     defaults = LaunchSettings()
     for name, meaning in ARGS:
-        launch.comment(meaning)
-        launch.element("arg", {"name": name, "default": arg_text(getattr(defaults, name))})
+        # doc: `roslaunch --ros-args` lists it
+        launch.element("arg", {"name": name, "default": arg_text(getattr(defaults, name)),
+                               "doc": meaning})
     # a bad option stops roslaunch here with one line, before anything starts
-    placed_cameras = [t for t in scenario.team_names if t not in (cameras or {})]
+    placed_cameras = [t for t in scenario.team_names if not has_camera(cameras or {}, t)]
+    unseen_floors = [t for t in scenario.team_names if t not in files.kinects]
     launch.element("param", {"name": "factory/options", "command": check_options_command(
-        untagged_robots(scenario), placed_cameras)})
+        untagged_robots(scenario), placed_cameras, unseen_floors,
+        pit_stop_slots(scenario)[1])})
     launch.element("param", {"name": "factory/robot_tf", "value": ROBOT_TF})
     for name in scenario.team_names + [MEDIATOR]:
         if name in machines:
@@ -418,8 +558,12 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
             ("localization", "$(arg localization)"),
             ("camera", files.cameras.get(team.name, "")),
             ("robot_tags", files.robot_tags.get(team.name, "")),
-            ("mock_robot_tags", files.robot_tags_all)] + placed(team.name))
-        slots = pit_stop_slots(scenario) if files.slots else {}
+            ("mock_robot_tags", files.robot_tags_all), ("tags", files.tags),
+            # a placed mounting stands for the mock's; a real Kinect needs its calibration
+            ("kinect_pose", files.kinects.get(team.name, "") if team.name in files.given_kinects
+             else f"$(eval {files.kinects.get(team.name, '')!r} if hardware == 'mock' else '')")]
+            + placed(team.name))
+        slots = pit_stop_slots(scenario)[0] if files.slots else {}
         for robot in team.robots:
             ws = team.workspace
             x, y, yaw = ws.cell_pose(robot.start)     # the start cell's centre
@@ -464,10 +608,12 @@ def write_launch(directory: str, scenario_file: str, scenario: Scenario,
     `directory`; returns the launch file's path. Each file is written whole and renamed into
     place, so a reader never sees half a file. `cameras`: the cameras file (load_cameras)."""
     os.makedirs(directory, exist_ok=True)
-    files = floor_files(directory, scenario)
+    documents = floor_documents(scenario, cameras)
+    files = floor_files(directory, scenario, documents, cameras)
     text = launch_xml(scenario_file, scenario, machines, files, cameras)
-    for name, document in floor_documents(scenario, cameras).items():
-        what = "floor geometry" if name.startswith("workspace") else "overhead cameras"
+    for name, document in documents.items():
+        what = ("floor geometry" if name.startswith("workspace") else
+                "Kinect mounting" if name.startswith("kinect") else "overhead cameras")
         _write(os.path.join(directory, name),
                f"# generated from the scenario by factory_bringup ({what})\n"
                + yaml.safe_dump(document, default_flow_style=None, sort_keys=True))
@@ -483,6 +629,30 @@ def _write(path: str, text: str) -> None:
     with open(partial, "w", encoding="utf-8") as stream:
         stream.write(text)
     os.replace(partial, path)
+
+
+# Marks a directory of generated launch files as factory_bringup's (rospkg finds a package by
+# the package.xml above a file), so roslaunch-check, which maps every launch file to its package,
+# checks factory.launch with the generated file included. Not a package to build or find.
+BRINGUP_MARK = """<?xml version="1.0"?>
+<!-- written by factory_bringup's generate_launch: the launch files below are factory_bringup's
+     generated ones (roslaunch-check); not a package to build -->
+<package format="2">
+  <name>factory_bringup</name>
+  <version>0.0.0</version>
+  <description>generated launch files of factory_bringup</description>
+  <maintainer email="nobody@localhost">generate_launch</maintainer>
+  <license>BSD</license>
+</package>
+"""
+
+
+def mark_for_bringup(parent: str) -> None:
+    """Writes BRINGUP_MARK as `parent`/package.xml unless a package holds `parent` already
+    (a lab's own bringup package, the source tree)."""
+    import rospkg     # only here: the rest of the module needs no ROS package path
+    if rospkg.get_package_name(parent) is None:
+        _write(os.path.join(parent, "package.xml"), BRINGUP_MARK)
 
 
 def prune(parent: str, keep: str, max_age_s: float = PRUNE_AGE_S,

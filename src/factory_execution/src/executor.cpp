@@ -112,6 +112,33 @@ void Executor::setBatteryCapacity(const std::string& robot, int capacity)
   tracker_.setCapacity(robot, capacity);
 }
 
+void Executor::setBorrowedCapacity(const std::string& robot_type, int capacity)
+{
+  borrowed_capacities_[robot_type] = capacity;
+}
+
+void Executor::setPitStop(const Cell& pit_stop)
+{
+  pit_stop_ = pit_stop;
+  have_pit_stop_ = true;
+}
+
+void Executor::addBorrowed(const std::string& borrowed, const Cell* seen_at)
+{
+  tracker_.addRobot(borrowed);
+  const auto capacity = borrowed_capacities_.find(borrowedType(borrowed));
+  if (capacity != borrowed_capacities_.end())
+    tracker_.setCapacity(borrowed, capacity->second);
+  noteSeen(borrowed);
+  Cell c;
+  if (seen_at)
+    tracker_.setCell(borrowed, *seen_at);
+  else if (poseCell(borrowed, c))
+    tracker_.setCell(borrowed, c);
+  else if (have_pit_stop_)
+    tracker_.setCell(borrowed, pit_stop_);  // arrived: the transport left it at the pit stop
+}
+
 // ---------------------------------------------------------------- status and time
 
 void Executor::publish(const std::string& st, int step, const std::vector<std::string>& busy, const std::string& detail)
@@ -611,9 +638,7 @@ void Executor::bindArrivedWhileDown()
     std::string error;
     if (bindings_.bind({ borrowed }, borrowed, borrowedType(borrowed), robot, error).empty())
       continue;
-    tracker_.addRobot(borrowed);
-    tracker_.setCell(borrowed, c);
-    noteSeen(borrowed);
+    addBorrowed(borrowed, &c);
     io_.server(robot);
     io_.log(LogLevel::WARN, settings_.team + ": restarted: " + robot + " of " + kv.second.from_team +
                                 " (released for " + borrowed + ") stands on " + formatCell(c) +
@@ -1009,11 +1034,7 @@ bool Executor::processArrivals(int t)
       continue;  // the same arrival seen twice
     io_.log(LogLevel::INFO, settings_.team + ": " + e.robot + " arrived from " + e.from_team + ", bound as " + name);
     io_.server(e.robot);  // start talking to its driver now, not at its first task
-    tracker_.addRobot(name);
-    noteSeen(name);
-    Cell c;
-    if (poseCell(name, c))
-      tracker_.setCell(name, c);
+    addBorrowed(name, nullptr);
     keep(t);  // a restart knows the binding (robot_arrived is not latched)
   }
   return true;

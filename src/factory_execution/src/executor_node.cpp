@@ -698,9 +698,18 @@ private:
   std::vector<std::string> defaults_;
 };
 
+// What the team's floor file (generate_launch's workspace_<team>.yaml) adds: battery capacities
+// of its robots and of the types it may borrow, and its pit stop.
+struct TeamFloor
+{
+  std::map<std::string, int> capacities;           // ~batteries/<robot>
+  std::map<std::string, int> borrowed_capacities;  // ~borrowed_batteries/<type>
+  bool have_pit_stop = false;                      // ~pit_stop [x, y]
+  Cell pit_stop;
+};
+
 std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeometry& geometry, bool& have_geometry,
-                         std::map<std::string, int>& capacities, std::string& pose_source, std::string& map_frame,
-                         std::string& defaults)
+                         TeamFloor& floor, std::string& pose_source, std::string& map_frame, std::string& defaults)
 {
   ParamReader p(pnh);
   std::string ns = ros::this_node::getNamespace();
@@ -757,10 +766,21 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
   if (pose_source != "tf" && pose_source != "robot_poses")
     return "~pose_source: '" + pose_source + "' is not one of tf, robot_poses";
   map_frame = pnh.param<std::string>("map_frame", "map");
-  if (pnh.getParam("batteries", capacities))
-    for (const auto& kv : capacities)
-      if (kv.second <= 0)
-        return "~batteries/" + kv.first + " must be a capacity > 0 (found " + std::to_string(kv.second) + ")";
+  for (const auto& batteries : { std::make_pair("batteries", &floor.capacities),
+                                 std::make_pair("borrowed_batteries", &floor.borrowed_capacities) })
+    if (pnh.getParam(batteries.first, *batteries.second))
+      for (const auto& kv : *batteries.second)
+        if (kv.second <= 0)
+          return std::string("~") + batteries.first + "/" + kv.first + " must be a capacity > 0 (found " +
+                 std::to_string(kv.second) + ")";
+  std::vector<int> pit_stop;
+  if (pnh.getParam("pit_stop", pit_stop))
+  {
+    if (pit_stop.size() != 2 || pit_stop[0] < 1 || pit_stop[1] < 1)
+      return "~pit_stop must be the pit stop's cell [x, y] (1-based)";
+    floor.have_pit_stop = true;
+    floor.pit_stop = Cell{ pit_stop[0], pit_stop[1] };
+  }
 
   // The workspace: deviation checks, and cells of robots that have not moved (replans).
   XmlRpc::XmlRpcValue v;
@@ -808,9 +828,9 @@ int main(int argc, char** argv)
   ExecutorSettings settings;
   WorkspaceGeometry geometry;
   bool have_geometry = false;
-  std::map<std::string, int> capacities;
+  TeamFloor floor;
   std::string pose_source, map_frame, defaults;
-  const std::string error = readSettings(pnh, settings, geometry, have_geometry, capacities, pose_source, map_frame,
+  const std::string error = readSettings(pnh, settings, geometry, have_geometry, floor, pose_source, map_frame,
                                          defaults);
   if (!error.empty())
   {
@@ -844,8 +864,12 @@ int main(int argc, char** argv)
   Executor executor(settings, io);
   if (have_geometry)
     executor.setGeometry(geometry);
-  for (const auto& kv : capacities)
+  for (const auto& kv : floor.capacities)
     executor.setBatteryCapacity(kv.first, kv.second);
+  for (const auto& kv : floor.borrowed_capacities)
+    executor.setBorrowedCapacity(kv.first, kv.second);
+  if (floor.have_pit_stop)
+    executor.setPitStop(floor.pit_stop);
   io.advertise();
 
   ros::AsyncSpinner spinner(2);

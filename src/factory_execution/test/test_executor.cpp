@@ -1067,6 +1067,44 @@ TEST_F(ObstacleTest, AReplannedPlanNotFromTheTrackedStateIsRejected)
       << io->last().detail;
 }
 
+TEST_F(ExecutorTest, ABorrowedRobotNoCameraSeesYetIsAtThePitStopWithAFullBatteryInAReplan)
+{
+  // The transport left it at the pit stop; a camera that has not found its tag yet must not
+  // make its cell unknown ("cannot replan: the cell of ... is unknown"), and its battery is
+  // the type's capacity (the scenario's), not unknown.
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").usual = succeeds(1.0);
+  io->grid(perceived({}));
+  io->at(0.3, [&] {
+    io->robot("iw1");  // its driver is up, no pose of it
+    Arrival a;
+    a.robot = "iw1";
+    a.robot_type = "wet_worker";
+    a.from_team = "team2";
+    a.borrowed_as = "borrowed:wet_worker:1";
+    io->arrive(a);
+  });
+  io->at(1.6, [&] { io->grid(perceived({ makeCell(4, 1) })); });
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1) },
+                     { commit("borrow", "wet_worker", 1, 1) }));
+  io->on_replan = [](const ReplanRequest&) {
+    ReplanReply no;
+    no.error = "test: no plan";
+    return no;
+  };
+  Executor e(s, *io);
+  e.setGeometry(ws);
+  e.setPitStop(makeCell(1, 2));
+  e.setBorrowedCapacity("wet_worker", 14);
+  e.run();
+  ASSERT_EQ(io->replans.size(), 1u) << io->last().detail;
+  const RobotSnapshot* borrowed = inRequest(io->replans[0], "borrowed:wet_worker:1");
+  ASSERT_NE(borrowed, nullptr) << io->last().detail;
+  EXPECT_EQ(borrowed->cell, makeCell(1, 2));
+  EXPECT_EQ(borrowed->battery, 14);
+  EXPECT_FALSE(contains(io->last().detail, "is unknown")) << io->last().detail;
+}
+
 // ---------------------------------------------------------------- restarts (run store)
 
 namespace

@@ -261,6 +261,11 @@ public:
   void setGeometry(const WorkspaceGeometry& geometry);
   // Battery capacity [units] of a robot, for the battery sent to `replan`.
   void setBatteryCapacity(const std::string& robot, int capacity);
+  // Battery capacity [units] of the robots of a type that the team borrows: they arrive full.
+  void setBorrowedCapacity(const std::string& robot_type, int capacity);
+  // The team's pit stop: where a borrowed robot stands when it arrives (DESIGN section 4), so
+  // its cell is known even before (or without) a pose of it.
+  void setPitStop(const Cell& pit_stop);
 
   // Runs one plan to its end: done, failed (status says what, where, when) or stopped. Bounded.
   RunOutcome run();
@@ -361,12 +366,18 @@ private:
   bool pause(double seconds);  // false when shutting down
   double elapsed() const { return io_.now() - run_start_; }
   std::string realName(const std::string& plan_name) const { return bindings_.resolve(plan_name); }
+  // A borrowed robot joins the team's state: its type's capacity, and its cell where it was
+  // seen, else from its pose, else the pit stop it arrived at.
+  void addBorrowed(const std::string& borrowed, const Cell* seen_at);
 
   ExecutorSettings settings_;
   ExecutorIo& io_;
   WorkspaceGeometry geometry_;
   bool have_geometry_ = false;
   std::map<std::string, int> capacities_;
+  std::map<std::string, int> borrowed_capacities_;  // by robot type
+  Cell pit_stop_;
+  bool have_pit_stop_ = false;
 
   PlanData plan_;  // the plan being executed
   StepSchedule schedule_;

@@ -188,11 +188,7 @@ def team_facts(team: Team, robot_types: Mapping[str, RobotType], horizon: int,
     robot_type: Dict[str, str] = {}
     starts: Dict[str, Cell] = {}
     lines.append("% robots")
-    capacity_of_type: Dict[str, int] = {}
-    for robot in team.robots:
-        if robot.battery is not None:
-            capacity_of_type[robot.type] = max(capacity_of_type.get(robot.type, 0),
-                                               robot.battery)
+    capacity_of_type = team.type_capacities()
     if state is None:
         entries = [(r.name, r.type, r.start, r.tool, r.battery, r.battery, False)
                    for r in team.robots]

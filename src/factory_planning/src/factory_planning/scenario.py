@@ -13,6 +13,8 @@ from typing import Any, Dict, FrozenSet, List, Optional, Sequence, Set, Tuple
 
 
 from factory_planning import limits
+from factory_planning.backends import (BACKEND_ACTIONS, BACKEND_NAMES, CHANGE_TOOL, PROCESS,
+                                       backends_for, missing_actions, type_actions)
 from factory_planning.inputs import InputError, decode_utf8, describe, load_yaml, read_bytes
 
 Cell = Tuple[int, int]
@@ -22,6 +24,12 @@ Pose2D = Tuple[float, float, float]         # [m, m, rad] x, y, yaw
 NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
 SECONDARY_COSTS = ("actions", "early", "fuel", "time")
 HARDWARE_KINDS = ("mock", "youbot", "nxt")
+# Who localises the robots at run time (factory.launch `localization:=`, its default first):
+# the mocks' ground truth, or each team's overhead camera by the robots' AprilTags.
+LOCALIZATIONS = ("ground_truth", "camera")
+TAG_IDS = 587                # tag36h11 has ids 0..586
+# [m] workspaces whose floors overlap by less than this are taken as touching
+FLOOR_TOLERANCE_M = 1e-6
 CHARGE = "charge"
 NO_TOOL = "none"
 BORROWED_PREFIX = "borrowed"
@@ -193,6 +201,16 @@ class Team:
                 return toy
         raise KeyError(toy_id)
 
+    def type_capacities(self) -> Dict[str, int]:
+        """Battery capacity per robot type: the largest of the team's robots of that type that
+        have a battery. A borrowed robot of a type arrives full at this capacity; a type missing
+        here has no battery model in this team."""
+        capacities: Dict[str, int] = {}
+        for robot in self.robots:
+            if robot.battery is not None:
+                capacities[robot.type] = max(capacities.get(robot.type, 0), robot.battery)
+        return capacities
+
 
 @dataclass(frozen=True)
 class Scenario:
@@ -204,6 +222,8 @@ class Scenario:
     teams: Tuple[Team, ...]
     source: str = "<memory>"               # file name used in messages
     raw: Dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+    # pairs of teams whose workspaces may overlap on the floor (factory.shared_floor)
+    shared_floor: FrozenSet[FrozenSet[str]] = frozenset()
 
     def team(self, name: str) -> Team:
         for team in self.teams:
@@ -419,7 +439,7 @@ class _Parser:
                       "write the factory:, robot_types: and teams: sections")
         top = self.mapping(document, "", ("factory", "robot_types", "teams"))
         factory = self.mapping(top["factory"], "factory", ("name", "max_makespan"),
-                               ("step_duration", "transfer"))
+                               ("step_duration", "transfer", "shared_floor"))
         name = self.name(factory["name"], "factory.name", "factory")
         max_makespan = self.integer(factory["max_makespan"], "factory.max_makespan", minimum=1,
                                     maximum=limits.MAX_MAKESPAN,
@@ -441,15 +461,62 @@ class _Parser:
                           f"{team_names[team_name]}", "give every team its own name")
             team_names[team_name] = path
         transfer = self.transfer(factory.get("transfer", {}), robot_types, team_names)
+        shared_floor = self.shared_floor(factory.get("shared_floor", []), team_names)
         robot_names: Dict[str, str] = {}
         tags: Dict[int, str] = {}
         teams = tuple(self.team(raw, f"teams[{i}]", robot_types, robot_names, tags)
                       for i, raw in enumerate(teams_raw))
         for i, team in enumerate(teams):
             self.grounding_size(team, f"teams[{i}]", transfer, max_makespan)
+        self.floor_overlaps(teams, shared_floor)
         return Scenario(name=name, max_makespan=max_makespan, step_duration=step_duration,
                         transfer=transfer, robot_types=robot_types, teams=teams,
-                        source=self.source, raw=document)
+                        source=self.source, raw=document, shared_floor=shared_floor)
+
+    def shared_floor(self, value: Any, team_names: Dict[str, str]) -> FrozenSet[FrozenSet[str]]:
+        """`factory.shared_floor`: pairs of teams whose workspaces may overlap on the floor."""
+        path = "factory.shared_floor"
+        most = len(team_names) * (len(team_names) - 1) // 2
+        pairs: Dict[FrozenSet[str], str] = {}
+        for i, raw in enumerate(self.sequence(value, path, "team pairs", max(1, most))):
+            pair_path = f"{path}[{i}]"
+            if not isinstance(raw, list) or len(raw) != 2:
+                self.fail(pair_path, f"expected a pair of teams [team_a, team_b], found "
+                          f"{describe(raw)}", "write two team names, e.g. [team1, team2]")
+            for j, team in enumerate(raw):
+                if not isinstance(team, str) or team not in team_names:
+                    self.fail(f"{pair_path}[{j}]", f"unknown team {describe(team)}",
+                              f"use one of: {', '.join(team_names)}")
+            if raw[0] == raw[1]:
+                self.fail(pair_path, f"{raw[0]} is paired with itself",
+                          "name two different teams")
+            pair = frozenset(raw)
+            if pair in pairs:
+                self.fail(pair_path, f"{raw[0]} and {raw[1]} are already paired in "
+                          f"{pairs[pair]}", "list each pair once")
+            pairs[pair] = pair_path
+        return frozenset(pairs)
+
+    def floor_overlaps(self, teams: Sequence[Team],
+                       shared_floor: FrozenSet[FrozenSet[str]]) -> None:
+        """Refuse two workspaces whose floor rectangles (origin, yaw, size x cell_size in map)
+        overlap, unless factory.shared_floor pairs them: a robot of one team would drive into
+        the other's cells, which neither plan knows about."""
+        corners = [workspace_corners(t.workspace) for t in teams]
+        for j, team in enumerate(teams):
+            for i in range(j):
+                other = teams[i]
+                if frozenset((team.name, other.name)) in shared_floor:
+                    continue
+                depth = overlap_depth(corners[i], corners[j])
+                if depth <= FLOOR_TOLERANCE_M:
+                    continue
+                self.fail(f"teams[{j}].workspace", f"the floor of {team.name} overlaps the floor "
+                          f"of {other.name} (teams[{i}]) by {depth:.3g} m (each workspace is "
+                          "size x cell_size from its origin in map; floors must not overlap)",
+                          f"move the origin of one{_clear_origin_hint(other, team, j)}, or "
+                          f"declare them shared: factory.shared_floor: [[{other.name}, "
+                          f"{team.name}]]")
 
     def grounding_size(self, team: Team, path: str, transfer: TransferSpec,
                        max_makespan: int) -> None:
@@ -736,9 +803,10 @@ class _Parser:
             if not isinstance(hardware, str) or hardware not in HARDWARE_KINDS:
                 self.fail(f"{robot_path}.hardware", f"unknown hardware {describe(hardware)}",
                           f"use one of: {', '.join(HARDWARE_KINDS)}")
+            self.hardware_can(name, robot_type, hardware, f"{robot_path}.hardware")
             tag = raw.get("tag")
             if tag is not None:
-                tag = self.integer(tag, f"{robot_path}.tag", minimum=0, maximum=586,
+                tag = self.integer(tag, f"{robot_path}.tag", minimum=0, maximum=TAG_IDS - 1,
                                    what=" (tag36h11 has ids 0..586)")
                 if tag in tags:
                     self.fail(f"{robot_path}.tag", f"tag {tag} is already used by {tags[tag]}",
@@ -747,6 +815,106 @@ class _Parser:
             robots.append(Robot(name=name, type=type_name, start=start, tool=tool,
                                 battery=battery, hardware=hardware, tag=tag))
         return tuple(robots)
+
+
+    def hardware_can(self, name: str, robot_type: RobotType, hardware: str, path: str) -> None:
+        """Refuse a robot whose type needs an action (DESIGN section 4) that its backend's driver
+        refuses at run time with INVALID_GOAL (factory_planning.backends)."""
+        needed = type_actions(robot_type.can)
+        missing = missing_actions(hardware, needed)
+        if not missing:
+            return
+        role = "charger" if robot_type.is_charger else "worker"
+        kind = "a charger, which charges" if robot_type.is_charger else \
+            "a worker, which changes tools and processes"
+        what = kind if robot_type.name == role else f"{robot_type.name}: {kind}"
+        if {CHANGE_TOOL, PROCESS} <= BACKEND_ACTIONS[hardware]:
+            instead = "a worker type (one whose `can` lists stages)"
+        else:
+            instead = "a charger type (can: [charge]), which only moves and charges"
+        machine = BACKEND_NAMES[hardware]
+        self.fail(path, f"{name} is {_article(what)}, but {_article(machine)} cannot (its driver "
+                  f"refuses {_actions_text(missing)} with INVALID_GOAL)",
+                  f"use hardware: {' or '.join(backends_for(needed))} (or mock) for a {role}, "
+                  f"or give the {machine} {instead}")
+
+
+def untagged_robots(scenario: Scenario) -> List[str]:
+    """Robots without a `tag:`, in scenario order."""
+    return [r.name for t in scenario.teams for r in t.robots if r.tag is None]
+
+
+def camera_needs_tags(untagged: Sequence[str]) -> str:
+    """The camera-localisation rule on tags and its fix, for `check_localization` and the
+    bring-up's check of its options (factory_bringup), which have the same facts."""
+    verb = "has" if len(untagged) == 1 else "have"
+    return (f"localization:=camera needs a `tag:` on every robot; {', '.join(untagged)} {verb} "
+            f"none (the overhead cameras localise robots by their AprilTags); add tag: ID "
+            f"(a tag36h11 id, 0..{TAG_IDS - 1}, not used by another robot) to each in the "
+            "scenario, or use localization:=ground_truth")
+
+
+def check_localization(scenario: Scenario, localization: str) -> None:
+    """The rules that `localization` (LOCALIZATIONS) puts on a valid scenario; raises
+    ScenarioError naming the first robot that breaks one. Tags are unique in every mode
+    (parse_scenario); camera localisation needs one on every robot."""
+    if localization not in LOCALIZATIONS:
+        raise ScenarioError(f"localization {localization!r} is unknown; use one of: "
+                            f"{', '.join(LOCALIZATIONS)}")
+    untagged = untagged_robots(scenario)
+    if localization != "camera" or not untagged:
+        return
+    first = untagged[0]
+    path = next(f"teams[{i}].robots[{j}].tag" for i, t in enumerate(scenario.teams)
+                for j, r in enumerate(t.robots) if r.name == first)
+    raise ScenarioError(f"{scenario.source}: {path}: {camera_needs_tags(untagged)}")
+
+
+# -- floor geometry ---------------------------------------------------------------------------
+
+def workspace_corners(ws: Workspace) -> List[Point]:
+    """The four corners [m] of a workspace's floor in map, counter-clockwise."""
+    width_m, height_m = ws.width * ws.cell_size, ws.height * ws.cell_size
+    return [ws.to_map(p) for p in ((0.0, 0.0), (width_m, 0.0), (width_m, height_m),
+                                   (0.0, height_m))]
+
+
+def overlap_depth(a: Sequence[Point], b: Sequence[Point]) -> float:
+    """How far [m] two convex polygons overlap: the smallest overlap of their projections on
+    the polygons' edge normals (separating axes); <= 0 when they are apart or only touch."""
+    depth = math.inf
+    for polygon in (a, b):
+        for k, (x0, y0) in enumerate(polygon):
+            x1, y1 = polygon[(k + 1) % len(polygon)]
+            nx, ny = y0 - y1, x1 - x0
+            norm = math.hypot(nx, ny)
+            if norm == 0.0:
+                continue
+            nx, ny = nx / norm, ny / norm
+            pa = [nx * x + ny * y for x, y in a]
+            pb = [nx * x + ny * y for x, y in b]
+            depth = min(depth, min(max(pa), max(pb)) - max(min(pa), min(pb)))
+    return depth
+
+
+def _clear_origin_hint(first: Team, second: Team, index: int) -> str:
+    """For two unturned workspaces, an origin of the second that clears the first."""
+    a, b = first.workspace, second.workspace
+    if a.origin[2] != 0.0 or b.origin[2] != 0.0:
+        return ""
+    east = a.origin[0] + a.width * a.cell_size
+    north = a.origin[1] + a.height * a.cell_size
+    return (f" (e.g. teams[{index}].workspace.origin x >= {east:g} or y >= {north:g})")
+
+
+def _article(text: str) -> str:
+    return text if text.startswith(("a ", "an ")) else \
+        ("an " if text[0] in "aeiouAEIOU" or text.startswith("NXT") else "a ") + text
+
+
+def _actions_text(actions: Sequence[str]) -> str:
+    return " and ".join(actions) if len(actions) <= 2 else \
+        ", ".join(actions[:-1]) + " and " + actions[-1]
 
 
 def _join(path: str, key: str) -> str:

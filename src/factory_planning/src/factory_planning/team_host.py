@@ -380,8 +380,7 @@ class TeamPlannerHost:
         if len(robots) > len(own) + sum(borrowed.values()):
             raise RequestError(f"{len(robots)} robots; the team has {len(own)} and borrows "
                                f"{sum(borrowed.values())}")
-        capacity = {x: max([r.battery for r in team.robots if r.type == x and r.battery],
-                           default=None) for x in borrowed}
+        capacity = team.type_capacities()
         states: Dict[str, RobotState] = {}
         for item in robots:
             name = item.robot
@@ -394,7 +393,7 @@ class TeamPlannerHost:
                 if parsed is None or not 1 <= parsed[1] <= borrowed.get(parsed[0], 0):
                     raise RequestError(f"robot {describe(name)} is neither a robot of "
                                        f"{team.name} nor one it borrows")
-                robot_type, full = parsed[0], capacity[parsed[0]]
+                robot_type, full = parsed[0], capacity.get(parsed[0])
             if not ws.inside(item.cell) or item.cell in ws.obstacles:
                 raise RequestError(f"robot {name}: cell {describe(list(item.cell))} is not a "
                                    f"free cell of the {ws.width}x{ws.height} grid")
