@@ -7,25 +7,21 @@
        Both publish overhead_camera/image_raw + camera_info; ar_localization publishes tf
        map -> <robot>/base_link (the only source of it: the mocks' tf is off), robot_poses,
        tag_detections, ar_view and ar_view_throttled, and the static tf of the camera. -->
-  <arg name="scenario"/>                 <!-- scenario YAML file -->
-  <arg name="team"/>                     <!-- team name, also the namespace -->
-  <arg name="camera"/>                   <!-- the team's camera YAML: camera_pose, camera_info_url (+ device, width, height, fps) -->
-  <arg name="robot_tags"/>               <!-- YAML robot_tags: {robot: tag} of the robots this camera may see -->
-  <arg name="hardware" default="mock"/>  <!-- mock | real -->
-  <arg name="tags" default="$(find factory_config)/perception/tags.yaml"/>  <!-- tag sizes and mounts -->
-  <arg name="params" default="$(find factory_config)/perception/ar_localization.yaml"/>
-  <arg name="mock_params" default="$(find factory_hardware_mocks)/config/mock_overhead_camera.yaml"/>
-  <arg name="seed" default="1"/>         <!-- mock camera: floor texture and noise -->
-  <arg name="camera_faults" default="{}"/>  <!-- mock camera fault injection, e.g. {publish_camera_info: false} -->
-  <arg name="mock_robot_tags" default="$(arg robot_tags)"/>  <!-- the robots the mock draws: every robot of the floor -->
-  <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- restart the camera (camera_node, or the mock that stands for it and reads only its params)
-       and ar_localization when they die (2 s later); ar_localization deletes its share of the
-       scenario from the parameter server once read and keeps it in its run store, where the
-       restarted node finds it (docs/reliability.md). No node here is `required` -->
-  <arg name="respawn" default="false"/>
-  <arg name="output" default=""/>        <!-- screen | log for every node; empty: each node's own -->
-  <arg name="launch_prefix" default=""/>
+  <arg name="scenario" doc="scenario YAML file"/>
+  <arg name="team" doc="team name, also the namespace"/>
+  <arg name="camera" doc="the team's camera YAML: camera_pose, camera_info_url (+ device, width, height, fps)"/>
+  <arg name="robot_tags" doc="YAML robot_tags: {robot: tag} of the robots this camera may see"/>
+  <arg name="hardware" default="mock" doc="mock | real"/>
+  <arg name="tags" default="$(find factory_config)/perception/tags.yaml" doc="tag sizes and mounts"/>
+  <arg name="params" default="$(find factory_config)/perception/ar_localization.yaml" doc="ar_localization's parameters, YAML"/>
+  <arg name="mock_params" default="$(find factory_hardware_mocks)/config/mock_overhead_camera.yaml" doc="the mock camera's parameters, YAML"/>
+  <arg name="seed" default="1" doc="mock camera: floor texture and noise"/>
+  <arg name="camera_faults" default="{}" doc="mock camera fault injection, e.g. {publish_camera_info: false}"/>
+  <arg name="mock_robot_tags" default="$(arg robot_tags)" doc="the robots the mock draws: every robot of the floor"/>
+  <arg name="machine" default="" doc="roslaunch &lt;machine&gt; of the team; empty: local"/>
+  <arg name="respawn" default="false" doc="restart the camera (camera_node, or the mock that stands for it and reads only its params) and ar_localization when they die (2 s later); ar_localization deletes its share of the scenario from the parameter server once read and keeps it in its run store, where the restarted node finds it (docs/reliability.md). No node here is `required`"/>
+  <arg name="output" default="" doc="screen | log for every node; empty: each node's own"/>
+  <arg name="launch_prefix" default="" doc="put before every node's command, e.g. nice -n 5"/>
 
   <group ns="$(arg team)">
     <group ns="overhead_camera">

@@ -6,25 +6,24 @@
          hardware: mock (hardware mocks: mock_youbot for youbot and mock robots, mock_nxt_brick
                    on a pty for nxt robots; the real driver code talks to them) | real
                    (the real robot's interface; a `mock` robot gets the in-process MockDriver) -->
-  <arg name="robot"/>                        <!-- robot name, also the namespace -->
-  <arg name="team"/>                         <!-- the team it starts in -->
-  <arg name="kind" default="mock"/>          <!-- youbot | nxt | mock -->
-  <arg name="hardware" default="mock"/>      <!-- mock | real -->
-  <arg name="initial_pose"/>                 <!-- [x, y, yaw] in map: the centre of its start cell -->
-  <arg name="workspaces"/>                   <!-- generated workspaces.yaml (every team's geometry) -->
-  <arg name="link" default="/tmp/cogfactory_$(arg robot)_nxt"/>  <!-- mock NXT: pty symlink -->
-  <arg name="machine" default=""/>           <!-- roslaunch <machine> of the team; empty: local -->
-  <arg name="respawn" default="false"/>      <!-- restart the driver when it dies (mocks stand for hardware: never) -->
-  <arg name="output" default=""/>            <!-- screen | log for every node; empty: log -->
-  <arg name="launch_prefix" default=""/>     <!-- prefixed to the driver -->
-  <!-- ground_truth: the mock publishes tf map -> <robot>/base_link; camera: ar_localization
-       does (the mock's tf is off, so there is one source of it) -->
-  <arg name="localization" default="ground_truth"/>
+  <arg name="robot" doc="robot name, also the namespace"/>
+  <arg name="team" doc="the team it starts in"/>
+  <arg name="kind" default="mock" doc="youbot | nxt | mock"/>
+  <arg name="mock_as" default="youbot" doc="youbot | nxt: the hardware mock a mock robot drives on hardware:=mock, one that can do its type's actions (a charger: nxt)"/>
+  <arg name="hardware" default="mock" doc="mock | real"/>
+  <arg name="initial_pose" doc="[x, y, yaw] in map: the centre of its start cell"/>
+  <arg name="workspaces" doc="generated workspaces.yaml (every team's geometry)"/>
+  <arg name="link" default="/tmp/cogfactory_$(arg robot)_nxt" doc="mock NXT: pty symlink"/>
+  <arg name="machine" default="" doc="roslaunch &lt;machine&gt; of the team; empty: local"/>
+  <arg name="respawn" default="false" doc="restart the driver when it dies (mocks stand for hardware: never)"/>
+  <arg name="output" default="" doc="screen | log for every node; empty: log"/>
+  <arg name="launch_prefix" default="" doc="prefixed to the driver"/>
+  <arg name="localization" default="ground_truth" doc="ground_truth: the mock publishes tf map -&gt; &lt;robot&gt;/base_link; camera: ar_localization does (the mock's tf is off, so there is one source of it)"/>
   <arg name="mock_tf" value="$(eval localization == 'ground_truth')"/>
-  <arg name="pit_stop_slot" default="[0.0, 0.0]"/>  <!-- [m] its own spot in a shared pit stop (pit stop frame) -->
+  <arg name="pit_stop_slot" default="[0.0, 0.0]" doc="[m] its own spot in a shared pit stop (pit stop frame)"/>
 
-  <!-- driver backend: on mock hardware youbot or nxt (a mock robot drives a mock youBot) -->
-  <arg name="backend" value="$(eval (('youbot' if kind in ('youbot', 'mock') else 'nxt') if hardware == 'mock' else kind))"/>
+  <!-- driver backend: on mock hardware youbot or nxt (a mock robot drives the mock mock_as) -->
+  <arg name="backend" value="$(eval ((mock_as if kind == 'mock' else kind) if hardware == 'mock' else kind))"/>
 
   <group ns="$(arg robot)">
     <node if="$(eval hardware == 'mock' and backend == 'youbot')" pkg="factory_hardware_mocks" type="mock_youbot"

@@ -6,10 +6,10 @@
        so the recorder closes the bag. The launch guard stops every process of the launch when
        roslaunch itself is killed (SIGKILL), so none is left behind. Both run where roslaunch
        runs. -->
-  <arg name="stall_timeout" default="600.0"/>   <!-- [s] no progress of any team: stop -->
-  <arg name="coordination_timeout" default="1800.0"/>  <!-- [s] the mediator not done: stop -->
-  <arg name="failed_grace" default="30.0"/>     <!-- [s] a team failed and not recovered: stop -->
-  <arg name="stop_when_completed" default="false"/>  <!-- end the launch once every team is done -->
+  <arg name="stall_timeout" default="600.0" doc="[s] no progress of any team: stop"/>
+  <arg name="coordination_timeout" default="1800.0" doc="[s] the mediator not done: stop"/>
+  <arg name="failed_grace" default="30.0" doc="[s] a team failed and not recovered: stop"/>
+  <arg name="stop_when_completed" default="false" doc="end the launch once every team is done"/>
   <node name="factory_watchdog" clear_params="true" pkg="factory_monitoring" type="factory_watchdog"
         output="screen" required="true">
     <param name="stall_timeout" value="$(arg stall_timeout)"/>

@@ -1,16 +1,13 @@
 <launch>
   <!-- One team's workspace: static tf map -> <team>/workspace and the latched static obstacles.
        The node gets only its team's share of the scenario (cogfactory view with the team name). -->
-  <arg name="scenario"/>                 <!-- scenario YAML file -->
-  <arg name="team"/>                     <!-- team name, also the namespace -->
-  <!-- with perception the obstacle detector publishes `obstacles` (scenario + perceived cells):
-       the static ones move aside so the topic has one latched publisher -->
-  <arg name="perception" default="false"/>
-  <arg name="machine" default=""/>       <!-- roslaunch <machine> of the team; empty: local -->
-  <!-- restart the publisher when it dies (2 s later; its share is in its run store) -->
-  <arg name="respawn" default="false"/>
-  <arg name="output" default=""/>        <!-- screen | log; empty: screen -->
-  <arg name="launch_prefix" default=""/> <!-- e.g. "nice -n 5" -->
+  <arg name="scenario" doc="scenario YAML file"/>
+  <arg name="team" doc="team name, also the namespace"/>
+  <arg name="perception" default="false" doc="with perception the obstacle detector publishes `obstacles` (scenario + perceived cells): the static ones move aside so the topic has one latched publisher"/>
+  <arg name="machine" default="" doc="roslaunch &lt;machine&gt; of the team; empty: local"/>
+  <arg name="respawn" default="false" doc="restart the publisher when it dies (2 s later; its share is in its run store)"/>
+  <arg name="output" default="" doc="screen | log; empty: screen"/>
+  <arg name="launch_prefix" default="" doc="e.g. &quot;nice -n 5&quot;"/>
   <group ns="$(arg team)">
     <node name="workspace_publisher" clear_params="true" pkg="factory_planning" type="workspace_publisher"
           machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
