@@ -46,7 +46,10 @@ BAD_RULES = {
     "negative_delay": ("factory.transfer.delay", "is below 0"),
     "negative_override_delay": ("factory.transfer.delays[0].steps", "is below 0"),
     "negative_size": ("teams[0].workspace.size", "has a size <= 0"),
+    "nxt_worker": ("teams[1].robots[1].hardware", "but an NXT cannot"),
+    "overlapping_workspaces": ("teams[1].workspace", "overlaps the floor of team1"),
     "pit_stop_on_obstacle": ("teams[1].workspace.pit_stop", "is an obstacle cell"),
+    "shared_floor_unknown_team": ("factory.shared_floor[0][1]", "unknown team 'team3'"),
     "start_conflict": ("teams[1].robots[1].start", "is already taken by"),
     "start_on_obstacle": ("teams[0].robots[1].start", "is an obstacle cell"),
     "toy_slot_blocked": ("teams[0].toys[1].slot", "in front of slot 4 is an obstacle"),
@@ -56,6 +59,7 @@ BAD_RULES = {
     "unknown_stage": ("teams[0].stages[3]", "no robot type can do stage polish"),
     "unknown_tool": ("teams[0].robots[0].tool", "unknown tool 'paint_black'"),
     "wrong_type": ("factory.max_makespan", "expected an integer"),
+    "youbot_charger": ("teams[0].robots[2].hardware", "but a youBot cannot"),
     "zero_makespan": ("factory.max_makespan", "is below 1"),
 }
 
@@ -112,6 +116,7 @@ def test_delay_override_applies_to_its_pair_and_type_only():
     document["teams"].append(copy.deepcopy(document["teams"][0]))
     document["teams"][1]["name"] = "team2"
     document["teams"][1]["robots"][0]["name"] = "w2"
+    document["teams"][1]["workspace"]["origin"] = [3.0, 0.0, 0.0]     # beside team1's floor
     document["factory"]["transfer"]["delays"] = [
         {"from": "team1", "to": "team2", "type": "wet_worker", "steps": 4}]
     scenario = parse_scenario(document)

@@ -224,6 +224,7 @@ def two_team_scenario():
     team2 = copy.deepcopy(document["teams"][0])
     team2.update(name="team2", robots=[{"name": "d2", "type": "dry_worker", "start": [3, 1]}],
                  toys=[{"id": "t1", "slot": 2}])
+    team2["workspace"]["origin"] = [3.0, 0.0, 0.0]      # beside team1's floor, not on it
     document["teams"].append(team2)
     return parse_scenario(document, "two.yaml")
 

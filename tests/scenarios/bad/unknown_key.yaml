@@ -1,5 +1,5 @@
 # Bad scenario: an unknown key in the factory section.
-# expect: factory.speed: unknown key; remove it or use one of: name, max_makespan, step_duration, transfer
+# expect: factory.speed: unknown key; remove it or use one of: name, max_makespan, step_duration, transfer, shared_floor
 factory:
   name: toy_factory
   max_makespan: 20

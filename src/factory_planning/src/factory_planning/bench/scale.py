@@ -45,8 +45,10 @@ def scale_document(teams: int = 16, robots: int = 9) -> Dict[str, Any]:
         team_docs.append({
             "name": f"team{index + 1:02d}",
             "stages": WORKFLOWS[workflow],
+            # side by side along x (0.5 m cells, 0.5 m apart): floors may not overlap
             "workspace": {"size": [WIDTH, HEIGHT], "pit_stop": [1, 1],
-                          "obstacles": [list(c) for c in OBSTACLES]},
+                          "obstacles": [list(c) for c in OBSTACLES],
+                          "origin": [index * (WIDTH + 1) * 0.5, 0.0, 0.0]},
             "toys": [{"id": f"t{i + 1}", "slot": WIDTH - i % WIDTH} for i in range(toys)],
             "robots": [{"name": f"r{index + 1:02d}_{i + 1}", "type": kind,
                         "start": list(starts[i])} for i, kind in enumerate(mix)],
