@@ -12,7 +12,7 @@
   <arg name="camera" doc="the team's camera YAML: camera_pose, camera_info_url (+ device, width, height, fps)"/>
   <arg name="robot_tags" doc="YAML robot_tags: {robot: tag} of the robots this camera may see"/>
   <arg name="hardware" default="mock" doc="mock | real"/>
-  <arg name="tags" default="$(find factory_config)/perception/tags.yaml" doc="tag sizes and mounts"/>
+  <arg name="tags" default="$(find factory_config)/perception/tags.yaml" doc="tag sizes and mounts; factory.launch gives the run's own, generated from the scenario's tags and config/perception/tag_mounts.yaml"/>
   <arg name="params" default="$(find factory_config)/perception/ar_localization.yaml" doc="ar_localization's parameters, YAML"/>
   <arg name="mock_params" default="$(find factory_hardware_mocks)/config/mock_overhead_camera.yaml" doc="the mock camera's parameters, YAML"/>
   <arg name="seed" default="1" doc="mock camera: floor texture and noise"/>

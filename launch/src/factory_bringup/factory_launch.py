@@ -49,6 +49,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import yaml
 
 from factory_bringup.machines import MEDIATOR, Machine
+from factory_planning.backends import mock_stand_in, type_actions
 from factory_planning.scenario import (HARDWARE_KINDS, Scenario, Team, camera_needs_tags,
                                        untagged_robots)
 
@@ -579,6 +580,7 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
                     pose = _when_camera(_flow((round(sx, 6), round(sy, 6), float(yaw))), pose)
             launch.include("robot.launch", [
                 ("robot", robot.name), ("team", team.name), ("kind", robot.hardware),
+                ("mock_as", mock_stand_in(type_actions(scenario.robot_types[robot.type].can))),
                 ("hardware", "$(arg hardware)"), ("initial_pose", pose),
                 ("workspaces", files.workspaces), ("localization", "$(arg localization)"),
                 # mock NXT: the pty link lives on the robot's computer, unique per launch
