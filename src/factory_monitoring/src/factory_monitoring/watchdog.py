@@ -179,3 +179,20 @@ class RunWatchdog:
     def gone_text(self, now: float) -> str:
         gone = self.gone(now)
         return f"; nodes gone: {', '.join(gone)}" if gone else ""
+
+
+# -- ending a completed run ------------------------------------------------------------------
+
+def roslaunch_parent(pid: int, proc: str = "/proc") -> Optional[int]:
+    """`pid` if it is a roslaunch process (its command runs a program named roslaunch), else
+    None. The watchdog ends a completed launch by SIGINT to its parent, as Ctrl-C does, so
+    roslaunch stops every node without the red "REQUIRED process has died"; under any other
+    parent (rostest, a shell) it exits instead, as a required node."""
+    try:
+        with open(f"{proc}/{pid}/cmdline", "rb") as f:
+            argv = f.read().decode("utf-8", "replace").split("\0")
+    except OSError:
+        return None
+    # `python3 /usr/bin/roslaunch …` or a roslaunch executable itself; argv[2:] are its args
+    programs = [a.rsplit("/", 1)[-1] for a in argv[:2]]
+    return pid if "roslaunch" in programs else None
