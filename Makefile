@@ -12,6 +12,7 @@ SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 APT_LIST   := $(ROOT)/apt-packages.txt
 OUT        ?= $(ROOT)/out
 SCENARIO   ?= $(ROOT)/config/scenarios/toy_factory.yaml
+LIGHT      ?= 0           # make demo LIGHT=1: ground-truth poses, no Kinects, no obstacle
 
 CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=$(PYTHON) \
               -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
@@ -50,7 +51,7 @@ build: setup
 
 demo: build
 	@mkdir -p $(OUT)
-	source $(WS)/devel/setup.bash && launch/scripts/demo $(SCENARIO) $(OUT)
+	source $(WS)/devel/setup.bash && DEMO_LIGHT=$(LIGHT) launch/scripts/demo $(SCENARIO) $(OUT)
 
 test: build
 	source $(WS)/devel/setup.bash && tests/scripts/run_all_tests

@@ -7,8 +7,10 @@ catkin_package()
 # Devel-space relays get the workspace's Python (the venv) as interpreter; the sources stay
 # non-executable so rosrun finds exactly one program of each name.
 catkin_install_python(PROGRAMS
+  scripts/bench_ros_path
   scripts/generate_launch
   scripts/launch_guard
+  scripts/put_obstacle
   scripts/wait_for_factory
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}

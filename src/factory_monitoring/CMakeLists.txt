@@ -12,6 +12,7 @@ catkin_install_python(PROGRAMS
   scripts/factory_recorder
   scripts/rviz_config
   scripts/rviz_snapshot
+  nodes/ar_view_decompress
   nodes/factory_watchdog
   nodes/plan_markers
   nodes/transfer_markers

@@ -152,6 +152,23 @@ def test_a_replanned_step_runs_again_with_the_new_plan_and_keeps_its_cause(tmp_p
     assert "  solo at 13.0 s, step 1: step 1: w1: no progress for 2.0 s" in text
 
 
+def test_a_replan_from_the_next_step_keeps_the_step_in_flight_executed(tmp_path):
+    # an obstacle seen during step 1: the executor finishes step 1, then replans from step 2
+    entries = [e for e in solo_entries(done=False) if e[1] != "/solo/execution/status"] + [
+        (10.0, "/solo/execution/status", status("solo", "running", 0)),
+        (12.0, "/solo/execution/status", status("solo", "running", 1)),
+        (13.5, "/solo/execution/status",
+         status("solo", "replanning", 2, detail="obstacle at (3,1) on the plan")),
+        (14.0, "/solo/execution/status", status("solo", "running", 2)),
+        (16.0, "/solo/execution/status", status("solo", "done", 3))]
+    report = read_bag(write(str(tmp_path / "n.bag"), entries))
+    solo = team_executions(report)[0]["solo"]
+    assert [(r.step, r.outcome) for r in solo.runs] == [(0, "ok"), (1, "ok"), (2, "ok")]
+    assert solo.steps_done == 3                  # as the executor's 3/3 steps executed says
+    text = summary(report, report.global_plan)
+    assert "executed 3 step(s)" in text and "done, 3/3 steps executed" in text
+
+
 def test_an_aborted_run_ends_its_last_step_at_the_bag_end_and_says_so(tmp_path):
     report = read_bag(write(str(tmp_path / "a.bag"), solo_entries(done=False)))
     solo = team_executions(report)[0]["solo"]
@@ -225,6 +242,13 @@ def two_team_entries():
         (8.0, "/borrower/execution/status", status("borrower", "running", 3, makespan=4)),
         (10.0, "/borrower/execution/status", status("borrower", "done", 4, makespan=4)),
     ]
+
+
+def test_the_page_counts_the_warnings_of_each_teams_own_nodes(tmp_path):
+    from factory_monitoring.report import team_problems
+    report = read_bag(write(str(tmp_path / "w.bag"), two_team_entries()))
+    # the borrower's executor warned once (INFO is not counted); the driver is no team's node
+    assert (team_problems(report, "borrower"), team_problems(report, "lender")) == (1, 0)
 
 
 def test_transfers_planned_against_actual_steps(tmp_path):

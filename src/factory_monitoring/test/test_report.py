@@ -177,6 +177,33 @@ def test_write_report_draws_the_gantt_charts_and_keeps_the_plan(tmp_path):
         assert stream.read() == text + "\n"
 
 
+def jpeg_frame(value):
+    import cv2
+    import numpy as np
+    from sensor_msgs.msg import CompressedImage
+    ok, data = cv2.imencode(".jpg", np.full((12, 16, 3), value, dtype=np.uint8))
+    assert ok
+    return CompressedImage(format="rgb8; jpeg compressed bgr8", data=data.tobytes())
+
+
+def test_the_page_shows_each_teams_last_recorded_ar_view(tmp_path):
+    from sensor_msgs.msg import CompressedImage
+    report = read_bag(factory_bag(str(tmp_path / "run.bag"), extra=[
+        (4.0, "/team1/ar_view_throttled/compressed", jpeg_frame(10)),
+        (5.0, "/team1/ar_view_throttled/compressed", jpeg_frame(200)),
+        (5.0, "/team2/ar_view_throttled/compressed",
+         CompressedImage(format="rgb8; jpeg compressed bgr8", data=b"not a jpeg")),
+    ]))
+    said = []
+    _, files = write_report(report, str(tmp_path / "out"), progress=said.append)
+    with open(files["ar_team1"], "rb") as stream:
+        assert stream.read() == bytes(jpeg_frame(200).data)       # the last frame, as recorded
+    assert "ar_team2" not in files
+    assert any(line.startswith("team2's AR view at 5.0 s left out:") for line in said)
+    with open(files["page"], encoding="utf-8") as stream:
+        assert 'src="ar_team1.jpg"' in stream.read()
+
+
 def test_bag_without_plan_gives_the_last_mediator_status(tmp_path):
     bag = write_bag(str(tmp_path / "f.bag"), [
         (0.0, "/mediator/status", String(data="coordinating")),

@@ -40,7 +40,7 @@ def test_every_team_has_its_displays_and_every_display_topic_is_recorded():
         assert ("rviz/MarkerArray", f"/{team}/obstacle_markers") in shown
         assert ("rviz/Image", f"/{team}/ar_view_throttled") in shown
     assert len(shown) == 1 + 3 * len(teams)
-    unrecorded = [topic for _, topic in shown if not topics.recorded(topic)]
+    unrecorded = [topic for _, topic in shown if not topics.replayed(topic)]
     assert unrecorded == []
     assert config["Visualization Manager"]["Global Options"]["Fixed Frame"] == "map"
 
@@ -126,12 +126,13 @@ def test_the_shipped_state_names_the_shipped_ar_views():
     "/mediator/plan", "/mediator/status", "/transfer_events", "/factory/markers", "/tf",
     "/tf_static", "/rosout_agg", "/team1/plan", "/team_2/execution/status",
     "/team1/robot_poses", "/team1/obstacles", "/team1/obstacle_grid", "/team1/obstacle_markers",
-    "/team1/tag_detections", "/team1/ar_view_throttled"])
+    "/team1/tag_detections", "/team1/ar_view_throttled/compressed"])
 def test_the_record_list_keeps_what_the_report_and_a_replay_need(topic):
     assert topics.recorded(topic)
 
 
 @pytest.mark.parametrize("topic", ["/w1/cmd_vel", "/team1/ar_view", "/team1/kinect/depth/points",
+                                   "/team1/ar_view_throttled", "/team1/overhead_camera/image_raw",
                                    "/team1/plan/extra", "/Team1/plan", "/clock"])
 def test_the_record_list_leaves_out_raw_sensor_and_command_streams(topic):
     assert not topics.recorded(topic)

@@ -7,6 +7,7 @@
 //      execution/status, obstacles, transfer_events, /<robot>/battery.
 // Out: tf map -> <robot>/base_link, robot_poses (factory_msgs/RobotPoseArray), tag_detections
 //      (factory_msgs/TagDetectionArray), ar_view and ar_view_throttled (sensor_msgs/Image rgb8,
+//      ar_view_throttled/compressed as compressed_image_transport names it, JPEG: what a bag records,
 //      drawn only while subscribed), static tf map -> <team>/overhead_camera -> ..._optical.
 #include <algorithm>
 #include <cmath>
@@ -21,10 +22,12 @@
 #include <cv_bridge/cv_bridge.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <image_transport/image_transport.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
@@ -116,6 +119,9 @@ public:
     detections_pub_ = nh_.advertise<factory_msgs::TagDetectionArray>("tag_detections", 5);
     view_pub_ = it_.advertise("ar_view", 1);
     slow_view_pub_ = it_.advertise("ar_view_throttled", 1);
+    // The recorded view: JPEG on the name image_transport's compressed plugin uses, published
+    // here because Debian has no such plugin (image_transport subscribers still read it).
+    slow_jpeg_pub_ = nh_.advertise<sensor_msgs::CompressedImage>("ar_view_throttled/compressed", 1);
     info_sub_ = nh_.subscribe("overhead_camera/camera_info", 1, &ArLocalizationNode::onCameraInfo, this);
     image_sub_ = it_.subscribe("overhead_camera/image_raw", 1, &ArLocalizationNode::onImage, this);
     plan_sub_ = nh_.subscribe("plan", 1, &ArLocalizationNode::onPlan, this);
@@ -551,7 +557,7 @@ private:
 
     const ros::Time now = ros::Time::now();
     const bool fast = view_pub_.getNumSubscribers() > 0 && (now - last_view_).toSec() >= 1.0 / view_rate_;
-    const bool slow = slow_view_pub_.getNumSubscribers() > 0 &&
+    const bool slow = (slow_view_pub_.getNumSubscribers() > 0 || slow_jpeg_pub_.getNumSubscribers() > 0) &&
                       (now - last_slow_view_).toSec() >= 1.0 / slow_view_rate_;
     if (fast || slow)
     {
@@ -567,7 +573,10 @@ private:
         last_slow_view_ = now;
         cv::Mat small;
         cv::resize(rgb, small, cv::Size(), slow_view_scale_, slow_view_scale_, cv::INTER_AREA);
-        slow_view_pub_.publish(toImage(small, msg->header, stamp));
+        if (slow_view_pub_.getNumSubscribers() > 0)
+          slow_view_pub_.publish(toImage(small, msg->header, stamp));
+        if (slow_jpeg_pub_.getNumSubscribers() > 0)
+          slow_jpeg_pub_.publish(toJpeg(small, msg->header, stamp));
       }
     }
   }
@@ -654,6 +663,19 @@ private:
     return s;
   }
 
+  static sensor_msgs::CompressedImagePtr toJpeg(const cv::Mat& rgb, const std_msgs::Header& header,
+                                                const ros::Time& stamp)
+  {
+    sensor_msgs::CompressedImagePtr out(new sensor_msgs::CompressedImage);
+    out->header = header;
+    out->header.stamp = stamp;
+    out->format = "rgb8; jpeg compressed bgr8";
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    cv::imencode(".jpg", bgr, out->data, { cv::IMWRITE_JPEG_QUALITY, 80 });
+    return out;
+  }
+
   static sensor_msgs::ImagePtr toImage(const cv::Mat& rgb, const std_msgs::Header& header, const ros::Time& stamp)
   {
     std_msgs::Header h = header;
@@ -673,6 +695,7 @@ private:
   image_transport::ImageTransport it_;
   image_transport::Subscriber image_sub_;
   image_transport::Publisher view_pub_, slow_view_pub_;
+  ros::Publisher slow_jpeg_pub_;
   ros::Subscriber info_sub_, plan_sub_, status_sub_, obstacles_sub_, transfer_sub_;
   ros::Publisher poses_pub_, detections_pub_;
   ros::Timer check_timer_;

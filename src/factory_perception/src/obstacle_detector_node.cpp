@@ -244,12 +244,24 @@ private:
     for (const auto& kv : poses_)
     {
       double radius = workspace_.max_robot_radius;
+      bool own = false;
       for (const TeamRobot& r : workspace_.robots)
         if (r.name == kv.first)
+        {
           radius = r.radius;
-      // a stale pose still masks where the robot was last seen: it is likelier there than gone
+          own = true;
+        }
+      // a stale pose still masks where the robot was last seen: it is likelier there than gone;
+      // only the team's own robots are worth a warning (a visitor's pose goes stale once it
+      // leaves this camera's view)
       if ((now - kv.second.stamp).toSec() > robot_pose_timeout_s_)
-        stale->push_back(kv.first);
+      {
+        if (own)
+          stale->push_back(kv.first);
+        else
+          ROS_DEBUG_THROTTLE(10.0, "%s: pose of visiting robot %s is stale; masking its last cells", team_.c_str(),
+                             kv.first.c_str());
+      }
       out.push_back(RobotFootprint{ kv.first, kv.second.x, kv.second.y, radius });
     }
     for (const TeamRobot& r : workspace_.robots)

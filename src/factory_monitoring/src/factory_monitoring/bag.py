@@ -36,6 +36,7 @@ PROGRESS_TYPE = "factory_msgs/CoordinationProgress"
 STRING_TYPE = "std_msgs/String"
 TF_TYPE = "tf2_msgs/TFMessage"
 LOG_TYPE = "rosgraph_msgs/Log"
+COMPRESSED_IMAGE_TYPE = "sensor_msgs/CompressedImage"
 LOG_WARN, LOG_ERROR, LOG_FATAL = 4, 8, 16
 LEVEL_NAMES = {LOG_WARN: "WARN", LOG_ERROR: "ERROR", LOG_FATAL: "FATAL"}
 
@@ -182,6 +183,8 @@ class BagReport:
     step_duration_s: Optional[float] = None              # the scenario's, when given
     # /mediator/progress: (time [s] since the bag start, the mediator's snapshot)
     progress: List[Tuple[float, Snapshot]] = field(default_factory=list)
+    # each team's last recorded AR view (its overhead camera): (time [s], format, JPEG bytes)
+    ar_frames: Dict[str, Tuple[float, str, bytes]] = field(default_factory=dict)
 
     @property
     def last_mediator_status(self) -> str:
@@ -233,6 +236,8 @@ def _wanted(topic: str, msg_type: str) -> bool:
     if topic in (topics.MEDIATOR_STATUS, topics.FACTORY_RUN) and msg_type == STRING_TYPE:
         return True
     if topic == topics.MEDIATOR_PROGRESS and msg_type == PROGRESS_TYPE:
+        return True
+    if topic.endswith("/" + topics.AR_VIEW_JPEG) and msg_type == COMPRESSED_IMAGE_TYPE:
         return True
     if msg_type in (PLAN_TYPE, EXECUTION_TYPE, OBSTACLES_TYPE, TRANSFER_TYPE):
         return True
@@ -302,6 +307,8 @@ class _Reader:
             self.obstacles(topic, msg, time_s)
         elif msg_type == TF_TYPE:
             self.transforms(msg, time_s)
+        elif msg_type == COMPRESSED_IMAGE_TYPE:
+            self.report.ar_frames[topics.team_of(topic)] = (time_s, msg.format, bytes(msg.data))
         elif msg_type == LOG_TYPE and msg.level >= LOG_WARN:
             self.report.problems.append(LogRecord(time_s, msg.level, msg.name,
                                                   msg.msg.strip()))

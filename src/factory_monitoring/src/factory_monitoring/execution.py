@@ -118,6 +118,10 @@ def step_runs(statuses: Sequence[StatusRecord], versions: Sequence[PlanVersion],
             elif status.state == "failed":
                 current.end_s, current.outcome, current.detail = \
                     status.time_s, "failed", status.detail
+            elif status.state == "replanning" and status.step > current.step:
+                # replanning from the next step: the step in flight finished first
+                current.end_s, current.outcome = status.time_s, "ok"
+                restart = True
             elif status.state == "replanning":
                 current.end_s, current.outcome, current.detail = \
                     status.time_s, "replanned", status.detail

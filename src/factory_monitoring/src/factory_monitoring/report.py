@@ -271,11 +271,37 @@ def write_report(report: BagReport, out_dir: str, validate: Optional[Validate] =
                 say(f"drawing {team}'s workspace")
             if draw_topdown(report, execution, path, colours):
                 files[f"topdown_{team}"] = path
+        files.update(write_ar_frames(report, out_dir, say))
         with open(files["page"], "w", encoding="utf-8") as stream:
             stream.write(page(report, plan, executions, transfers, text, files))
     except OSError as err:
         raise ReportError(f"{out_dir}: cannot write the report ({err.strerror})") from None
     return text, files
+
+
+def write_ar_frames(report: BagReport, out_dir: str,
+                    say: Callable[[str], None]) -> Dict[str, str]:
+    """Each team's last recorded AR view as ar_<team>.jpg (the JPEG as recorded, once it is
+    known to decode); a frame that does not is left out and said."""
+    from factory_monitoring.images import ImageError, decode_jpeg
+    files = {}
+    for team, (time_s, fmt, data) in sorted(report.ar_frames.items()):
+        try:
+            decode_jpeg(fmt, data)
+        except ImageError as err:
+            say(f"{team}'s AR view at {time_s:.1f} s left out: {err}")
+            continue
+        path = os.path.join(out_dir, f"ar_{team}.jpg")
+        with open(path, "wb") as stream:
+            stream.write(data)
+        files[f"ar_{team}"] = path
+    return files
+
+
+def team_problems(report: BagReport, team: str) -> int:
+    """How many WARN-or-worse lines the team's own nodes logged (a lost robot, a dead sensor:
+    what a team can survive without failing still shows)."""
+    return sum(1 for p in report.problems if p.node.startswith(f"/{team}/"))
 
 
 def _rel(path: str, files: Dict[str, str]) -> str:
@@ -294,7 +320,8 @@ def page(report: BagReport, plan: Dict[str, Any], executions: Dict[str, TeamExec
         rows.append(f"<tr><td>{esc(team)}</td><td>{_step_text(e.planned_makespan)}</td>"
                     f"<td>{e.steps_done}</td><td>{_step_text(e.final_makespan)}</td>"
                     f"<td>{esc(e.final_state or 'not executed')}</td><td>{wall}</td>"
-                    f"<td>{len(e.replans)}</td><td>{len(e.failures)}</td></tr>")
+                    f"<td>{len(e.replans)}</td><td>{len(e.failures)}</td>"
+                    f"<td>{team_problems(report, team)}</td></tr>")
     transfer_rows = [
         f"<tr><td>{esc(t.robot)}</td><td>{esc(t.from_team)} &rarr; {esc(t.to_team)}</td>"
         f"<td>{_step_text(t.planned_lend)} / {_step_text(t.planned_arrival)}</td>"
@@ -303,6 +330,8 @@ def page(report: BagReport, plan: Dict[str, Any], executions: Dict[str, TeamExec
     pictures = [("Planned against executed", files["gantt"])] + [
         (f"{team}: workspace and trajectories", files[f"topdown_{team}"])
         for team in executions if f"topdown_{team}" in files] + [
+        (f"{team}: overhead camera, augmented view (last recorded frame)", files[f"ar_{team}"])
+        for team in executions if f"ar_{team}" in files] + [
         ("The plan (plan steps)", files["plan_gantt"])]
     figures = "\n".join(f'<figure><img src="{_rel(p, files)}" alt="{esc(c)}">'
                         f"<figcaption>{esc(c)}</figcaption></figure>" for c, p in pictures)
@@ -323,7 +352,8 @@ Files: <a href="{_rel(files['summary'], files)}">summary.txt</a>,
 <a href="{_rel(files['plan'], files)}">plan.json</a>.</p>
 <h2>Teams</h2>
 <table><tr><th>team</th><th>planned makespan</th><th>steps executed</th>
-<th>final plan makespan</th><th>state</th><th>wall time</th><th>replans</th><th>failures</th></tr>
+<th>final plan makespan</th><th>state</th><th>wall time</th><th>replans</th><th>failures</th>
+<th>warnings and errors of its nodes</th></tr>
 {''.join(rows)}</table>
 <h2>Transfers</h2>
 <table><tr><th>robot</th><th>from &rarr; to</th><th>planned lend / arrival step</th>

@@ -28,7 +28,8 @@ OBSTACLE_MARKERS = "obstacle_markers"         # perception's MarkerArray
 EXECUTION_STATUS = "execution/status"         # factory_msgs/ExecutionStatus (latched)
 ROBOT_POSES = "robot_poses"                   # AprilTag localisation: factory_msgs/RobotPoseArray
 TAG_DETECTIONS = "tag_detections"             # AprilTag detections
-AR_VIEW = "ar_view_throttled"                 # the AR overlay as recorded (1 Hz, half size)
+AR_VIEW = "ar_view_throttled"                 # the AR overlay for rviz (1 Hz, half size, raw)
+AR_VIEW_JPEG = "ar_view_throttled/compressed"  # the same as JPEG: what a bag records
 
 TEAM_NAME = "[a-z][a-z0-9_]*"                 # docs/decisions.md: names
 
@@ -50,7 +51,7 @@ class Recorded:
 
 
 TEAM_RECORDED = (PLAN, OBSTACLES, OBSTACLE_GRID, OBSTACLE_MARKERS, EXECUTION_STATUS,
-                 ROBOT_POSES, TAG_DETECTIONS, AR_VIEW)
+                 ROBOT_POSES, TAG_DETECTIONS, AR_VIEW_JPEG)
 
 # The record list: everything the report and a replay need.
 RECORD: Tuple[Recorded, ...] = (
@@ -79,6 +80,12 @@ def record_regex() -> str:
 
 def recorded(topic: str) -> bool:
     return re.fullmatch(record_regex(), topic) is not None
+
+
+def replayed(topic: str) -> bool:
+    """Whether a replay has the topic: recorded, or an image whose JPEG (`<topic>/compressed`)
+    is recorded, which replay.launch decompresses again (ar_view_decompress)."""
+    return recorded(topic) or recorded(f"{topic}/compressed")
 
 
 def team_topics(team: str) -> List[str]:
