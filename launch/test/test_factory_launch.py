@@ -111,7 +111,9 @@ def test_every_node_of_the_factory_is_declared(default_launch):
         # each team's Kinect mounting (placed for the mock Kinect)
         "kinect_busy.yaml", "kinect_idle.yaml",
         # the tag list derived from the scenario
-        "tags.yaml"}
+        "tags.yaml",
+        # the shares of the scenario, read by roslaunch as text (no process per node)
+        "share_mediator.yaml", "share_team_busy.yaml", "share_team_idle.yaml"}
 
 
 def test_the_machines_file_places_each_teams_nodes_and_the_mediator(placed_launch):
@@ -152,6 +154,24 @@ def test_each_team_node_is_given_only_its_own_team(default_launch):
     floor = under(config, "/bw1/driver/workspaces/")
     assert {k.split("/")[0] for k in floor} == set(ROBOTS)
     assert {k.split("/")[1] for k in floor} == {"cell_size", "origin", "size"}
+
+
+def test_the_shares_are_files_roslaunch_reads_not_a_process_per_node(default_launch):
+    directory, config = default_launch
+    for name, option, params in (
+            ("share_team_busy.yaml", ["--team", "busy"],
+             [f"/busy/{n}/scenario_yaml" for n in ("workspace_publisher", "team_planner",
+                                                   "plan_markers")]),
+            ("share_mediator.yaml", ["--public"], ["/mediator/public_yaml"])):
+        # the same text `cogfactory view` prints, given to every node that needs it
+        view = subprocess.run(["rosrun", "factory_planning", "cogfactory", "view", TINY, *option],
+                              capture_output=True, text=True, timeout=60, check=True).stdout
+        with open(os.path.join(directory, name), encoding="utf-8") as stream:
+            assert stream.read() == view
+        for param in params:
+            assert config.params[param].value == view, param
+    with open(os.path.join(directory, "generated.launch"), encoding="utf-8") as stream:
+        assert "cogfactory view" not in stream.read()
 
 
 def test_respawn_output_and_launch_prefix_are_set_from_the_top(optioned_launch,

@@ -8,6 +8,7 @@
        map -> <robot>/base_link (the only source of it: the mocks' tf is off), robot_poses,
        tag_detections, ar_view and ar_view_throttled, and the static tf of the camera. -->
   <arg name="scenario" doc="scenario YAML file"/>
+  <arg name="share" default="" doc="the team's share of the scenario as a file (generate_launch writes it beside the generated launch file); empty: `cogfactory view` at parse time"/>
   <arg name="team" doc="team name, also the namespace"/>
   <arg name="camera" doc="the team's camera YAML: camera_pose, camera_info_url (+ device, width, height, fps)"/>
   <arg name="robot_tags" doc="YAML robot_tags: {robot: tag} of the robots this camera may see"/>
@@ -51,8 +52,9 @@
       <rosparam command="load" file="$(arg camera)"/>
       <rosparam command="load" file="$(arg robot_tags)"/>
       <param name="tags_file" value="$(arg tags)"/>
-      <param name="scenario_yaml"
+      <param if="$(eval share == '')" name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+      <param unless="$(eval share == '')" name="scenario_yaml" textfile="$(arg share)"/>
       <remap from="transfer_events" to="/transfer_events"/>
     </node>
   </group>

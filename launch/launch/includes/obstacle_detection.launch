@@ -6,6 +6,7 @@
        `obstacle_grid` and `obstacle_markers`. With it, workspace_publisher's static obstacles
        move to `static_obstacles` (team.launch), so `obstacles` has one publisher. -->
   <arg name="scenario" doc="scenario YAML file"/>
+  <arg name="share" default="" doc="the team's share of the scenario as a file (generate_launch writes it beside the generated launch file); empty: `cogfactory view` at parse time"/>
   <arg name="team" doc="team name, also the namespace"/>
   <arg name="hardware" default="mock" doc="mock | real"/>
   <arg name="kinect_pose" default="" doc="mounting calibration of this team's Kinect; empty: mock_kinect mounts itself where it sees the whole grid (a real Kinect needs one)"/>
@@ -25,8 +26,9 @@
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_kinect.yaml"/>
       <rosparam command="load" file="$(arg camera_info)" ns="camera_info"/>
       <rosparam if="$(eval kinect_pose != '')" command="load" file="$(arg kinect_pose)"/>
-      <param name="scenario_yaml"
+      <param if="$(eval share == '')" name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+      <param unless="$(eval share == '')" name="scenario_yaml" textfile="$(arg share)"/>
       <param name="rate" value="$(arg rate)"/>
       <param name="seed" value="$(arg seed)"/>
     </node>
@@ -45,8 +47,9 @@
           machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
           respawn="$(arg respawn)" respawn_delay="2.0">
       <rosparam command="load" file="$(find factory_perception)/config/obstacle_detector.yaml"/>
-      <param name="scenario_yaml"
+      <param if="$(eval share == '')" name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+      <param unless="$(eval share == '')" name="scenario_yaml" textfile="$(arg share)"/>
       <param name="robot_pose_source" value="$(arg robot_pose_source)"/>
       <remap from="diagnostics" to="/diagnostics"/>
     </node>

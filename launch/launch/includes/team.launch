@@ -5,6 +5,7 @@
        of the scenario. The generated factory launch file includes this once per team and
        includes/robot.launch once per robot of the team, on the team's machine. -->
   <arg name="scenario" doc="scenario YAML file"/>
+  <arg name="share" default="" doc="the team's share of the scenario as a file (generate_launch writes it beside the generated launch file); empty: `cogfactory view` at parse time"/>
   <arg name="team" doc="team name, also the namespace"/>
   <arg name="jobs" default="1" doc="planner worker processes for query batches"/>
   <arg name="markers" default="true" doc="rviz markers of the workspace on /factory/markers"/>
@@ -26,6 +27,7 @@
 
   <include file="$(find factory_bringup)/launch/includes/workspace.launch">
     <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="share" value="$(arg share)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="perception" value="$(arg perception)"/>
     <arg name="machine" value="$(arg machine)"/>
@@ -35,6 +37,7 @@
   </include>
   <include if="$(arg perception)" file="$(find factory_bringup)/launch/includes/obstacle_detection.launch">
     <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="share" value="$(arg share)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="kinect_pose" value="$(arg kinect_pose)"/>
@@ -46,6 +49,7 @@
 
   <include if="$(eval localization == 'camera')" file="$(find factory_bringup)/launch/includes/camera.launch">
     <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="share" value="$(arg share)"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="camera" value="$(arg camera)"/>
@@ -62,8 +66,9 @@
     <node name="team_planner" clear_params="true" pkg="factory_planning" type="team_planner"
           machine="$(arg machine)" output="$(eval output or 'screen')" launch-prefix="$(arg launch_prefix)"
           respawn="$(arg respawn)" respawn_delay="2.0">
-      <param name="scenario_yaml"
+      <param if="$(eval share == '')" name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+      <param unless="$(eval share == '')" name="scenario_yaml" textfile="$(arg share)"/>
       <param name="jobs" value="$(arg jobs)"/>
       <rosparam command="load" file="$(find factory_config)/planning/team_planner.yaml"/>
     </node>
@@ -71,8 +76,9 @@
     <node if="$(arg markers)" name="plan_markers" clear_params="true" pkg="factory_monitoring" type="plan_markers"
           machine="$(arg machine)" output="$(eval output or 'log')" launch-prefix="$(arg launch_prefix)"
           respawn="$(arg respawn)" respawn_delay="2.0">
-      <param name="scenario_yaml"
+      <param if="$(eval share == '')" name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
+      <param unless="$(eval share == '')" name="scenario_yaml" textfile="$(arg share)"/>
       <remap from="markers" to="/factory/markers"/>
     </node>
     <node if="$(arg execute)" name="executor" clear_params="true" pkg="factory_execution" type="executor"

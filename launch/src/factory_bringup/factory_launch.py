@@ -12,11 +12,12 @@ drivers, each team's own for its executor) and `factory.rviz`. roslaunch reads t
 YAML files when it parses, rviz reads its config when it starts.
 
 Privacy (docs/security.md): the generated file names the scenario, but no parameter holds its
-path (it is in the `cogfactory view` commands only); each team node is given only its own
-team's share (`cogfactory view SCENARIO --team TEAM` in team.launch), the mediator the public
-part. Only the robots' drivers get workspace geometry of other teams (cell size, origin and
-grid size: a lent robot works in the borrower's cells); the transport and the transfer
-markers find pit stops from the teams' tf frames `<team>/pit_stop`.
+path; each team node is given only its own team's share (`cogfactory view SCENARIO --team
+TEAM`, written beside the launch file as `share_team_<team>.yaml` and read by roslaunch as
+text), the mediator the public part (`share_mediator.yaml`). Only the robots' drivers get
+workspace geometry of other teams (cell size, origin and grid size: a lent robot works in the
+borrower's cells); the transport and the transfer markers find pit stops from the teams' tf
+frames `<team>/pit_stop`.
 
 Overhead cameras (`localization:=camera`, docs/perception.md): each team.launch then includes
 its camera and ar_localization, which becomes the one source of tf `map -> <robot>/base_link`
@@ -50,6 +51,7 @@ import yaml
 
 from factory_bringup.machines import MEDIATOR, Machine
 from factory_planning.backends import mock_stand_in, type_actions
+from factory_planning.commands.view import shares
 from factory_planning.scenario import (HARDWARE_KINDS, Scenario, Team, camera_needs_tags,
                                        untagged_robots)
 
@@ -159,6 +161,10 @@ class FloorFiles:
     # a team's Kinect mounting (kinect_pose): from the cameras file, else placed for the mock
     kinects: Dict[str, str] = field(default_factory=dict)
     given_kinects: Tuple[str, ...] = ()                         # teams the cameras file gives
+    # the shares of the scenario (`cogfactory view`): a file per team and the mediator's, read
+    # by roslaunch as text (no process per node at parse time: docs/benchmarks.md)
+    team_shares: Dict[str, str] = field(default_factory=dict)
+    mediator_share: str = ""
 
 
 def workspace_geometry(team: Team) -> Dict:
@@ -384,7 +390,10 @@ def floor_files(directory: str, scenario: Scenario, documents: Dict[str, Dict],
     files = FloorFiles(
         workspaces=os.path.join(directory, "workspaces.yaml"),
         team_workspaces={t.name: os.path.join(directory, f"workspace_{t.name}.yaml")
-                         for t in scenario.teams})
+                         for t in scenario.teams},
+        team_shares={t.name: os.path.join(directory, f"share_team_{t.name}.yaml")
+                     for t in scenario.teams},
+        mediator_share=os.path.join(directory, "share_mediator.yaml"))
     if not untagged_robots(scenario):
         files.slots = os.path.join(directory, "slots.yaml")
         files.robot_tags_all = os.path.join(directory, "robot_tags_all.yaml")
@@ -560,6 +569,7 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
             ("camera", files.cameras.get(team.name, "")),
             ("robot_tags", files.robot_tags.get(team.name, "")),
             ("mock_robot_tags", files.robot_tags_all), ("tags", files.tags),
+            ("share", files.team_shares[team.name]),
             # a placed mounting stands for the mock's; a real Kinect needs its calibration
             ("kinect_pose", files.kinects.get(team.name, "") if team.name in files.given_kinects
              else f"$(eval {files.kinects.get(team.name, '')!r} if hardware == 'mock' else '')")]
@@ -598,6 +608,7 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
     where = f"on {machines[MEDIATOR].host}" if MEDIATOR in machines else "local"
     launch.comment(f"the mediator ({where}): the public part of the scenario only")
     launch.include("mediator.launch", [("scenario", scenario_file),
+                                       ("share", files.mediator_share),
                                        ("wait_for_teams", "$(arg wait_for_teams)")]
                    + placed(MEDIATOR))
     return launch.text()
@@ -619,6 +630,10 @@ def write_launch(directory: str, scenario_file: str, scenario: Scenario,
         _write(os.path.join(directory, name),
                f"# generated from the scenario by factory_bringup ({what})\n"
                + yaml.safe_dump(document, default_flow_style=None, sort_keys=True))
+    public, teams = shares(scenario)
+    _write(files.mediator_share, public)
+    for team, share in teams.items():
+        _write(files.team_shares[team], share)
     if rviz_text is not None:
         _write(os.path.join(directory, RVIZ_NAME), rviz_text)
     path = os.path.join(directory, LAUNCH_NAME)
