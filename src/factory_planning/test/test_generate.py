@@ -62,13 +62,13 @@ def test_every_seed_validates_within_the_bounds(factories):
 
 
 def test_backends_do_only_what_they_can(factories):
-    """No NXT is a worker (it cannot process or change tools); no charger is a youBot or a
-    mock robot (both drive the youBot backend, which cannot charge)."""
+    """No NXT is a worker (it cannot process or change tools), no youBot a charger (it cannot
+    charge); a mock robot stands in with the mock that can."""
     for scenario in factories:
         for team in scenario.teams:
             for robot in team.robots:
                 if robot.type == "charger":
-                    assert robot.hardware == "nxt", (scenario.name, robot.name)
+                    assert robot.hardware in ("nxt", "mock"), (scenario.name, robot.name)
                 else:
                     assert robot.hardware in ("youbot", "mock"), (scenario.name, robot.name)
 
@@ -97,7 +97,7 @@ def test_the_draws_cover_the_ranges(factories):
     assert min(sizes) == 0.3 and max(sizes) == 1.0
     robots = [(r.type, r.hardware) for t in teams for r in t.robots]
     assert {("wet_worker", "youbot"), ("dry_worker", "youbot"), ("charger", "nxt"),
-            ("wet_worker", "mock"), ("dry_worker", "mock")} <= set(robots)
+            ("wet_worker", "mock"), ("dry_worker", "mock"), ("charger", "mock")} <= set(robots)
     assert any(t.workspace.obstacles for t in teams)
     assert any(sum(r.start == t.workspace.pit_stop for r in t.robots) >= 3 for t in teams)
     assert any(needs_help(s, t) for s in factories for t in s.teams)
@@ -149,3 +149,33 @@ def test_generated_factories_have_valid_plans(seed, tmp_path):
     assert plan["makespan"] <= scenario.max_makespan
     needy = {t.name for t in scenario.teams if needs_help(scenario, t)}
     assert needy <= {t["to"] for t in plan["transfers"]}
+
+
+def test_a_fit_bounds_the_floors_and_the_cells():
+    """With a Fit, every floor is one it accepts and every cell at least its smallest cell for
+    the robots that may meet in a pit stop; the draw stays deterministic."""
+    fit = generate.Fit(floor_seen=lambda w, h: w <= 3.0 and h <= 2.0,
+                       min_cell=lambda robots: 0.3 if robots <= 4 else 0.5)
+    for seed in range(40):
+        text = generate.generate(seed, None, fit)
+        assert text == generate.generate(seed, None, fit)
+        scenario = parse_scenario_text(text, "fit.yaml")
+        # workers visit any pit stop; chargers stay home
+        robots = sum(r.type != "charger" for t in scenario.teams for r in t.robots) + \
+            max(sum(r.type == "charger" for r in t.robots) for t in scenario.teams)
+        for team in scenario.teams:
+            ws = team.workspace
+            assert ws.width * ws.cell_size <= 3.0 + 1e-9 and ws.height * ws.cell_size <= 2.0 + 1e-9
+            assert ws.cell_size >= (0.3 if robots <= 4 else 0.5) - 1e-9
+
+
+def test_the_mock_perception_fit_is_the_bring_ups():
+    """`cogfactory generate --perception`: the mock Kinect finds a mounting for every floor."""
+    kinect_sim = pytest.importorskip("factory_hardware_mocks.kinect_sim")
+    pytest.importorskip("factory_bringup.factory_launch")
+    from factory_planning.commands.generate import mock_perception_fit
+    fit = mock_perception_fit()
+    for seed in range(5):
+        for team in parse_scenario_text(generate.generate(seed, None, fit), "p.yaml").teams:
+            ws = team.workspace
+            kinect_sim.default_body_pose(ws.width * ws.cell_size, ws.height * ws.cell_size)

@@ -21,7 +21,9 @@ import math
 import random
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Set, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
+
+from factory_planning.backends import backends_for, type_actions
 
 Cell = Tuple[int, int]
 
@@ -32,11 +34,11 @@ ROBOT_TYPES = {
     "dry_worker": {"exchangeable": True, "can": ["carve", "assemble", "stamp"]},
     "charger": {"exchangeable": False, "can": ["charge"]},
 }
-# What each backend can do (src/factory_drivers): a youBot has an arm but cannot charge; an NXT
-# has no manipulator (no change_tool, no process) but charges. A `mock` robot drives a mock
-# youBot on mock hardware (launch/launch/includes/robot.launch), so only workers may be mock.
-HARDWARE_FOR = {"wet_worker": "youbot", "dry_worker": "youbot", "charger": "nxt"}
-MOCK_BACKEND_SHARE = 0.1      # workers on the generic `mock` backend instead
+# Each type on a backend whose driver does its actions (factory_planning.backends: workers on
+# youBots, chargers on NXTs), now and then on the generic `mock` backend.
+HARDWARE_FOR = {name: backends_for(type_actions(spec["can"]))[0]
+                for name, spec in ROBOT_TYPES.items()}
+MOCK_BACKEND_SHARE = 0.1
 
 MIN_TEAMS, MAX_TEAMS = 2, 5
 MIN_SIZE, MAX_SIZE = (3, 3), (8, 5)        # [cells] columns x rows
@@ -51,6 +53,16 @@ TAG_IDS = 587                 # tag36h11: ids 0..586
 
 class GeneratorError(ValueError):
     """The arguments cannot give a factory (e.g. a team count outside 2..5)."""
+
+
+@dataclass(frozen=True)
+class Fit:
+    """What the run's hardware accepts, for factories meant to run (docs/benchmarks.md, soak):
+    `floor_seen(width_m, height_m)` whether one Kinect sees the whole floor, `min_cell(robots)`
+    the smallest cell [m] whose pit stop shows that many robots' tags apart. The defaults
+    accept every floor and cell."""
+    floor_seen: Callable[[float, float], bool] = lambda width_m, height_m: True
+    min_cell: Callable[[int], float] = lambda robots: 0.0
 
 
 @dataclass
@@ -84,23 +96,24 @@ class _Team:
         return (slot, self.size[1])
 
 
-def generate(seed: int, teams: Optional[int] = None) -> str:
-    """The YAML text of the factory of `seed` (with `teams` teams, else 2-5 drawn)."""
+def generate(seed: int, teams: Optional[int] = None, fit: Fit = Fit()) -> str:
+    """The YAML text of the factory of `seed` (with `teams` teams, else 2-5 drawn) that `fit`
+    accepts (a draw it refuses is drawn again, from the same random stream)."""
     if teams is not None and not MIN_TEAMS <= teams <= MAX_TEAMS:
         raise GeneratorError(f"{teams} teams: use {MIN_TEAMS}..{MAX_TEAMS}")
     rng = random.Random(seed)
     for _ in range(MAX_TRIES):
-        drawn = _draw_factory(rng, teams)
+        drawn = _draw_factory(rng, teams, fit)
         if drawn is not None:
             return _yaml(seed, teams, *drawn)
-    raise GeneratorError(f"seed {seed}: no factory within {MAX_HORIZON} steps after "
-                         f"{MAX_TRIES} draws")
+    raise GeneratorError(f"seed {seed}: no factory within {MAX_HORIZON} steps that the "
+                         f"hardware accepts after {MAX_TRIES} draws")
 
 
 # -- drawing --------------------------------------------------------------------------------
 
 
-def _draw_factory(rng: random.Random, teams: Optional[int]
+def _draw_factory(rng: random.Random, teams: Optional[int], fit: Fit
                   ) -> Optional[Tuple[List[_Team], Dict[str, Any]]]:
     count = teams if teams is not None else rng.randint(MIN_TEAMS, MAX_TEAMS)
     needy_count = rng.choice((0, 1, 1, 1, 2)) if count > 2 else rng.choice((0, 1, 1))
@@ -117,6 +130,8 @@ def _draw_factory(rng: random.Random, teams: Optional[int]
                                 "delay": delay}
     if rng.random() < 0.5:
         transfer["max_robots"]["dry_worker"] = 1
+    if not _cell_sizes(rng, drawn, fit):
+        return None
     for team in drawn:
         _name_robots(team)
         _place(rng, team)
@@ -143,8 +158,7 @@ def _draw_team(rng: random.Random, index: int, needy: bool) -> _Team:
     pit_stop = (rng.randint(1, size[0]), rng.randint(1, size[1] - 1))
     secondary = rng.choice(("actions", "actions", "early", "fuel"))
     team = _Team(name=f"team{index + 1}", stages=stages, optimize=["makespan", secondary],
-                 size=size, pit_stop=pit_stop,
-                 cell_size=rng.choice(CELL_SIZES_CM) / 100.0,
+                 size=size, pit_stop=pit_stop, cell_size=0.0,
                  toys=[(f"k{n + 1}", slot) for n, slot in enumerate(slots)], needy=needy)
     dry_ok = not set(stages) & set(WET_ONLY)
     if needy:                     # dry workers only: someone else's wet worker must do the rest
@@ -157,14 +171,35 @@ def _draw_team(rng: random.Random, index: int, needy: bool) -> _Team:
     if rng.random() < 0.5:
         team.robots.append(_Robot("", "charger"))
     for robot in team.robots:
-        robot.hardware = HARDWARE_FOR[robot.type]
-        if robot.type != "charger" and rng.random() < MOCK_BACKEND_SHARE:
-            robot.hardware = "mock"
+        robot.hardware = "mock" if rng.random() < MOCK_BACKEND_SHARE else HARDWARE_FOR[robot.type]
         can = ROBOT_TYPES[robot.type]["can"]
         tools = [s for s in stages if s in can]
         if robot.type != "charger" and tools and rng.random() < 0.25:
             robot.tool = rng.choice(tools)
     return team
+
+
+def _cell_sizes(rng: random.Random, teams: Sequence[_Team], fit: Fit) -> bool:
+    """Each team's cell size, among those `fit` accepts; False if a team has none. Every
+    exchangeable robot may visit any pit stop, and a team's chargers stay home beside them."""
+    visitors = sum(1 for t in teams for r in t.robots if ROBOT_TYPES[r.type]["exchangeable"])
+    home = max(sum(1 for r in t.robots if not ROBOT_TYPES[r.type]["exchangeable"])
+               for t in teams)
+    smallest = fit.min_cell(visitors + home)
+    for team in teams:
+        sizes = [c / 100.0 for c in CELL_SIZES_CM if c / 100.0 >= smallest - 1e-9]
+        # A floor's smaller copies are seen too: the sizes seen are a prefix, found by bisection.
+        low, high = 0, len(sizes)
+        while low < high:
+            mid = (low + high) // 2
+            if fit.floor_seen(team.size[0] * sizes[mid], team.size[1] * sizes[mid]):
+                low = mid + 1
+            else:
+                high = mid
+        if not low:
+            return False
+        team.cell_size = rng.choice(sizes[:low])
+    return True
 
 
 def _name_robots(team: _Team) -> None:

@@ -4,6 +4,7 @@ a plan within its max_makespan."""
 from __future__ import annotations
 
 import argparse
+import functools
 
 from factory_planning import generate
 from factory_planning.cli import CommandError
@@ -26,13 +27,42 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help=f"number of teams, {generate.MIN_TEAMS}..{generate.MAX_TEAMS} "
                              "(default: drawn from the seed)")
     parser.add_argument("--out", metavar="FILE", help="scenario YAML (default: standard output)")
+    parser.add_argument("--perception", action="store_true",
+                        help="only factories that `factory.launch perception:=true "
+                             "localization:=camera` runs on mock hardware: every floor seen "
+                             "whole by its mock Kinect, every pit stop large enough to show "
+                             "the tags of all robots that may stand in it")
     parser.set_defaults(func=run)
+
+
+def mock_perception_fit() -> generate.Fit:
+    """The bring-up's own rules (the mock Kinect's mounting search, the pit stops' parking
+    spots), from the packages that own them."""
+    try:
+        from factory_bringup.factory_launch import min_cell_for
+        from factory_hardware_mocks.kinect_sim import default_body_pose
+    except ImportError as err:
+        raise CommandError(f"--perception: {err}; source catkin_ws/devel/setup.bash (the rules "
+                           "live in factory_bringup and factory_hardware_mocks)") from None
+
+    @functools.lru_cache(maxsize=None)       # the mounting search takes ~0.1 s a floor
+    def floor_seen(width_m: float, height_m: float) -> bool:
+        try:
+            default_body_pose(width_m, height_m)
+        except ValueError:
+            return False
+        return True
+    return generate.Fit(floor_seen=floor_seen, min_cell=min_cell_for)
 
 
 def run(args: argparse.Namespace) -> int:
     if args.out:
         check_writable(args.out, "--out", CommandError)
-    text = generate.generate(args.seed, args.teams)
+    fit = mock_perception_fit() if args.perception else generate.Fit()
+    try:
+        text = generate.generate(args.seed, args.teams, fit)
+    except generate.GeneratorError as err:
+        raise CommandError(str(err)) from None
     if not args.out:
         print(text, end="")
         return 0
