@@ -20,7 +20,7 @@ CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=$(PYTHON) \
 
 FUZZ_COUNT ?= 1000000
 
-.PHONY: all setup apt venv build demo test bench fuzz lint format clean
+.PHONY: all setup apt venv build demo test bench fuzz soak lint format clean
 
 all: build
 
@@ -66,6 +66,16 @@ fuzz: build
 	@mkdir -p $(OUT)
 	source $(WS)/devel/setup.bash && $(PYTHON) src/factory_planning/test/fuzz_main.py \
 	  --count $(FUZZ_COUNT) --json $(OUT)/fuzz.json
+
+# Generated factories run live on mocks with Kinects and cameras, one at a time
+# (tests/scripts/soak): 20 seeds, the last three with 4-5 teams; a table (seed, teams, robots,
+# time, replans, faults, verdict) in $(SOAK_OUT)/soak.md and soak.json, outside the source tree.
+SOAK_SEEDS ?= 0-16,100:4,101:5,102:5
+SOAK_OUT   ?= /tmp/factory-soak
+SOAK_TIME_LIMIT ?= 900
+soak: build
+	source $(WS)/devel/setup.bash && tests/scripts/soak --seeds $(SOAK_SEEDS) --out $(SOAK_OUT) \
+	  --time-limit $(SOAK_TIME_LIMIT)
 
 # catkin_lint (offline rosdep database from tests/lint/), ruff (if ruff.toml is there) and
 # clang-format --dry-run; ends naming each linter that failed.
