@@ -3,7 +3,7 @@ project(factory_tests)
 find_package(catkin REQUIRED)
 catkin_package()
 
-install(PROGRAMS scripts/fault_matrix scripts/lint scripts/run_all_tests scripts/summarize_results
+install(PROGRAMS scripts/fault_matrix scripts/lint scripts/run_all_tests scripts/soak scripts/summarize_results
         DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -39,6 +39,7 @@ if(CATKIN_ENABLE_TESTING)
     test/recoordination_check
     test/recoordination_fails_check
     test/recoordination_limit_check
+    test/soak_check
     test/team_planner_check
     test/transport_loss_check
     test/workspace_publisher_check
@@ -68,6 +69,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/recoordination.test)
   add_rostest(test/recoordination_fails.test)
   add_rostest(test/recoordination_limit.test)
+  add_rostest(test/soak.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/transport_loss.test)
   add_rostest(test/workspace_publisher.test)
