@@ -174,6 +174,14 @@ def test_the_shares_are_files_roslaunch_reads_not_a_process_per_node(default_lau
         assert "cogfactory view" not in stream.read()
 
 
+def test_the_mock_kinect_yields_the_cpu_to_the_planners(placed_launch):
+    nodes = by_name(placed_launch)
+    for team in ROBOTS:
+        assert nodes[f"/{team}/mock_kinect"].launch_prefix.startswith("nice -n 10")
+        assert "nice" not in (nodes[f"/{team}/obstacle_detector"].launch_prefix or "")
+        assert "nice" not in (nodes[f"/{team}/team_planner"].launch_prefix or "")
+
+
 def test_respawn_output_and_launch_prefix_are_set_from_the_top(optioned_launch,
                                                                default_launch):
     nodes = by_name(optioned_launch)

@@ -20,9 +20,11 @@
   <arg name="launch_prefix" default="" doc="put before every node's command, e.g. nice -n 5"/>
 
   <group ns="$(arg team)">
+    <!-- niced: the mock renders what a real Kinect computes on its own hardware, so on a shared
+         computer it must not take CPU from the planners (docs/benchmarks.md) -->
     <node if="$(eval hardware == 'mock')" name="mock_kinect" pkg="factory_hardware_mocks" type="mock_kinect"
           clear_params="true" machine="$(arg machine)" output="$(eval output or 'log')"
-          respawn="$(arg respawn)" respawn_delay="2.0">
+          launch-prefix="nice -n 10 $(arg launch_prefix)" respawn="$(arg respawn)" respawn_delay="2.0">
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_kinect.yaml"/>
       <rosparam command="load" file="$(arg camera_info)" ns="camera_info"/>
       <rosparam if="$(eval kinect_pose != '')" command="load" file="$(arg kinect_pose)"/>
