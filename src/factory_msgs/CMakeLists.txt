@@ -7,6 +7,7 @@ add_message_files(FILES
   Cell.msg
   Commitment.msg
   CoordinationProgress.msg
+  CoordinationStatus.msg
   ExecutionStatus.msg
   GlobalPlan.msg
   ObstacleGrid.msg

@@ -16,6 +16,33 @@ const char* const DONE = "done";
 const char* const FAILED = "failed";
 }  // namespace state
 
+namespace mediator
+{
+const char* const COORDINATING = "coordinating";
+const char* const DONE = "done";
+const char* const RECOORDINATING = "recoordinating";
+const char* const RECOORDINATED = "recoordinated";
+const char* const ERROR = "error";
+}  // namespace mediator
+
+namespace
+{
+bool listed(const std::vector<std::string>& names, const std::string& name)
+{
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+}  // namespace
+
+bool MediatorStatus::serves(const std::string& team) const
+{
+  return listed(teams, team);
+}
+
+bool MediatorStatus::assigns(const std::string& team) const
+{
+  return listed(assigned, team);
+}
+
 namespace
 {
 // "2.5 s"
@@ -45,26 +72,6 @@ std::string joined(const std::vector<std::string>& names)
 bool startsWith(const std::string& s, const char* prefix)
 {
   return s.compare(0, std::string(prefix).size(), prefix) == 0;
-}
-
-// s of the mediator's "<prefix><s>: …" status (re-coordination), -1 if it is not one.
-const char* const RECOORDINATING = "recoordinating from step ";
-const char* const RECOORDINATED = "recoordinated from step ";
-int statusStep(const std::string& status, const char* prefix)
-{
-  if (!startsWith(status, prefix))
-    return -1;
-  const std::string rest = status.substr(std::string(prefix).size());
-  size_t used = 0;
-  try
-  {
-    const int s = std::stoi(rest, &used);
-    return used > 0 && s >= 0 ? s : -1;
-  }
-  catch (const std::exception&)
-  {
-    return -1;
-  }
 }
 
 // "<robot>: <reason>"; drivers often name the robot themselves, so not twice.
@@ -261,7 +268,7 @@ RunOutcome Executor::run()
       if (hold_.holding)
       {
         const HoldProgress hold = hold_;
-        if (!endHold(t, holdForRecoordination(t, true, hold.why, hold.queued, &hold.mediator_status)))
+        if (!endHold(t, holdForRecoordination(t, true, hold.why, hold.queued, &hold.mediator_status_ns)))
           return ended();
       }
       break;
@@ -337,15 +344,16 @@ bool Executor::waitForStart(PlanData& plan)
       plan = p;  // the newest one: the team's plan is published before the mediator's status
       got = true;
     }
-    const std::string ms = io_.mediatorStatus();
-    if (mediator && startsWith(ms, "error"))
+    const MediatorStatus ms = io_.mediatorStatus();
+    if (mediator && ms.is(mediator::ERROR))
     {
-      fail(0, "not started: mediator reports " + ms, false);
+      fail(0, "not started: mediator reports " + ms.detail, false);
       return false;
     }
-    // after a re-coordination the mediator's latched status says so instead of "done" (a
-    // restarted executor starts on it)
-    if (got && (!mediator || startsWith(ms, "done") || startsWith(ms, RECOORDINATED)) && !ready)
+    // after a re-coordination the mediator's latched status says so instead of DONE (a
+    // restarted executor starts on it); a team it assigned starts on the plan of that assignment
+    const bool signal = ms.is(mediator::DONE) || ms.is(mediator::RECOORDINATED);
+    if (got && (!mediator || (signal && (!ms.assigns(settings_.team) || ms.owns(plan)))) && !ready)
     {
       ready = true;
       ready_at = io_.now();
@@ -356,7 +364,9 @@ bool Executor::waitForStart(PlanData& plan)
     {
       std::string what = !got ? "no plan on `plan`"
                               : "the mediator did not report done (" +
-                                    (ms.empty() ? std::string("no /mediator/status") : "last: '" + ms + "'") + ")";
+                                    (ms.state.empty() ? std::string("no /mediator/status")
+                                                      : "last: " + ms.state + ", '" + ms.detail + "'") +
+                                    ")";
       fail(0, "not started: " + what + " within " + param(settings_.start_timeout_s) + " (~start_timeout)", false);
       return false;
     }
@@ -562,7 +572,7 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
     // not re-run, the report not sent again); a re-coordinated plan latched while it was down is
     // taken when the mediator's status says the re-coordination is done (run()).
     hold_ = p.hold;
-    recoordination_seen_ = p.hold.mediator_status;
+    recoordination_seen_ = p.hold.mediator_status_ns;
     if (latched.stamp_ns > p.plan.stamp_ns && !samePlan(latched, p.plan))
     {
       pending_ = latched;
@@ -722,9 +732,9 @@ Executor::Next Executor::boundary(int t)
     return Next::FAILED;
   // Another team reported broken commitments: the mediator re-coordinates from step s and every
   // team holds at the boundary of s (docs/execution.md, "The hold").
-  const std::string ms = io_.mediatorStatus();
-  const int s = statusStep(ms, RECOORDINATING);
-  if (s >= 0 && ms != recoordination_seen_)
+  const MediatorStatus ms = io_.mediatorStatus();
+  const int s = ms.from_step;
+  if (ms.is(mediator::RECOORDINATING) && ms.stamp_ns != recoordination_seen_)
   {
     if (t > s)
     {
@@ -734,9 +744,9 @@ Executor::Next Executor::boundary(int t)
       io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) +
                                   ": the mediator re-coordinates from step " + std::to_string(s) +
                                   ", which this team has passed; it keeps its plan");
-      recoordination_seen_ = ms;
+      recoordination_seen_ = ms.stamp_ns;
     }
-    if (t == s && !holdForRecoordination(t, false, ms))
+    if (t == s && !holdForRecoordination(t, false, ms.detail))
       return io_.shuttingDown() ? Next::STOPPED : Next::FAILED;
   }
   Next next = takeOfferedPlan(t);
@@ -774,23 +784,25 @@ Executor::Next Executor::takeOfferedPlan(int t)
   if (samePlan(p, plan_))
   {
     io_.log(LogLevel::DEBUG, settings_.team + ": the plan received again (the planner latches its answers)");
+    plan_.assignment_ns = p.assignment_ns;  // the same plan under a new assignment
     return Next::GO;
   }
-  // A plan of the mediator's re-coordination (its status says so) changes the commitments on
-  // purpose. It may come before the boundary of s: it starts from the state the old plan
-  // reaches at s, so the old plan runs until s and the new one is taken there.
-  const std::string ms = io_.mediatorStatus();
-  int from = statusStep(ms, RECOORDINATED);
-  if (from < 0)
-    from = statusStep(ms, RECOORDINATING);
+  // A plan of the mediator's re-coordination changes the commitments on purpose: it carries the
+  // new assignment's stamp (the RECOORDINATED status's, or, still RECOORDINATING, another than
+  // the plan in force). It may come before the boundary of s: it starts from the state the old
+  // plan reaches at s, so the old plan runs until s and the new one is taken there.
+  const MediatorStatus ms = io_.mediatorStatus();
+  const bool recoordinated = ms.is(mediator::RECOORDINATED) && ms.owns(p);
+  const bool coming = ms.is(mediator::RECOORDINATING) && p.assignment_ns != plan_.assignment_ns;
+  const int from = recoordinated || coming ? ms.from_step : -1;
   if (from > t)
   {
     pending_ = p;
     pending_from_ = from;
     io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": a re-coordinated plan from step " +
                                 std::to_string(from) + " arrived; it is taken at step " + std::to_string(from));
-    if (startsWith(ms, RECOORDINATED))
-      recoordination_seen_ = ms;
+    if (recoordinated)
+      recoordination_seen_ = ms.stamp_ns;
     return Next::GO;
   }
   if (from == t)
@@ -802,8 +814,8 @@ Executor::Next Executor::takeOfferedPlan(int t)
       fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem);
       return Next::FAILED;
     }
-    if (startsWith(ms, RECOORDINATED))
-      recoordination_seen_ = ms;
+    if (recoordinated)
+      recoordination_seen_ = ms.stamp_ns;
     return Next::GO;
   }
   StepSchedule s(p.actions, p.makespan);
@@ -1601,7 +1613,7 @@ bool Executor::reportAndHold(int t, const std::string& why)
   hold_.why = why;
   hold_.reported = report.commitments;
   hold_.queued = reply.queued;
-  hold_.mediator_status = recoordination_seen_;
+  hold_.mediator_status_ns = recoordination_seen_;
   keep(t);
   return endHold(t, holdForRecoordination(t, true, why, reply.queued));
 }
@@ -1617,102 +1629,97 @@ bool Executor::endHold(int t, bool held)
 }
 
 bool Executor::holdForRecoordination(int t, bool reporter, const std::string& why, bool queued,
-                                     const std::string* before_hold)
+                                     const long long* before_hold)
 {
   const double deadline = io_.now() + settings_.recoord_timeout_s;
   publish(state::WAITING, t, {},
           "step " + std::to_string(t) + ": holding the robots for the mediator's re-coordination (" +
               (reporter ? "reported: " : "") + why + "); up to " + param(settings_.recoord_timeout_s) +
               " (~recoordination_timeout)");
-  std::string before = before_hold ? *before_hold : recoordination_seen_;
-  // A queued report: the re-coordination under way is another team's; this team's starts after
-  // it (`recoordinating from step s: … team <it> cannot keep …`).
-  const std::string mine = "team " + settings_.team + " cannot keep";
+  long long before = before_hold ? *before_hold : recoordination_seen_;
+  // A queued report: the re-coordination under way is another team's; this team's is the one
+  // whose status serves it.
   bool my_turn = !queued;
-  bool have_plan = false;
-  PlanData offered;
-  double released_at = -1.0;
-  std::string done_status;
+  std::vector<PlanData> offered;  // plans latched during the hold, newest last
+  if (pending_from_ >= 0)
+  {
+    offered.push_back(pending_);  // taken before this boundary, for the step this team holds at
+    pending_from_ = -1;
+  }
   while (!io_.shuttingDown())
   {
-    const std::string ms = io_.mediatorStatus();
-    if (startsWith(ms, "error"))
+    const MediatorStatus ms = io_.mediatorStatus();
+    if (ms.is(mediator::ERROR))
     {
-      fail(t, "held for the mediator's re-coordination, which failed: " + ms);
+      fail(t, "held for the mediator's re-coordination, which failed: " + ms.detail);
       return false;
     }
-    if (startsWith(ms, RECOORDINATING))
+    if (ms.is(mediator::RECOORDINATING))
     {
-      recoordination_seen_ = ms;
-      if (!my_turn && ms.find(mine) != std::string::npos)
+      recoordination_seen_ = ms.stamp_ns;
+      if (!my_turn && ms.serves(settings_.team))
       {
         my_turn = true;
-        before = ms;
+        before = ms.stamp_ns;
       }
     }
     PlanData p;
-    if (io_.takePlan(p) && !samePlan(p, plan_))
+    if (io_.takePlan(p))
+      offered.push_back(p);
+    if (ms.is(mediator::RECOORDINATED) && ms.stamp_ns != before)
     {
-      offered = p;
-      have_plan = true;
-    }
-    if (!have_plan && pending_from_ >= 0)
-    {
-      offered = pending_;  // taken before this boundary, for the step this team holds at
-      have_plan = true;
-      pending_from_ = -1;
-    }
-    const int s = statusStep(ms, RECOORDINATED);
-    if (s >= 0 && ms != before && released_at < 0)
-    {
-      released_at = io_.now();
-      done_status = ms;
-    }
-    // The new plan is published before the mediator's status but may reach us just after it; a
-    // reporting team needs one, another team has one only if its commitments changed.
-    const bool settled =
-        released_at >= 0 &&
-        (have_plan || io_.now() - released_at > (reporter && my_turn ? settings_.settle_s + 5.0 : settings_.settle_s));
-    if (settled && !my_turn && !have_plan)
-    {
-      // Another team's re-coordination ended with nothing for this team: hold on for its own.
-      recoordination_seen_ = done_status;
-      before = done_status;
-      released_at = -1.0;
-    }
-    else if (settled)
-    {
-      recoordination_seen_ = done_status;
-      const int from = statusStep(done_status, RECOORDINATED);
-      if (!my_turn)
-        // The re-coordination under way assigned this team a plan from the state it is held
-        // at: it runs it (its queued report is served next, from that plan's state).
-        io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) +
-                                    ": the re-coordination under way (from step " + std::to_string(from) +
-                                    ") gave this team a plan; it takes it while its queued report waits");
-      if (!have_plan)
+      // The plan the status assigns this team carries its assignment stamp; it is latched before
+      // the status but may reach us just after it, so a team it assigns waits for that plan.
+      const bool mine = my_turn || ms.serves(settings_.team);
+      const PlanData* plan = nullptr;
+      for (const auto& o : offered)
+        if (ms.owns(o))
+          plan = &o;
+      if (!ms.assigns(settings_.team) && !mine)
       {
+        // Another team's re-coordination ended with nothing for this team: hold on for its own.
+        recoordination_seen_ = ms.stamp_ns;
+        before = ms.stamp_ns;
+      }
+      else if (!ms.assigns(settings_.team))
+      {
+        recoordination_seen_ = ms.stamp_ns;
         if (reporter)
         {
-          fail(t, "re-coordinated from step " + std::to_string(from) + " but no new plan on `plan`");
+          fail(t, "re-coordinated from step " + std::to_string(ms.from_step) +
+                      " but the mediator assigned this team no new plan");
           return false;
         }
         io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": re-coordinated from step " +
-                                    std::to_string(from) + "; the team keeps its plan");
+                                    std::to_string(ms.from_step) + "; the team keeps its plan");
         return true;
       }
-      const std::string problem = adoptRecoordinated(offered, t, from);
-      if (!problem.empty())
+      else if (plan != nullptr)
       {
-        fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem);
-        return false;
+        recoordination_seen_ = ms.stamp_ns;
+        if (!mine)
+          // The re-coordination under way assigned this team a plan from the state it is held
+          // at: it runs it (its queued report is served next, from that plan's state).
+          io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) +
+                                      ": the re-coordination under way (from step " + std::to_string(ms.from_step) +
+                                      ") gave this team a plan; it takes it while its queued report waits");
+        const std::string problem = adoptRecoordinated(*plan, t, ms.from_step);
+        if (!problem.empty())
+        {
+          fail(t, "the re-coordinated plan (from step " + std::to_string(ms.from_step) + ") is rejected: " + problem);
+          return false;
+        }
+        return true;
       }
-      return true;
     }
     if (io_.now() > deadline)
     {
-      fail(t, why + "; no re-coordination within " + param(settings_.recoord_timeout_s) +
-                  " (~recoordination_timeout; mediator: '" + ms + "')");
+      fail(t,
+           why + "; no re-coordination within " + param(settings_.recoord_timeout_s) +
+               " (~recoordination_timeout; mediator: " + (ms.state.empty() ? "no status" : ms.state) +
+               (ms.is(mediator::RECOORDINATED) && ms.assigns(settings_.team) ? ", its plan for this team not received"
+                                                                             : "") +
+               ")");
       return false;
     }
     io_.sleep(0.05);

@@ -18,6 +18,7 @@
 
 #include <actionlib/client/simple_action_client.h>
 #include <actionlib_msgs/GoalStatusArray.h>
+#include <factory_msgs/CoordinationStatus.h>
 #include <factory_msgs/ExecutionStatus.h>
 #include <factory_msgs/ObstacleGrid.h>
 #include <factory_msgs/Plan.h>
@@ -29,7 +30,6 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/Int32.h>
-#include <std_msgs/String.h>
 #include <tf2_ros/transform_listener.h>
 #include <xmlrpcpp/XmlRpcException.h>
 
@@ -89,6 +89,7 @@ PlanData toPlanData(const factory_msgs::Plan& msg, std::string& warning)
   PlanData p;
   p.makespan = msg.makespan;
   p.stamp_ns = static_cast<long long>(msg.header.stamp.toNSec());
+  p.assignment_ns = static_cast<long long>(msg.assignment.toNSec());
   for (const auto& m : msg.actions)
   {
     PlanAction a;
@@ -220,7 +221,7 @@ public:
     plan = plan_;
     return true;
   }
-  std::string mediatorStatus() override
+  MediatorStatus mediatorStatus() override
   {
     std::lock_guard<std::mutex> lock(mutex_);
     return mediator_status_;
@@ -550,10 +551,19 @@ private:
     plan_ = p;
     new_plan_ = true;
   }
-  void onMediator(const std_msgs::String::ConstPtr& msg)
+  void onMediator(const factory_msgs::CoordinationStatus::ConstPtr& msg)
   {
+    MediatorStatus m;
+    m.state = msg->state;
+    m.from_step = msg->from_step;
+    m.teams = msg->teams;
+    m.assigned = msg->assigned;
+    m.makespan = msg->makespan;
+    m.assignment_ns = static_cast<long long>(msg->assignment.toNSec());
+    m.stamp_ns = static_cast<long long>(msg->header.stamp.toNSec());
+    m.detail = msg->detail;
     std::lock_guard<std::mutex> lock(mutex_);
-    mediator_status_ = msg->data;
+    mediator_status_ = m;
   }
   void onTransfer(const factory_msgs::TransferEvent::ConstPtr& msg)
   {
@@ -647,7 +657,7 @@ private:
   std::mutex mutex_;  // everything the callbacks write
   PlanData plan_;
   bool new_plan_ = false;
-  std::string mediator_status_;
+  MediatorStatus mediator_status_;
   std::vector<Arrival> arrivals_, departures_;
   ObstacleSnapshot obstacles_;
   bool new_obstacles_ = false;

@@ -239,6 +239,7 @@ std::string formatProgress(const ExecutorProgress& p)
   y << YAML::Key << "end_detail" << YAML::Value << YAML::DoubleQuoted << p.end_detail;
   y << YAML::Key << "plan" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "stamp_ns" << YAML::Value << p.plan.stamp_ns;
+  y << YAML::Key << "assignment_ns" << YAML::Value << p.plan.assignment_ns;
   y << YAML::Key << "makespan" << YAML::Value << p.plan.makespan;
   y << YAML::Key << "commitments" << YAML::Value;
   emitCommitments(y, p.plan.commitments);
@@ -310,7 +311,7 @@ std::string formatProgress(const ExecutorProgress& p)
     y << YAML::Key << "reported" << YAML::Value;
     emitCommitments(y, p.hold.reported);
     y << YAML::Key << "queued" << YAML::Value << p.hold.queued;
-    y << YAML::Key << "mediator_status" << YAML::Value << YAML::DoubleQuoted << p.hold.mediator_status;
+    y << YAML::Key << "mediator_status_ns" << YAML::Value << p.hold.mediator_status_ns;
     y << YAML::EndMap;
   }
   y << YAML::EndMap;
@@ -340,8 +341,9 @@ std::string parseProgress(const std::string& text, const std::string& where, Exe
   try
   {
     p.version = r.get<int>(root, "version", "");
-    if (p.version != 1)
-      return where + ": version " + std::to_string(p.version) + " is not 1 (written by another release)";
+    if (p.version != ExecutorProgress().version)
+      return where + ": version " + std::to_string(p.version) + " is not " +
+             std::to_string(ExecutorProgress().version) + " (written by another release)";
     p.run_id = r.get<std::string>(root, "run_id", "");
     p.team = r.get<std::string>(root, "team", "");
     p.step = r.get<int>(root, "step", "");
@@ -351,6 +353,7 @@ std::string parseProgress(const std::string& text, const std::string& where, Exe
     p.end_detail = r.get<std::string>(root, "end_detail", "");
     const YAML::Node plan = r.need(root, "plan", "");
     p.plan.stamp_ns = r.get<long long>(plan, "stamp_ns", "plan.");
+    p.plan.assignment_ns = r.get<long long>(plan, "assignment_ns", "plan.");
     p.plan.makespan = r.get<int>(plan, "makespan", "plan.");
     p.plan.commitments = r.commitments(plan, "commitments", "plan.");
     p.plan.robot_types = r.stringMap(plan, "robot_types", "plan.");
@@ -429,7 +432,7 @@ std::string parseProgress(const std::string& text, const std::string& where, Exe
       p.hold.why = r.get<std::string>(hold, "why", "hold.");
       p.hold.reported = r.commitments(hold, "reported", "hold.");
       p.hold.queued = r.get<bool>(hold, "queued", "hold.");
-      p.hold.mediator_status = r.get<std::string>(hold, "mediator_status", "hold.");
+      p.hold.mediator_status_ns = r.get<long long>(hold, "mediator_status_ns", "hold.");
     }
   }
   catch (const YAML::Exception& e)

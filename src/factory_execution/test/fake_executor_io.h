@@ -68,7 +68,7 @@ public:
 
   // --- scripting ---
   double limit_s = 20000.0;  // fake time after which shuttingDown() (a run that never ends)
-  std::string mediator;
+  MediatorStatus mediator;   // the mediator's latched status; set it with say()
   std::function<ReplanReply(const ReplanRequest&)> on_replan;  // unset: no service
   std::function<ReportReply(const BrokenReport&)> on_report;   // unset: no mediator to report to
 
@@ -91,6 +91,12 @@ public:
   }
   void at(double t, std::function<void()> fn) { events_.push_back({ t, std::move(fn) }); }
   void offerPlan(const PlanData& p) { plans_.push_back(p); }
+  // The mediator publishes `status`: a new stamp each time, as every publication has.
+  void say(MediatorStatus status)
+  {
+    status.stamp_ns = ++statuses_;
+    mediator = status;
+  }
   void arrive(const Arrival& a) { arrivals_.push_back(a); }
   void depart(const Arrival& a) { departures_.push_back(a); }
   // The run store: what a previous process kept (`stored` unset: none), or a read error.
@@ -176,7 +182,7 @@ public:
     plans_.clear();
     return true;
   }
-  std::string mediatorStatus() override { return mediator; }
+  MediatorStatus mediatorStatus() override { return mediator; }
   std::vector<Arrival> takeArrivals() override
   {
     std::vector<Arrival> out;
@@ -379,6 +385,7 @@ private:
   double clock_ = 0.0;
   std::map<std::string, FakeRobot> robots_;
   std::vector<std::pair<double, std::function<void()>>> events_;
+  long long statuses_ = 0;
   std::vector<PlanData> plans_;
   std::vector<Arrival> arrivals_, departures_;
   std::vector<ObstacleSnapshot> grids_;

@@ -354,6 +354,7 @@ ExecutorProgress sampleProgress()
   p.run_id = "e3b0c442-run";
   p.team = "team1";
   p.plan.stamp_ns = 1765790000123456789LL;
+  p.plan.assignment_ns = 1765789990000000000LL;
   p.plan.makespan = 6;
   PlanAction lend = act(2, "w2", "lend");
   lend.team = "team2";
@@ -399,6 +400,7 @@ TEST(ExecutorProgress, RoundTripsEveryField)
   ASSERT_EQ(parseProgress(text, "store", back), "");
   EXPECT_EQ(formatProgress(back), text);
   EXPECT_EQ(back.plan.stamp_ns, p.plan.stamp_ns);
+  EXPECT_EQ(back.plan.assignment_ns, p.plan.assignment_ns);
   EXPECT_TRUE(samePlan(back.plan, p.plan));
   EXPECT_EQ(back.plan.actions[2].stage, "cut: \"quoted\"");
   EXPECT_EQ(back.robots.at("w2").lent, true);
@@ -422,7 +424,7 @@ TEST(ExecutorProgress, TheHoldRoundTrips)
   p.hold.why = "borrowed:wet_worker:1 did not arrive; replan failed: \"no plan\"";
   p.hold.reported = { Commitment{ "borrow", "wet_worker", 1, 2 } };
   p.hold.queued = true;
-  p.hold.mediator_status = "recoordinated from step 3: global makespan 6, …";
+  p.hold.mediator_status_ns = 1700000000123456789LL;
   const std::string text = formatProgress(p);
   ExecutorProgress back;
   ASSERT_EQ(parseProgress(text, "store", back), "");
@@ -432,7 +434,18 @@ TEST(ExecutorProgress, TheHoldRoundTrips)
   ASSERT_EQ(back.hold.reported.size(), 1u);
   EXPECT_EQ(back.hold.reported[0].step, 2);
   EXPECT_TRUE(back.hold.queued);
-  EXPECT_EQ(back.hold.mediator_status, p.hold.mediator_status);
+  EXPECT_EQ(back.hold.mediator_status_ns, p.hold.mediator_status_ns);
+}
+
+// A store of the release before the typed mediator status (version 1: the hold kept the status
+// sentence) is refused with one line naming the versions.
+TEST(ExecutorProgress, AStoreOfTheFormerVersionIsRefused)
+{
+  ExecutorProgress p = sampleProgress();
+  p.version = 1;
+  ExecutorProgress back;
+  const std::string error = parseProgress(formatProgress(p), "store", back);
+  EXPECT_EQ(error, "store: version 1 is not 2 (written by another release)");
 }
 
 TEST(ExecutorProgress, EveryTruncationIsRefusedWithOneLine)

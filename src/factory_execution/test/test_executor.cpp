@@ -76,6 +76,27 @@ Commitment commit(const std::string& kind, const std::string& type, int count, i
   return c;
 }
 
+// A plan latched under the mediator's assignment `assignment_ns` (Plan.assignment).
+PlanData underAssignment(PlanData p, long long assignment_ns)
+{
+  p.assignment_ns = assignment_ns;
+  return p;
+}
+
+// The mediator's status as CoordinationStatus carries it.
+MediatorStatus status(const char* state, int from_step = 0, std::vector<std::string> teams = {},
+                      std::vector<std::string> assigned = {}, long long assignment_ns = 0, std::string detail = "")
+{
+  MediatorStatus m;
+  m.state = state;
+  m.from_step = from_step;
+  m.teams = std::move(teams);
+  m.assigned = std::move(assigned);
+  m.assignment_ns = assignment_ns;
+  m.detail = detail.empty() ? std::string(state) + " from step " + std::to_string(from_step) : detail;
+  return m;
+}
+
 PlanData plan(int makespan, const std::vector<PlanAction>& actions, const std::vector<Commitment>& commitments = {},
               const std::map<std::string, std::string>& types = {})
 {
@@ -252,8 +273,8 @@ TEST_F(ExecutorTest, MediatorModeStartsOnlyOnDone)
 {
   s.start_mode = "mediator";
   io->addRobot("w1", 1, 1);
-  io->offerPlan(plan(1, { mv(0, "w1", 2, 1) }));
-  io->at(5.0, [&] { io->mediator = "done: makespan 1"; });
+  io->offerPlan(underAssignment(plan(1, { mv(0, "w1", 2, 1) }), 1));
+  io->at(5.0, [&] { io->say(status(mediator::DONE, 0, {}, { "team1" }, 1)); });
   double first_sent = -1;
   Behaviour b = succeeds();
   b.on_send = [&] { first_sent = io->clock(); };
@@ -262,12 +283,28 @@ TEST_F(ExecutorTest, MediatorModeStartsOnlyOnDone)
   EXPECT_GE(first_sent, 5.0 + s.settle_s);
 }
 
+// The plan this team starts on is the one of the assignment DONE names (its stamp), not an older
+// latched one, however late it comes.
+TEST_F(ExecutorTest, MediatorModeStartsOnThePlanOfTheAssignmentDoneNames)
+{
+  s.start_mode = "mediator";
+  s.start_timeout_s = 60.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(underAssignment(plan(1, { mv(0, "w1", 3, 1) }), 1));  // an earlier assignment's
+  io->say(status(mediator::DONE, 0, {}, { "team1", "team2" }, 2));
+  io->at(20.0, [&] { io->offerPlan(underAssignment(plan(1, { mv(0, "w1", 2, 1) }), 2)); });
+  EXPECT_EQ(run().state, "done") << io->last().detail;
+  ASSERT_EQ(io->robot("w1").sent.size(), 1u);
+  EXPECT_EQ(io->robot("w1").sent[0].to, makeCell(2, 1));
+  EXPECT_GE(io->clock(), 20.0);
+}
+
 TEST_F(ExecutorTest, MediatorErrorMeansNotStarted)
 {
   s.start_mode = "mediator";
   io->addRobot("w1", 1, 1);
   io->offerPlan(plan(1, { mv(0, "w1", 2, 1) }));
-  io->mediator = "error: team2 cannot plan";
+  io->say(status(mediator::ERROR, 0, { "team2" }, {}, 0, "error: team2 cannot plan"));
   const RunOutcome out = run();
   expectOneLineFailure(out, 0);
   EXPECT_TRUE(contains(io->last().detail, "not started: mediator reports error: team2 cannot plan"));
@@ -1448,12 +1485,14 @@ TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinated
   double reported_at = -1.0;
   io->on_report = [&](const BrokenReport&) {
     reported_at = io->clock();
-    io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 wet_worker at step 2: …";
+    io->say(status(mediator::RECOORDINATING, 5, { "team1" }, {}, 1));
     io->at(reported_at + 30.0, [&] {
       // the planner latches the new plan first, then the mediator says it is done
-      io->offerPlan(plan(9, { mv(5, "w1", 3, 1), mv(7, "borrowed:wet_worker:1", 1, 2), mv(8, "w1", 4, 1) },
-                         { commit("borrow", "wet_worker", 1, 7) }));
-      io->mediator = "recoordinated from step 5: global makespan 9, 1 transfer(s) (0 kept); …";
+      io->offerPlan(
+          underAssignment(plan(9, { mv(5, "w1", 3, 1), mv(7, "borrowed:wet_worker:1", 1, 2), mv(8, "w1", 4, 1) },
+                               { commit("borrow", "wet_worker", 1, 7) }),
+                          2));
+      io->say(status(mediator::RECOORDINATED, 5, { "team1" }, { "team1" }, 2));
     });
     io->at(reported_at + 35.0, [&] {
       Arrival a;
@@ -1486,6 +1525,63 @@ TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinated
   EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
   EXPECT_EQ(io->robot("sw1").sent.size(), 1u);
   EXPECT_EQ(io->robot("w1").sent.back().to, makeCell(4, 1));
+}
+
+// RECOORDINATED reaches the reporting team before its new plan: it holds on for the plan that
+// carries the status's assignment stamp, however late (no timed guess), and takes no other one.
+TEST_F(ExecutorTest, AReporterWaitsForThePlanOfTheRecoordinatedAssignment)
+{
+  s.arrival_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
+                     { commit("borrow", "wet_worker", 1, 2) }));
+  io->on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "team1: no plan within 12 steps under the commitments";
+    r.planner_answered = true;
+    return r;
+  };
+  double reported_at = -1.0;
+  io->on_report = [&](const BrokenReport&) {
+    reported_at = io->clock();
+    io->say(status(mediator::RECOORDINATING, 5, { "team1" }, {}, 1));
+    io->at(reported_at + 10.0, [&] { io->say(status(mediator::RECOORDINATED, 5, { "team1" }, { "team1" }, 2)); });
+    // a plan of another assignment (not this status's) is not the re-coordinated one
+    io->at(reported_at + 15.0, [&] {
+      io->offerPlan(underAssignment(plan(7, { mv(5, "w1", 2, 2), mv(6, "w1", 2, 3) }), 1));
+    });
+    io->at(reported_at + 30.0, [&] {
+      io->offerPlan(underAssignment(plan(7, { mv(5, "w1", 3, 1), mv(6, "w1", 4, 1) }), 2));
+    });
+    ReportReply r;
+    r.accepted = true;
+    return r;
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(out.step, 7);
+  EXPECT_GE(io->clock() - reported_at, 30.0);
+  EXPECT_EQ(io->robot("w1").sent.back().to, makeCell(4, 1));
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
+}
+
+// A team the re-coordination does not assign keeps its plan as soon as RECOORDINATED comes.
+TEST_F(ExecutorTest, ATeamTheRecoordinationDoesNotAssignKeepsItsPlanAtOnce)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1) }));
+  io->at(0.2, [&] { io->say(status(mediator::RECOORDINATING, 1, { "team2" }, {}, 1)); });
+  double released = -1.0;
+  io->at(30.0, [&] {
+    released = io->clock();
+    io->say(status(mediator::RECOORDINATED, 1, { "team2" }, { "team2" }, 2));
+  });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  ASSERT_EQ(io->robot("w1").sent.size(), 3u);
+  EXPECT_EQ(io->robot("w1").sent[2].to, makeCell(4, 1));
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "re-coordinated from step 1; the team keeps its plan"));
+  EXPECT_LT(io->clock() - released, 2.0 + 2 * s.step_duration_s);
 }
 
 // No re-coordination in time: failed after ~recoordination_timeout, naming the wait.
@@ -1541,7 +1637,8 @@ TEST_F(ExecutorTest, ARefusedReportOrAFailedRecoordinationFailsTheTeam)
         return r;
       }
       io->at(io->clock() + 3.0, [&] {
-        io->mediator = "error: re-coordination from step 4 after team team1 cannot keep … failed: no global plan";
+        io->say(status(mediator::ERROR, 4, { "team1" }, {}, 0,
+                       "error: re-coordination from step 4 after team team1 cannot keep … failed: no global plan"));
       });
       r.accepted = true;
       return r;
@@ -1570,12 +1667,16 @@ TEST_F(ExecutorTest, EveryTeamHoldsAtTheBoundaryOfSAndTakesItsNewPlan)
   io->addRobot("w1", 1, 1);
   io->addRobot("w2", 3, 1);
   io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 2, 2), mv(2, "w1", 3, 2), mv(3, "w2", 4, 1) }));
-  io->at(0.2, [&] { io->mediator = "recoordinating from step 2: team team2 cannot keep borrow 1 wet_worker …"; });
+  io->at(0.2, [&] {
+    io->say(status(mediator::RECOORDINATING, 2, { "team2" }, {}, 1,
+                   "recoordinating from step 2: team team2 cannot keep borrow 1 wet_worker …"));
+  });
   io->at(40.0, [&] {
-    io->offerPlan(plan(5,
-                       { mv(2, "w1", 1, 2), mv(2, "w2", 2, 1), mv(3, "w2", 1, 1), lendAct(4, "w2"), mv(4, "w1", 2, 2) },
-                       { commit("lend", "wet_worker", 1, 4) }, { { "w1", "wet_worker" }, { "w2", "wet_worker" } }));
-    io->mediator = "recoordinated from step 2: global makespan 7, 1 transfer(s) (0 kept); …";
+    io->offerPlan(underAssignment(
+        plan(5, { mv(2, "w1", 1, 2), mv(2, "w2", 2, 1), mv(3, "w2", 1, 1), lendAct(4, "w2"), mv(4, "w1", 2, 2) },
+             { commit("lend", "wet_worker", 1, 4) }, { { "w1", "wet_worker" }, { "w2", "wet_worker" } }),
+        2));
+    io->say(status(mediator::RECOORDINATED, 2, { "team2" }, { "team2", "team1" }, 2));
   });
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
@@ -1599,10 +1700,10 @@ TEST_F(ExecutorTest, ATeamPastTheRecoordinationStepKeepsItsPlan)
 {
   io->addRobot("w1", 1, 1);
   io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1) }));
-  io->at(1.5, [&] { io->mediator = "recoordinating from step 1: team team2 cannot keep …"; });
+  io->at(1.5, [&] { io->say(status(mediator::RECOORDINATING, 1, { "team2" }, {}, 1)); });
   io->at(2.5, [&] {
-    io->offerPlan(plan(3, { mv(1, "w1", 1, 2) }));
-    io->mediator = "recoordinated from step 1: global makespan 7, …";
+    io->offerPlan(underAssignment(plan(3, { mv(1, "w1", 1, 2) }), 2));
+    io->say(status(mediator::RECOORDINATED, 1, { "team2" }, { "team2", "team1" }, 2));
   });
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
@@ -1625,8 +1726,9 @@ TEST_F(ExecutorTest, ARecoordinatedPlanThatComesBeforeSIsTakenAtS)
   io->offerPlan(
       plan(5, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 1), mv(3, "w1", 5, 1), mv(4, "w1", 5, 2) }));
   io->at(0.5, [&] {
-    io->offerPlan(plan(5, { mv(3, "w1", 4, 2), mv(4, "w1", 3, 2) }));  // from (4,1), where the old plan is at 3
-    io->mediator = "recoordinated from step 3: global makespan 5, 1 transfer(s) (0 kept); …";
+    // from (4,1), where the old plan is at 3
+    io->offerPlan(underAssignment(plan(5, { mv(3, "w1", 4, 2), mv(4, "w1", 3, 2) }), 2));
+    io->say(status(mediator::RECOORDINATED, 3, { "team2" }, { "team2", "team1" }, 2));
   });
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
@@ -1647,8 +1749,8 @@ TEST_F(ExecutorTest, TheStatusAfterARecoordinationIsAStartSignal)
   s.start_timeout_s = 30.0;
   io->addRobot("w1", 1, 1);
   io->offerPlan(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }));
-  io->mediator = "recoordinating from step 4: team team2 cannot keep …";
-  io->at(10.0, [&] { io->mediator = "recoordinated from step 4: global makespan 9, 1 transfer(s) (0 kept); …"; });
+  io->say(status(mediator::RECOORDINATING, 4, { "team2" }, {}, 1));
+  io->at(10.0, [&] { io->say(status(mediator::RECOORDINATED, 4, { "team2" }, { "team2" }, 2)); });
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
   EXPECT_GE(io->robot("w1").sent.size(), 1u);
@@ -1670,7 +1772,7 @@ PlanData lostBorrowPlan()
 // The plan the mediator's re-coordination from step 5 gives team1.
 PlanData recoordinatedPlan()
 {
-  return stamped(plan(7, { mv(5, "w1", 3, 1), mv(6, "w1", 4, 1) }), 200);
+  return underAssignment(stamped(plan(7, { mv(5, "w1", 3, 1), mv(6, "w1", 4, 1) }), 200), 3);
 }
 void noPlanReplans(FakeExecutorIo& io)
 {
@@ -1692,18 +1794,18 @@ TEST_F(ExecutorTest, AQueuedReportHoldsThroughTheOtherRecoordinationUntilItsOwn)
   io->addRobot("w1", 1, 1);
   io->offerPlan(lostBorrowPlan());
   noPlanReplans(*io);
-  io->mediator = "recoordinating from step 3: team team2 cannot keep lend 1 wet_worker at step 3: …";
+  io->say(status(mediator::RECOORDINATING, 3, { "team2" }, {}, 1));
   size_t sent_at_other_end = 0;
   io->on_report = [&](const BrokenReport&) {
     const double now = io->clock();
     io->at(now + 10.0, [&] {
-      io->mediator = "recoordinated from step 3: global makespan 6, 0 transfer(s) (0 kept); assigned team2; …";
+      io->say(status(mediator::RECOORDINATED, 3, { "team2" }, { "team2" }, 2));
       sent_at_other_end = io->robot("w1").sent.size();
     });
-    io->at(now + 12.0, [&] { io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 …: …"; });
+    io->at(now + 12.0, [&] { io->say(status(mediator::RECOORDINATING, 5, { "team1" }, {}, 2)); });
     io->at(now + 30.0, [&] {
       io->offerPlan(recoordinatedPlan());
-      io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team1; …";
+      io->say(status(mediator::RECOORDINATED, 5, { "team1" }, { "team1" }, 3));
     });
     ReportReply r;
     r.accepted = true;
@@ -1731,7 +1833,7 @@ TEST_F(RestartTest, ARestartWhileHoldingHoldsAgainAndTakesTheRecoordinatedPlan)
   io->offerPlan(lostBorrowPlan());
   noPlanReplans(*io);
   io->on_report = [&](const BrokenReport&) {
-    io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 wet_worker at step 2: …";
+    io->say(status(mediator::RECOORDINATING, 5, { "team1" }, {}, 1));
     io->limit_s = io->clock() + 4.0;  // killed 4 s into the hold
     ReportReply r;
     r.accepted = true;
@@ -1746,7 +1848,7 @@ TEST_F(RestartTest, ARestartWhileHoldingHoldsAgainAndTakesTheRecoordinatedPlan)
   EXPECT_EQ(held.hold.reported[0].step, 2);
   EXPECT_TRUE(contains(held.hold.why, "did not arrive")) << held.hold.why;
   // done while the executor was down
-  io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team1; …";
+  io->say(status(mediator::RECOORDINATED, 5, { "team1" }, { "team1" }, 3));
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
   EXPECT_EQ(out.step, 7);
@@ -1769,7 +1871,7 @@ TEST_F(RestartTest, ARestartDuringTheRecoordinationHoldsUntilTheMediatorIsDone)
   io->offerPlan(lostBorrowPlan());
   noPlanReplans(*io);
   io->on_report = [&](const BrokenReport&) {
-    io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 wet_worker at step 2: …";
+    io->say(status(mediator::RECOORDINATING, 5, { "team1" }, {}, 1));
     io->limit_s = io->clock() + 4.0;
     ReportReply r;
     r.accepted = true;
@@ -1780,7 +1882,7 @@ TEST_F(RestartTest, ARestartDuringTheRecoordinationHoldsUntilTheMediatorIsDone)
   const double restart_at = io->clock();
   io->at(restart_at + 20.0, [&] {
     sent_before_done = io->robot("w1").sent.size();
-    io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team1; …";
+    io->say(status(mediator::RECOORDINATED, 5, { "team1" }, { "team1" }, 3));
   });
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
@@ -1804,10 +1906,10 @@ TEST_F(RestartTest, ARestartAfterTheHoldEndedResumesNormally)
   io->offerPlan(lostBorrowPlan());
   noPlanReplans(*io);
   io->on_report = [&](const BrokenReport&) {
-    io->mediator = "recoordinating from step 5: team team1 cannot keep borrow 1 wet_worker at step 2: …";
+    io->say(status(mediator::RECOORDINATING, 5, { "team1" }, {}, 1));
     io->at(io->clock() + 10.0, [&] {
       io->offerPlan(recoordinatedPlan());
-      io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team1; …";
+      io->say(status(mediator::RECOORDINATED, 5, { "team1" }, { "team1" }, 3));
     });
     ReportReply r;
     r.accepted = true;
@@ -1836,11 +1938,11 @@ TEST_F(ExecutorTest, AQueuedTeamGivenAPlanByTheRecoordinationUnderWayRunsIt)
   io->addRobot("w1", 1, 1);
   io->offerPlan(lostBorrowPlan());
   noPlanReplans(*io);
-  io->mediator = "recoordinating from step 5: team team2 cannot keep lend 1 wet_worker at step 3: …";
+  io->say(status(mediator::RECOORDINATING, 5, { "team2" }, {}, 1));
   io->on_report = [&](const BrokenReport&) {
     io->at(io->clock() + 10.0, [&] {
       io->offerPlan(recoordinatedPlan());
-      io->mediator = "recoordinated from step 5: global makespan 7, 0 transfer(s) (0 kept); assigned team2, team1; …";
+      io->say(status(mediator::RECOORDINATED, 5, { "team2" }, { "team2", "team1" }, 3));
     });
     ReportReply r;
     r.accepted = true;

@@ -496,3 +496,37 @@ def test_the_mediators_progress_is_in_the_timeline_at_each_change_and_summed_up(
     assert lines[1].startswith("recorded: global plan (1), coordination progress (6), ")
     assert ("  coordination (6 progress update(s), the last at 3.0 s): done: global makespan "
             "12, every local plan ready; 20 question(s) answered (at 3 s)") in lines
+
+
+# ---------------------------------------------------------------- the typed /mediator/status
+
+def coordination_status(state, detail, **fields):
+    from factory_msgs.msg import CoordinationStatus
+    return CoordinationStatus(state=state, detail=detail, **fields)
+
+
+def test_a_typed_mediator_status_is_read_by_its_fields(tmp_path):
+    bag = write_bag(str(tmp_path / "f.bag"), [
+        (0.0, "/mediator/status", coordination_status("coordinating", "coordinating")),
+        (1.0, "/mediator/status", coordination_status(
+            "error", "no global plan within 6 steps", teams=["idle"]))])
+    report = read_bag(bag)
+    assert [(t, s.state, s.teams) for t, s in report.mediator_statuses] == [
+        (0.0, "coordinating", []), (1.0, "error", ["idle"])]
+    assert report.mediator_failed          # from the state: the detail has no "error" in it
+    assert [e.text for e in report.events if e.source == "mediator"] == [
+        "coordinating", "no global plan within 6 steps"]
+    with pytest.raises(ReportError, match=r"last mediator status: no global plan within 6 steps"):
+        require_plan(report)
+
+
+def test_an_old_bag_with_string_statuses_still_reports():
+    """A bag recorded before the typed messages (committed: the String /mediator/status and
+    /factory/run, the Plan without its assignment stamp)."""
+    report = read_bag(os.path.join(HERE, "data", "old_string_status.bag"))
+    assert [(s.state, s.detail) for _, s in report.mediator_statuses] == [
+        ("done", "done: global makespan 5, 1 transfer(s)")]
+    assert not report.mediator_failed
+    assert require_plan(report)["makespan"] == 5
+    assert set(report.team_plans) == {"busy", "idle"}
+    assert any(text.startswith("completed:") for _, text in report.run_states)

@@ -12,8 +12,8 @@ SETTINGS = WatchdogSettings(stall_timeout_s=60.0, failed_grace_s=10.0)
 
 def coordinated():
     w = RunWatchdog(SETTINGS, started_at=100.0)
-    w.on_mediator_status("coordinating", 101.0)
-    w.on_mediator_status("done: global makespan 12, 1 transfer(s)", 130.0)
+    w.on_mediator_status("coordinating", "coordinating", 101.0)
+    w.on_mediator_status("done", "done: global makespan 12, 1 transfer(s)", 130.0)
     w.on_nodes(["/team1/executor", "/team2/executor", "/team1/team_planner"], 131.0)
     for team in TEAMS:
         w.on_team_status(team, "running", 0, 12, "", 132.0)
@@ -72,15 +72,32 @@ def test_a_failure_that_recovers_within_the_grace_is_not_an_end():
 
 def test_a_mediator_error_is_a_fatal_fault_and_the_first_verdict_stays():
     w = RunWatchdog(WatchdogSettings(), started_at=0.0)
-    w.on_mediator_status("error: team busy does not answer", 5.0)
+    w.on_mediator_status("error", "error: team busy does not answer", 5.0)
     end = w.check(5.0, TEAMS)
     assert end.kind == FATAL and "team busy does not answer" in end.what
     assert w.abort(6.0, "SIGINT") is end
 
 
+def test_the_mediator_state_decides_not_its_wording():
+    w = RunWatchdog(WatchdogSettings(coordination_timeout_s=100.0), started_at=0.0)
+    w.on_mediator_status("done", "error-free: global makespan 3", 1.0)
+    assert w.check(2.0, TEAMS) is None and w.coordinated_at == 1.0
+    w.on_mediator_status("error", "re-coordination from step 2 failed", 3.0)
+    end = w.check(3.0, TEAMS)
+    assert end.kind == FATAL and "re-coordination from step 2 failed" in end.what
+
+
+def test_a_watchdog_that_sees_a_recoordination_first_counts_the_run_as_coordinated():
+    w = RunWatchdog(WatchdogSettings(coordination_timeout_s=100.0), started_at=0.0)
+    w.on_mediator_status("recoordinated", "recoordinated from step 4: global makespan 9", 1.0)
+    assert w.coordinated_at == 1.0
+    end = w.check(150.0, TEAMS)
+    assert end is None or "coordination_timeout" not in end.what
+
+
 def test_coordination_that_never_ends_is_stopped():
     w = RunWatchdog(WatchdogSettings(coordination_timeout_s=100.0), started_at=0.0)
-    w.on_mediator_status("coordinating", 1.0)
+    w.on_mediator_status("coordinating", "coordinating", 1.0)
     assert w.check(99.0, TEAMS) is None           # no stall while the mediator coordinates
     end = w.check(100.0, TEAMS)
     assert end.kind == STOPPED and "'coordinating'" in end.what

@@ -4,6 +4,8 @@ string scenario       # factory name
 string team           # team the plan belongs to
 int32 makespan        # number of steps until every toy has every stage done
 Commitment[] commitments  # lend/borrow commitments the plan respects
+time assignment       # the mediator's assignment the commitments come from (Assign.assignment;
+                      # /mediator/status tells which one is in force); 0: none (a team alone)
 TimedAction[] actions # sorted by t, then robot
 string[] cost_names   # secondary costs reported, e.g. actions, early, fuel, time
 float64[] cost_values # value of each cost in cost_names (same order)

@@ -55,6 +55,7 @@ struct PlanData
   std::vector<Commitment> commitments;             // the commitments the plan keeps
   std::map<std::string, std::string> robot_types;  // the team's own robots -> type; may be empty
   long long stamp_ns = 0;                          // [ns] header stamp: when the planner computed it; 0 unknown
+  long long assignment_ns = 0;                     // [ns] the mediator's assignment its commitments come from; 0 none
 };
 // Same makespan, actions and commitments (the planner's latched echo of a replan answer).
 bool samePlan(const PlanData& a, const PlanData& b);

@@ -162,6 +162,38 @@ extern const char* const DONE;
 extern const char* const FAILED;
 }  // namespace state
 
+// The mediator's state (factory_msgs/CoordinationStatus, latched on /mediator/status), read by
+// its fields: which plan belongs to which status comes from the assignment stamp
+// (PlanData::assignment_ns), never from the wording of `detail` or from a wait.
+namespace mediator
+{
+extern const char* const COORDINATING;
+extern const char* const DONE;
+extern const char* const RECOORDINATING;
+extern const char* const RECOORDINATED;
+extern const char* const ERROR;
+}  // namespace mediator
+
+struct MediatorStatus
+{
+  std::string state;                  // one of mediator::…; empty: none received yet
+  int from_step = 0;                  // recoordinating / recoordinated: step s
+  std::vector<std::string> teams;     // the reporting teams it serves (or an error names)
+  std::vector<std::string> assigned;  // teams that latch a new plan with this assignment
+  int makespan = 0;                   // done / recoordinated: the global makespan
+  long long assignment_ns = 0;        // [ns] stamp of the assignment its plans carry
+  long long stamp_ns = 0;             // [ns] when the mediator published it (its identity)
+  std::string detail;                 // for people only
+
+  bool is(const char* s) const { return state == s; }
+  // `team` among the reporting teams it serves.
+  bool serves(const std::string& team) const;
+  // `team` latches a new plan under this status's assignment.
+  bool assigns(const std::string& team) const;
+  // `plan` is the one this status assigned (its assignment stamp).
+  bool owns(const PlanData& plan) const { return assignment_ns != 0 && plan.assignment_ns == assignment_ns; }
+};
+
 struct StatusReport
 {
   std::string state;
@@ -193,8 +225,8 @@ public:
   // --- inputs (buffered by the host between calls) ---
   // The newest plan received since the last call; false if none.
   virtual bool takePlan(PlanData& plan) = 0;
-  // The mediator's latest status line ("done: …", "error: …"), empty if none yet.
-  virtual std::string mediatorStatus() = 0;
+  // The mediator's latest status; its state is empty if none yet.
+  virtual MediatorStatus mediatorStatus() = 0;
   // robot_arrived events for this team since the last call.
   virtual std::vector<Arrival> takeArrivals() = 0;
   // transfer_out events relayed to this team (to_team = this team) since the last call: which
@@ -327,13 +359,13 @@ private:
   // The hold reported by this team ended (`held`: re-coordinated): clears it from the progress.
   // Shutting down during the hold leaves it there for a restart.
   bool endHold(int t, bool held);
-  // Holds at step t for the mediator's re-coordination (status `recoordinating from step s`)
-  // until `recoordinated from step s` and, for a reporting team, its new plan.
-  // `queued`: the report waits behind another re-coordination; the hold ends only after the
-  // mediator's `recoordinating from step s: … team <this team> cannot keep …`. `before`: the
-  // mediator's status when the hold began (a `recoordinated` status equal to it is not an end).
+  // Holds at step t for the mediator's re-coordination (RECOORDINATING from s) until
+  // RECOORDINATED and, for a team it assigned, the plan carrying its assignment stamp.
+  // `queued`: the report waits behind another re-coordination; the hold ends only after one
+  // that serves this team (or assigns it a plan). `before`: the stamp of the mediator's status
+  // when the hold began (a RECOORDINATED status with it is not an end).
   bool holdForRecoordination(int t, bool reporter, const std::string& why, bool queued = false,
-                             const std::string* before = nullptr);
+                             const long long* before = nullptr);
   // Takes a re-coordinated plan (from step `from`) at step t; the problem if it is rejected.
   std::string adoptRecoordinated(const PlanData& p, int t, int from);
   // Problems of a plan taken at step t (replan answer or a new plan), empty if none.
@@ -410,10 +442,10 @@ private:
   bool failed_ = false;
   double run_start_ = 0.0;
   std::string last_state_, last_detail_;
-  std::string recoordination_seen_;  // the mediator's last `recoordinat…` status acted on
-  PlanData pending_;                 // a re-coordinated plan from a later step s, taken at s
-  int pending_from_ = -1;            // its s; -1: none
-  HoldProgress hold_;                // while holding for a re-coordination this team reported
+  long long recoordination_seen_ = 0;  // stamp of the mediator's last re-coordination status acted on
+  PlanData pending_;                   // a re-coordinated plan from a later step s, taken at s
+  int pending_from_ = -1;              // its s; -1: none
+  HoldProgress hold_;                  // while holding for a re-coordination this team reported
   int recoordinations_ = 0;
 };
 

@@ -32,12 +32,12 @@ struct HoldProgress
   std::string why;                   // the failure that led to the report
   std::vector<Commitment> reported;  // the commitments reported broken
   bool queued = false;               // the report waits behind another team's re-coordination
-  std::string mediator_status;       // the mediator's status when the hold began
+  long long mediator_status_ns = 0;  // stamp of the mediator's status when the hold began
 };
 
 struct ExecutorProgress
 {
-  int version = 1;
+  int version = 2;     // 2: typed mediator status (hold.mediator_status_ns), plan.assignment_ns
   std::string run_id;  // the master's /run_id it was written in (never read in another run)
   std::string team;
   PlanData plan;       // the plan being run (its stamp, makespan, actions, commitments, robot types)

@@ -24,6 +24,7 @@ import rosbag
 
 from factory_monitoring import topics
 from factory_planning.coordination_progress import Snapshot, progress_text
+from factory_planning.coordination_status import ERROR, Status, status_fields
 from factory_planning.assembly import (AssemblyError, assemble, summary_from_fields,
                                        team_entry_from_fields)
 
@@ -33,6 +34,7 @@ EXECUTION_TYPE = "factory_msgs/ExecutionStatus"
 OBSTACLES_TYPE = "factory_msgs/ObstacleGrid"
 TRANSFER_TYPE = "factory_msgs/TransferEvent"
 PROGRESS_TYPE = "factory_msgs/CoordinationProgress"
+COORDINATION_STATUS_TYPE = "factory_msgs/CoordinationStatus"
 STRING_TYPE = "std_msgs/String"
 TF_TYPE = "tf2_msgs/TFMessage"
 LOG_TYPE = "rosgraph_msgs/Log"
@@ -186,10 +188,17 @@ class BagReport:
     # each team's last recorded AR view (its overhead camera): (time [s], format, JPEG bytes)
     ar_frames: Dict[str, Tuple[float, str, bytes]] = field(default_factory=dict)
 
+    # /mediator/status: (time [s] since the bag start, its fields; an old bag's String too)
+    mediator_statuses: List[Tuple[float, Status]] = field(default_factory=list)
+
     @property
     def last_mediator_status(self) -> str:
-        statuses = [e.text for e in self.events if e.source == "mediator"]
-        return statuses[-1] if statuses else ""
+        """The detail of the mediator's last status, for people."""
+        return self.mediator_statuses[-1][1].detail if self.mediator_statuses else ""
+
+    @property
+    def mediator_failed(self) -> bool:
+        return bool(self.mediator_statuses) and self.mediator_statuses[-1][1].state == ERROR
 
     @property
     def teams(self) -> List[str]:
@@ -234,6 +243,8 @@ def _wanted(topic: str, msg_type: str) -> bool:
     if topic == topics.MEDIATOR_PLAN and msg_type in (GLOBAL_PLAN_TYPE, STRING_TYPE):
         return True
     if topic in (topics.MEDIATOR_STATUS, topics.FACTORY_RUN) and msg_type == STRING_TYPE:
+        return True         # an old bag's (before the typed messages)
+    if topic == topics.MEDIATOR_STATUS and msg_type == COORDINATION_STATUS_TYPE:
         return True
     if topic == topics.MEDIATOR_PROGRESS and msg_type == PROGRESS_TYPE:
         return True
@@ -289,8 +300,10 @@ class _Reader:
         msg_type = msg._type
         if topic == topics.MEDIATOR_PLAN:
             self.global_plan(msg, time_s)
-        elif topic == topics.MEDIATOR_STATUS and msg_type == STRING_TYPE:
-            self.report.events.append(Event(time_s, "mediator", msg.data))
+        elif topic == topics.MEDIATOR_STATUS:
+            status = status_fields(msg)
+            self.report.mediator_statuses.append((time_s, status))
+            self.report.events.append(Event(time_s, "mediator", status.detail))
         elif topic == topics.FACTORY_RUN and msg_type == STRING_TYPE:
             self.report.run_states.append((time_s, msg.data))
         elif msg_type == PROGRESS_TYPE:

@@ -84,7 +84,7 @@ def run_ending(report: BagReport) -> str:
     if ends:
         time_s, text = ends[0]
         return f"run: {text} (at {time_s:.1f} s of the bag)"
-    if report.last_mediator_status.startswith("error"):
+    if report.mediator_failed:
         return (f"run: fatal fault: the mediator: {report.last_mediator_status} "
                 "(no verdict recorded)")
     states = {team: record.state for team, record in report.executions.items()}

@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Set, Tuple
 
+from factory_planning.coordination_status import DONE, ERROR, RECOORDINATED, RECOORDINATING
+
 COMPLETED = "completed"
 STOPPED = "stopped by watchdog"
 FATAL = "fatal fault"
@@ -68,7 +70,8 @@ class RunWatchdog:
     settings: WatchdogSettings
     started_at: float
     teams: Dict[str, TeamView] = field(default_factory=dict)
-    mediator_status: str = ""
+    mediator_state: str = ""          # CoordinationStatus.state; "" before the first
+    mediator_status: str = ""         # its detail, for the verdict's line
     coordinated_at: Optional[float] = None
     last_progress: float = 0.0
     last_progress_what: str = "launch"
@@ -89,11 +92,15 @@ class RunWatchdog:
 
     # -- inputs ------------------------------------------------------------------------------
 
-    def on_mediator_status(self, text: str, now: float) -> None:
-        if text != self.mediator_status:
-            self.mediator_status = text
-            self.progress(now, f"mediator: {text}")
-            if text.startswith("done") and self.coordinated_at is None:
+    def on_mediator_status(self, state: str, detail: str, now: float) -> None:
+        """The mediator's CoordinationStatus by its fields: `state` decides, `detail` is only
+        quoted."""
+        if (state, detail) != (self.mediator_state, self.mediator_status):
+            self.mediator_state, self.mediator_status = state, detail
+            self.progress(now, f"mediator: {detail}")
+            # a re-coordination comes only after the first coordination ended (a watchdog
+            # started late sees it latched instead of DONE)
+            if state in (DONE, RECOORDINATING, RECOORDINATED) and self.coordinated_at is None:
                 self.coordinated_at = now
 
     def on_team_status(self, team: str, state: str, step: int, makespan: int, detail: str,
@@ -148,7 +155,7 @@ class RunWatchdog:
 
     def decide(self, now: float, expected_teams: Sequence[str]) -> Optional[RunEnd]:
         s = self.settings
-        if self.mediator_status.startswith("error"):
+        if self.mediator_state == ERROR:
             return RunEnd(FATAL, f"the mediator: {self.mediator_status} ({self.when(now)})")
         teams = list(expected_teams) or sorted(self.teams)
         if teams and all(self.teams.get(t, TeamView()).state == "done" for t in teams):
