@@ -8,8 +8,14 @@ quad_sigma:              0.0       # [px] blur before quad detection (noisy imag
 refine_edges:            true      # snap decimated edges to full-resolution gradients; default true
 nthreads:                1         # libapriltag worker threads; default 1
 decode_sharpening:       0.25      # default 0.25
-max_hamming:             1         # bits corrected when decoding, 0..2 (tag16h5: use 0); default 1
-min_decision_margin:     20.0      # weaker detections are dropped; default 0 (keep all)
+# --- decoding, per family (the one of `family` is used; a family left out gets these defaults)
+# max_hamming: bits the decoder may correct, 0..2; min_decision_margin: weaker detections are
+# dropped. Few bits between codes (tag16h5: 5) turn texture into tags: correct none there.
+decoding:
+  tag36h11:         {max_hamming: 1, min_decision_margin: 20.0}  # default 1, 20
+  tagStandard41h12: {max_hamming: 1, min_decision_margin: 20.0}  # default 1, 20
+  tag25h9:          {max_hamming: 1, min_decision_margin: 30.0}  # default 1, 30
+  tag16h5:          {max_hamming: 0, min_decision_margin: 40.0}  # default 0, 40
 # --- pose
 known_height:            true      # position from the corner rays on the tag's plane (offset z); default true
 max_tilt:                0.35      # [rad] tag normal vs. up beyond this: rejected; default 0.35

@@ -114,7 +114,7 @@ endif()
 # ROS-free core: image checks, libapriltag detection, tag/robot poses, extrinsic calibration,
 # the team's scenario share and tag list, the AR view drawing.
 add_library(${PROJECT_NAME}_tags
-  src/ar_view.cpp src/camera_image.cpp src/tag_config.cpp src/tag_detector.cpp src/tag_localizer.cpp)
+  src/ar_view.cpp src/camera_image.cpp src/image_file.cpp src/tag_config.cpp src/tag_detector.cpp src/tag_localizer.cpp)
 target_link_libraries(${PROJECT_NAME}_tags ${PROJECT_NAME}_workspace ${factory_geometry_LIBRARIES} apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS} yaml-cpp)
 target_compile_options(${PROJECT_NAME}_tags PRIVATE -Wall -Wextra)
 # The synthetic overhead camera: mock_overhead_camera, the gtests and bench_tags render with it.
@@ -139,6 +139,13 @@ target_link_libraries(bench_tags ${PROJECT_NAME}_synthetic_camera)
 foreach(t ar_localization camera_node detect_tags calibrate_camera bench_tags)
   target_compile_options(${t} PRIVATE -Wall -Wextra)
 endforeach()
+
+# The fuzz harnesses' target (src/factory_planning/test/fuzzers.py): every perception input
+# check in one process; not installed.
+add_executable(perception_fuzz_target test/perception_fuzz_target.cpp)
+target_include_directories(perception_fuzz_target PRIVATE test)
+target_link_libraries(perception_fuzz_target ${PROJECT_NAME}_obstacles ${PROJECT_NAME}_tags)
+target_compile_options(perception_fuzz_target PRIVATE -Wall -Wextra)
 
 # The benchmark's chart (matplotlib), run with the workspace's Python.
 catkin_install_python(PROGRAMS scripts/plot_tag_bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

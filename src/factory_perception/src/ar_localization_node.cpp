@@ -42,7 +42,9 @@
 #include <factory_msgs/TransferEvent.h>
 
 #include "factory_perception/ar_view.h"
+#include "factory_perception/printable.h"
 #include "factory_perception/camera_image.h"
+#include "factory_perception/printable.h"
 #include "factory_perception/camera_info_msg.h"
 #include "factory_perception/node_util.h"
 #include "factory_perception/tag_config.h"
@@ -188,8 +190,19 @@ private:
     ds.refine_edges = param<bool>("refine_edges", ds.refine_edges);
     ds.nthreads = param<int>("nthreads", ds.nthreads);
     ds.decode_sharpening = param<double>("decode_sharpening", ds.decode_sharpening);
-    ds.max_hamming = param<int>("max_hamming", ds.max_hamming);
-    ds.min_decision_margin = param<double>("min_decision_margin", ds.min_decision_margin);
+    // Decoding per family: a setting for one family must not follow a switch to another
+    // (tag16h5 with tag36h11's hamming finds tags in any texture).
+    for (const char* flat : { "max_hamming", "min_decision_margin" })
+      if (pnh_.hasParam(flat))
+        throw TagError(pnh_.resolveName(flat) + " is per family now: set " + pnh_.resolveName("decoding") + "/" +
+                       ds.family + "/" + flat + " (docs/perception.md, tag decoding)");
+    const FamilyDecoding decoding = familyDecoding(ds.family);
+    const std::string per_family = "decoding/" + ds.family + "/";
+    ds.max_hamming = param<int>(per_family + "max_hamming", decoding.max_hamming);
+    ds.min_decision_margin = param<double>(per_family + "min_decision_margin", decoding.min_decision_margin);
+    if (ds.max_hamming > decoding.max_hamming)
+      ROS_WARN("%s: ~%smax_hamming %d is above %s's safe %d: expect false tags", prefix_.c_str(), per_family.c_str(),
+               ds.max_hamming, ds.family.c_str(), decoding.max_hamming);
     const std::string bad = checkSettings(ds);
     if (!bad.empty())
       throw TagError("~" + bad);
@@ -430,7 +443,7 @@ private:
     raw.encoding = msg->encoding;
     raw.data = msg->data.data();
     raw.size = msg->data.size();
-    const std::string bad = checkImage(raw);
+    const std::string bad = detector_->checkInput(raw);
     if (!bad.empty())
     {
       ROS_WARN_THROTTLE(5.0, "%s: image on %s rejected: %s; no poses from it", prefix_.c_str(),
@@ -466,7 +479,7 @@ private:
     if (!msg->header.frame_id.empty() && msg->header.frame_id != optical_frame_)
     {
       ROS_WARN_THROTTLE(5.0, "%s: image frame '%s' is not %s, the frame this node is calibrated for; no poses",
-                        prefix_.c_str(), msg->header.frame_id.c_str(), optical_frame_.c_str());
+                        prefix_.c_str(), printable(msg->header.frame_id).c_str(), optical_frame_.c_str());
       return;
     }
     const cv::Mat gray = toGray(raw);

@@ -12,10 +12,10 @@
 
 #include <camera_calibration_parsers/parse.h>
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sensor_msgs/CameraInfo.h>
 
 #include "factory_perception/camera_info_msg.h"
+#include "factory_perception/image_file.h"
 #include "factory_perception/tag_config.h"
 #include "factory_perception/tag_detector.h"
 #include "factory_perception/tag_localizer.h"
@@ -107,10 +107,11 @@ int main(int argc, char** argv)
     return 2;
   }
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);  // our one line says it
-  const cv::Mat gray = cv::imread(image, cv::IMREAD_GRAYSCALE);
-  if (gray.empty())
+  cv::Mat gray;
+  std::string image_error;
+  if (!fp::readGrayImage(image, fp::minimumImageSide(1.0), &gray, &image_error))
   {
-    std::fprintf(stderr, "calibrate_camera: %s: cannot read the image (missing, or not an image)\n", image.c_str());
+    std::fprintf(stderr, "calibrate_camera: %s\n", image_error.c_str());
     return 2;
   }
   if (gray.cols != camera.width || gray.rows != camera.height)

@@ -1,4 +1,5 @@
 #include "factory_perception/camera_image.h"
+#include "factory_perception/printable.h"
 
 #include <algorithm>
 #include <sstream>
@@ -61,7 +62,7 @@ std::string checkImage(const RawImage& image)
   const EncodingInfo* e = findEncoding(image.encoding);
   if (!e)
   {
-    out << "encoding '" << image.encoding << "' is not supported; use one of";
+    out << "encoding '" << printable(image.encoding) << "' is not supported; use one of";
     for (const auto& n : supportedEncodings())
       out << ' ' << n;
     return out.str();

@@ -1,4 +1,5 @@
 #include <factory_perception/cloud_view.h>
+#include <factory_perception/printable.h>
 
 #include <sstream>
 
@@ -15,8 +16,11 @@ bool hostIsBigEndian()
 std::string fieldNames(const std::vector<CloudField>& fields)
 {
   std::string names;
-  for (const CloudField& f : fields)
-    names += (names.empty() ? "" : " ") + f.name;
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    if (i == 8)
+      return names + " ... (" + std::to_string(fields.size()) + " fields)";
+    else
+      names += (names.empty() ? "" : " ") + printable(fields[i].name, 16);
   return names.empty() ? "none" : names;
 }
 }  // namespace
@@ -26,7 +30,7 @@ std::string checkCloudLayout(const CloudView& cloud, const CloudExpectation& exp
   std::ostringstream out;
   if (!expected.frame_id.empty() && cloud.frame_id != expected.frame_id)
   {
-    out << "cloud frame '" << cloud.frame_id << "' is not the camera's '" << expected.frame_id
+    out << "cloud frame '" << printable(cloud.frame_id) << "' is not the camera's '" << expected.frame_id
         << "' (a cloud from another camera, or a wrong remap)";
     return out.str();
   }
@@ -69,7 +73,7 @@ std::string checkCloudLayout(const CloudView& cloud, const CloudExpectation& exp
           << "; expected one float32 (datatype 7)";
       return out.str();
     }
-    if (field->offset + 4 > cloud.point_step)
+    if (std::uint64_t(field->offset) + 4 > cloud.point_step)  // 64-bit: an offset near 2^32 must not wrap
     {
       out << "cloud field '" << names[i] << "' at byte " << field->offset << " lies outside the point step of "
           << cloud.point_step << " bytes";

@@ -20,13 +20,18 @@ struct FamilyEntry
   const char* name;
   apriltag_family_t* (*create)();
   void (*destroy)(apriltag_family_t*);
+  FamilyDecoding decoding;  // see familyDecoding()
 };
 
+// Measured on 640x480 renders (tags of 24..64 px, blur 0.8 px, noise 8 grey levels): real tags
+// score margins of 165..180; tag16h5 at hamming 2 finds 9 false tags in 40 random-block images
+// with margins up to 157 and none at hamming 0 or 1. So hamming keeps look-alikes out; the
+// margin drops the faint ones.
 const FamilyEntry kFamilies[] = {
-  { "tag36h11", tag36h11_create, tag36h11_destroy },
-  { "tag25h9", tag25h9_create, tag25h9_destroy },
-  { "tag16h5", tag16h5_create, tag16h5_destroy },
-  { "tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy },
+  { "tag36h11", tag36h11_create, tag36h11_destroy, { 1, 20.0 } },
+  { "tag25h9", tag25h9_create, tag25h9_destroy, { 1, 30.0 } },
+  { "tag16h5", tag16h5_create, tag16h5_destroy, { 0, 40.0 } },
+  { "tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy, { 1, 20.0 } },
 };
 
 std::string familyList()
@@ -37,6 +42,14 @@ std::string familyList()
   return s;
 }
 }  // namespace
+
+FamilyDecoding familyDecoding(const std::string& family)
+{
+  for (const auto& f : kFamilies)
+    if (family == f.name)
+      return f.decoding;
+  return kFamilies[0].decoding;
+}
 
 const std::vector<std::string>& supportedFamilies()
 {
@@ -114,6 +127,18 @@ std::string checkSettings(const TagDetectorSettings& s)
   return out.str();
 }
 
+int minimumImageSide(double quad_decimate)
+{
+  // libapriltag's image_u8_decimate: 1.5 keeps 2 of every 3 pixels, else factor (int) D
+  // keeps 1 + (n - 1) / factor.
+  const int factor = std::max(1, int(quad_decimate));
+  auto decimated = [&](int side) { return quad_decimate == 1.5 ? side / 3 * 2 : 1 + (side - 1) / factor; };
+  int side = 3;
+  while (decimated(side) < 3)
+    ++side;
+  return side;
+}
+
 cv::Point2d apriltagToOpenCv(const cv::Point2d& p)
 {
   return cv::Point2d(p.x - 0.5, p.y - 0.5);
@@ -158,6 +183,11 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat& gray) const
 {
   if (gray.type() != CV_8UC1 || gray.empty())
     throw TagError("detect: needs a non-empty 8-bit single-channel image");
+  const int min_side = minimumImageSide();
+  if (gray.cols < min_side || gray.rows < min_side)
+    throw TagError("image of " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+                   " px is too small: each side must be at least " + std::to_string(min_side) +
+                   " px at quad_decimate " + std::to_string(settings_.quad_decimate).substr(0, 4));
   image_u8_t im = { gray.cols, gray.rows, static_cast<int32_t>(gray.step[0]), const_cast<uint8_t*>(gray.ptr()) };
   zarray_t* found = apriltag_detector_detect(detector_->td, &im);
   std::vector<TagDetection> out;
@@ -183,10 +213,26 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat& gray) const
   return out;
 }
 
+int TagDetector::minimumImageSide() const
+{
+  return factory_perception::minimumImageSide(settings_.quad_decimate);
+}
+
+std::string TagDetector::checkInput(const RawImage& image) const
+{
+  const std::string bad = checkImage(image);
+  const int min_side = minimumImageSide();
+  if (bad.empty() && (image.width < min_side || image.height < min_side))
+    return "size " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+           " is too small for tag detection (each side at least " + std::to_string(min_side) +
+           " px at this quad_decimate)";
+  return bad;
+}
+
 DetectionResult TagDetector::detect(const RawImage& image) const
 {
   DetectionResult r;
-  r.error = checkImage(image);
+  r.error = checkInput(image);
   if (!r.error.empty())
     return r;
   r.detections = detect(toGray(image));

@@ -348,6 +348,14 @@ TEST(ObstacleDetector, BadCloudsGiveAnErrorAndKeepTheLastMap)
   step.row_step = 8 * 640;
   expectRejected(d, step, "short point step", "outside the point step", map);
 
+  CloudView wrapping = good.view();  // offset + 4 wraps to 2 in 32 bits: read far past the data
+  wrapping.fields[2].offset = 0xFFFFFFFEu;
+  expectRejected(d, wrapping, "offset near 2^32", "outside the point step", map);
+
+  CloudView control = other.view();  // a hostile frame name stays on one line
+  control.frame_id = "cam\nera";
+  expectRejected(d, control, "control characters", "cloud frame 'cam\\x0Aera'", map);
+
   // the detector still works afterwards
   EXPECT_TRUE(d.process(good.view(), kinectOptical(), {}, kFrame).ok);
 }

@@ -11,6 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -175,6 +178,57 @@ TEST_F(DetectObstaclesTool, BadInputIsOneLineAndExitTwo)
     EXPECT_NE(err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   }
+}
+
+namespace
+{
+// Peak resident memory of this process so far [kB].
+long peakRssKb()
+{
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+std::string pcdHeader(const std::string& points, const std::string& width, const std::string& data)
+{
+  return "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + width +
+         "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + points + "\nDATA " + data + "\n";
+}
+}  // namespace
+
+TEST_F(DetectObstaclesTool, DeclaredSizesTheFileCannotHoldAreRefusedBeforeAllocating)
+{
+  // Before the header was checked against the file's size, each of these took 2..12 GB.
+  const std::string n = "1000000000";
+  const std::string lzf_sizes("\x14\x00\x00\x00\x00\x5e\xd0\xb2", 8);  // 20 B -> 3e9 B
+  struct Case
+  {
+    std::string name, bytes, expect;
+  };
+  const std::vector<Case> cases = {
+    { "ascii", pcdHeader(n, n, "ascii") + "0 0 0\n", "hold at most 3 values" },
+    { "binary", pcdHeader("2000000000", "2000000000", "binary") + std::string(12000, '\0'),
+      "24000000000 bytes of binary data, but the file holds 12000" },
+    { "compressed", pcdHeader("250000000", "250000000", "binary_compressed") + lzf_sizes + std::string(20, '\0'),
+      "20 bytes of LZF data unpack to at most 1760" },
+    { "compressed_short", pcdHeader("4", "4", "binary_compressed") + std::string("\xff\x00\x00\x00\x30\x00\x00\x00", 8),
+      "its compressed data declares 255 bytes, but the file holds 0" },
+    { "mismatch", pcdHeader("7", "8", "ascii"), "POINTS must be WIDTH x HEIGHT" },
+    { "overflow", pcdHeader("18446744073709551615", "18446744073709551615", "binary"), "not a whole number" },
+    { "control", pcdHeader("4", "4", "bin\x1b[31mary"), "DATA line is 'DATA bin\\x1B[31mary'" },
+  };
+  for (const Case& c : cases)
+  {
+    const std::string path = dir_ + "/" + c.name + ".pcd";
+    std::ofstream(path, std::ios::binary) << c.bytes;
+    std::string out, err;
+    EXPECT_EQ(run(args(path, kinectOptical()), &out, &err), 2) << c.name;
+    EXPECT_NE(err.find(c.name + ".pcd: not a readable PCD file: "), std::string::npos) << err;
+    EXPECT_NE(err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
+  EXPECT_LT(peakRssKb(), 200 * 1024);
 }
 
 TEST_F(DetectObstaclesTool, WrittenCloudsReadBackTheSame)

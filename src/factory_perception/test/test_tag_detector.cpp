@@ -138,6 +138,49 @@ TEST(TagDetector, CorruptImagesAreErrorResults)
   EXPECT_THROW(toGray(short_step), TagError);
 }
 
+TEST(TagDetector, ImagesTooSmallForLibapriltagAreRefusedNotCrashed)
+{
+  // libapriltag 3.3 reads outside its buffers (SIGSEGV) when the image it detects quads in is
+  // under 3 px tall: 1-2 px at full resolution, 3-4 px at decimation 2.
+  EXPECT_EQ(minimumImageSide(1.0), 3);
+  EXPECT_EQ(minimumImageSide(2.0), 5);
+  EXPECT_EQ(minimumImageSide(1.5), 6);
+  EXPECT_EQ(minimumImageSide(4.0), 9);
+  for (double decimate : { 1.0, 1.5, 2.0, 3.0, 4.0 })
+  {
+    TagDetectorSettings s;
+    s.quad_decimate = decimate;
+    const TagDetector detector(s);
+    const int min_side = detector.minimumImageSide();
+    for (int tall = 1; tall < min_side; ++tall)
+    {
+      const cv::Mat small(tall, 50, CV_8UC1, cv::Scalar(0));
+      EXPECT_THROW(detector.detect(small), TagError) << decimate << " " << tall;
+      RawImage raw{ 50, tall, 50, "mono8", small.ptr(), small.total() };
+      const DetectionResult r = detector.detect(raw);
+      EXPECT_FALSE(r.ok);
+      EXPECT_NE(r.error.find("too small for tag detection"), std::string::npos) << r.error;
+    }
+    // The smallest accepted size runs (a crash here would end the test binary).
+    for (int fill : { 0, 255 })
+      EXPECT_TRUE(detector.detect(cv::Mat(min_side, 50, CV_8UC1, cv::Scalar(fill))).empty());
+  }
+}
+
+TEST(TagDetector, DecodingDefaultsArePerFamily)
+{
+  EXPECT_EQ(familyDecoding("tag16h5").max_hamming, 0);
+  EXPECT_GT(familyDecoding("tag16h5").min_decision_margin, 0.0);
+  for (const std::string& f : supportedFamilies())
+  {
+    TagDetectorSettings s;
+    s.family = f;
+    s.max_hamming = familyDecoding(f).max_hamming;
+    s.min_decision_margin = familyDecoding(f).min_decision_margin;
+    EXPECT_EQ(checkSettings(s), "") << f;
+  }
+}
+
 TEST(CameraImage, EncodingsConvertToTheSameGrey)
 {
   cv::Mat rgb(4, 5, CV_8UC3, cv::Scalar(200, 100, 20));

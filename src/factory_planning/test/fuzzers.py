@@ -25,11 +25,13 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import functools
 import io
 import json
 import math
 import random
 import signal
+import struct
 import tempfile
 import time
 import traceback
@@ -941,6 +943,279 @@ class RelayHarness(Harness):
         return (ACCEPTED, f"{routed} routed") if routed else (REFUSED, "nothing routed")
 
 
+# -- perception inputs (C++): PCD files, image files, PointCloud2 and Image messages ------------
+
+PERCEPTION_TARGET = REPO / "catkin_ws" / "devel" / "lib" / "factory_perception" / \
+    "perception_fuzz_target"
+MAX_RSS_KB = 200 * 1024          # peak resident memory of the target, bad inputs included
+HUGE_NUMBERS = (b"0", b"1", b"3", b"-1", b"2000000000", b"4294967295", b"4294967296",
+                b"18446744073709551615", b"99999999999999999999", b"1e9", b"0x10", b"",
+                b"65536", b"1000000", b"16385", b"20000")
+
+
+class NativeHarness(Harness):
+    """One long-lived `perception_fuzz_target` (a crash restarts it): each input is a kind
+    byte and a payload; the answer is accepted or refused with one line, the peak memory so
+    far, and nothing on stderr (the decoder libraries are silenced). Address space is capped
+    at 2 GB so an allocation of a declared size fails there, and is counted, instead of taking
+    the machine."""
+    kind = b"?"
+
+    def setup(self) -> None:
+        import resource
+        import subprocess
+
+        def cap() -> None:
+            resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
+        self._cap = cap
+        self._popen = subprocess.Popen
+        self.stderr = tempfile.TemporaryFile()
+        self.process: Any = None
+        self.start()
+        self.seeds = self.make_seeds()
+
+    def start(self) -> None:
+        import subprocess
+        if not PERCEPTION_TARGET.exists():
+            raise RuntimeError(f"{PERCEPTION_TARGET} is missing: run make build")
+        self.process = self._popen([str(PERCEPTION_TARGET)], stdin=subprocess.PIPE,
+                                   stdout=subprocess.PIPE, stderr=self.stderr,
+                                   preexec_fn=self._cap)
+
+    def teardown(self) -> None:
+        if self.process:
+            self.process.stdin.close()
+            self.process.wait(timeout=10)
+        self.stderr.close()
+
+    def ask(self, kind: bytes, payload: bytes) -> Tuple[str, int, bytes]:
+        """('A' accepted | 'R' refused | 'X' exception | 'crash', peak rss kB, text)."""
+        try:
+            self.process.stdin.write(kind + len(payload).to_bytes(4, "little") + payload)
+            self.process.stdin.flush()
+            head = self.process.stdout.readline().split()
+            verdict, rss, size = head[0].decode(), int(head[1]), int(head[2])
+            return verdict, rss, self.process.stdout.read(size)
+        except (BrokenPipeError, IndexError, ValueError):
+            code = self.process.wait(timeout=10)
+            self.start()
+            return "crash", 0, f"the target died (exit {code})".encode()
+
+    def make_seeds(self) -> List[bytes]:
+        raise NotImplementedError
+
+    def oracle(self, item: bytes, text: str) -> Optional[str]:
+        """What is wrong with an accepted input's answer, or None."""
+        return None
+
+    def judge(self, item: bytes) -> Tuple[str, str]:
+        before = self.stderr.tell()
+        verdict, rss, raw = self.ask(self.kind, item)
+        text = raw.decode("utf-8", "replace")
+        self.stderr.seek(0, io.SEEK_END)
+        if self.stderr.tell() != before:
+            self.stderr.seek(before)
+            said = self.stderr.read(300).decode("utf-8", "replace")
+            self.stderr.seek(0, io.SEEK_END)
+            return CRASHED, f"printed on stderr: {said!r}"
+        if verdict in ("crash", "X"):
+            return CRASHED, text
+        if rss > MAX_RSS_KB:
+            return WRONG, f"peak memory {rss // 1024} MB > {MAX_RSS_KB // 1024} MB after: {text}"
+        if verdict == "R":
+            return one_line_refusal(Exception(text))
+        wrong = self.oracle(item, text)
+        return (WRONG, wrong) if wrong else (ACCEPTED, text)
+
+
+def _header_number(rng: random.Random, data: bytes, keys: Sequence[bytes]) -> bytes:
+    """A number on one of the header lines `keys` replaced by a hostile one."""
+    lines = data.split(b"\n")
+    for _ in range(8):
+        at = rng.randrange(min(len(lines), 14))
+        words = lines[at].split(b" ")
+        if words[0] in keys and len(words) > 1:
+            words[rng.randrange(1, len(words))] = rng.choice(HUGE_NUMBERS)
+            lines[at] = b" ".join(words)
+            break
+    return b"\n".join(lines)
+
+
+class PcdHarness(NativeHarness):
+    """readPcd (ascii, binary, binary_compressed), then the detector on what it read: a huge
+    declared size is refused before it is allocated; an accepted cloud's bytes are what its
+    size says."""
+    name = "pcd"
+    kind = b"p"
+
+    def make_seeds(self) -> List[bytes]:
+        compressed = self.ask(b"s", b"")[2]
+        rows = [(0.01 * (i % 8), 0.01 * (i // 8), 2.0 + 0.001 * i) for i in range(48)]
+        header = ("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z{extra}\nSIZE 4 4 4{size}\n"
+                  "TYPE F F F{type}\nCOUNT 1 1 1{count}\nWIDTH 8\nHEIGHT 6\n"
+                  "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 48\nDATA {data}\n")
+        ascii = header.format(extra="", size="", type="", count="", data="ascii").encode() + \
+            b"".join(b"%g %g %g\n" % row for row in rows)
+        binary = header.format(extra=" rgb", size=" 4", type=" U", count=" 1",
+                               data="binary").encode() + \
+            b"".join(struct.pack("<fffI", *row, 0xFF00FF) for row in rows)
+        return [compressed, ascii, binary]
+
+    def generate(self, rng: random.Random) -> bytes:
+        data = rng.choice(self.seeds)
+        roll = rng.random()
+        if roll < 0.45:
+            return _header_number(rng, data, (b"WIDTH", b"HEIGHT", b"POINTS", b"SIZE", b"COUNT"))
+        if roll < 0.55 and data.startswith(b"# .PCD v0.7 - Point Cloud Data file format"):
+            at = data.index(b"DATA binary_compressed\n") + len(b"DATA binary_compressed\n")
+            sizes = bytearray(data[at:at + 8])       # the LZF sizes: compressed, uncompressed
+            sizes[rng.randrange(8)] = rng.randrange(256)
+            return data[:at] + bytes(sizes) + data[at + 8:]
+        if roll < 0.65:
+            return data[:rng.randrange(len(data) + 1)]
+        return mutate_bytes(rng, data)
+
+    def oracle(self, item: bytes, text: str) -> Optional[str]:
+        words = text.split()                      # WxH step S bytes N ...
+        width, height = (int(v) for v in words[0].split("x"))
+        step, size = int(words[2]), int(words[4])
+        if size != width * height * step:
+            return f"accepted {text}: the data is not width x height x point step"
+        if size > 100 * len(item):
+            return f"accepted {size} bytes of points from a {len(item)}-byte file"
+        return None
+
+
+class ImageHarness(NativeHarness):
+    """Image files to grey (PNG, JPEG, PGM, BMP), then libapriltag: sizes from the headers
+    (1 px tall, 20000 px wide), truncations and corruptions are refused before libapriltag or
+    a large allocation; nothing the decoders print reaches stderr."""
+    name = "image"
+    kind = b"i"
+
+    def make_seeds(self) -> List[bytes]:
+        import cv2
+        import numpy as np
+        family = cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_APRILTAG_36h11)
+        image = np.full((40, 48), 255, np.uint8)
+        image[6:30, 10:34] = cv2.aruco.drawMarker(family, 7, 24)
+        return [cv2.imencode(ext, image)[1].tobytes() for ext in (".png", ".jpg", ".pgm", ".bmp")]
+
+    def generate(self, rng: random.Random) -> bytes:
+        data = bytearray(rng.choice(self.seeds))
+        roll = rng.random()
+        size_at = {b"\x89P": (16, 4, ">"), b"BM": (18, 4, "<")}.get(bytes(data[:2]))
+        if data[:2] == b"\xff\xd8":
+            sof = data.find(b"\xff\xc0")
+            size_at = (sof + 5, 2, ">") if sof > 0 else None
+        if roll < 0.35 and size_at:                # width or height from the header
+            at, width, order = size_at
+            at += rng.choice((0, width))
+            value = rng.choice((0, 1, 2, 3, 4, 16384, 16385, 20000, 65535, 2 ** 31 - 1))
+            value &= (1 << (8 * width)) - 1
+            data[at:at + width] = value.to_bytes(width, "big" if order == ">" else "little")
+            return bytes(data)
+        if roll < 0.45 and data[:1] == b"P":
+            return re_pnm_size(rng, bytes(data))
+        if roll < 0.6:
+            return bytes(data[:rng.randrange(len(data) + 1)])
+        return mutate_bytes(rng, bytes(data))
+
+    def oracle(self, item: bytes, text: str) -> Optional[str]:
+        width, height = (int(v) for v in text.split()[0].split("x"))
+        if not (3 <= width <= 16384 and 3 <= height <= 16384):
+            return f"accepted an image of {width}x{height}"
+        return None
+
+
+def re_pnm_size(rng: random.Random, data: bytes) -> bytes:
+    lines = data.split(b"\n", 3)
+    if len(lines) > 2:
+        lines[1] = b" ".join(rng.choice(HUGE_NUMBERS) or b"1" for _ in range(2))
+    return b"\n".join(lines)
+
+
+def _pack_text(text: bytes) -> bytes:
+    return len(text).to_bytes(4, "little") + text
+
+
+@functools.lru_cache(maxsize=64)
+def _cloud_bytes(points: int, point_step: int) -> bytes:
+    return b"".join(struct.pack("<fff", 0.01 * (i % 40), 0.01 * (i // 40), 2.0) +
+                    b"\0" * (point_step - 12) for i in range(points))
+
+
+class CloudMessageHarness(NativeHarness):
+    """A PointCloud2 as the obstacle detector node receives it (its fields hostile), through
+    checkCloudLayout and ObstacleDetector::process: never a read past the data, never a huge
+    allocation from width x height."""
+    name = "cloud_msg"
+    kind = b"c"
+
+    def make_seeds(self) -> List[bytes]:
+        return []
+
+    def generate(self, rng: random.Random) -> bytes:
+        width, height = rng.choice(((8, 6), (48, 1), (640, 480), (0, 6)))
+        point_step, extra = rng.choice(((12, b""), (16, b"rgb"), (32, b"rgb")))
+        fields = [(b"x", 0, 7, 1), (b"y", 4, 7, 1), (b"z", 8, 7, 1)]
+        if extra:
+            fields.append((extra, 12, 6, 1))
+        row_step = width * point_step
+        data = _cloud_bytes(min(width * height, 4000), point_step)
+        values = {"width": width, "height": height, "point_step": point_step,
+                  "row_step": row_step}
+        for _ in range(rng.randint(1, 3)):
+            roll = rng.random()
+            if roll < 0.5:
+                values[rng.choice(list(values))] = rng.choice(
+                    (0, 1, 3, 11, 12, 4095, 65535, 2 ** 31, 2 ** 32 - 1, 2 ** 32 - 4, 640 * 12))
+            elif roll < 0.75 and fields:
+                index = rng.randrange(len(fields))
+                name, offset, datatype, count = fields[index]
+                fields[index] = rng.choice((
+                    (name, rng.choice((2 ** 32 - 1, 2 ** 32 - 3, 9, 13, 1 << 31)), datatype, count),
+                    (name, offset, rng.choice((1, 8, 255)), count),
+                    (name, offset, datatype, rng.choice((0, 2, 2 ** 32 - 1))),
+                    (b"x" if name != b"x" else b"q", offset, datatype, count)))
+            else:
+                data = data[:rng.randrange(len(data) + 1)]
+        packed = b"".join(values[k].to_bytes(4, "little")
+                          for k in ("width", "height", "point_step", "row_step"))
+        packed += bytes([rng.random() < 0.05])
+        packed += len(fields).to_bytes(4, "little")
+        for name, offset, datatype, count in fields:
+            packed += _pack_text(name) + offset.to_bytes(4, "little") + bytes([datatype]) + \
+                count.to_bytes(4, "little")
+        return packed + _pack_text(data)
+
+
+class ImageMessageHarness(NativeHarness):
+    """A sensor_msgs/Image as ar_localization receives it (size, step, encoding, data
+    hostile), through TagDetector::checkInput and detection."""
+    name = "image_msg"
+    kind = b"m"
+
+    def make_seeds(self) -> List[bytes]:
+        return []
+
+    def generate(self, rng: random.Random) -> bytes:
+        encoding = rng.choice((b"mono8", b"mono16", b"rgb8", b"bgra8", b"yuv422", b"", b"mono8\n"))
+        channels = {b"mono16": 2, b"rgb8": 3, b"bgra8": 4}.get(encoding, 1)
+        width, height = rng.choice(((40, 30), (1, 40), (40, 1), (2, 2), (3, 3), (5, 4)))
+        step = width * channels
+        values = [width, height, step]
+        if rng.random() < 0.6:
+            values[rng.randrange(3)] = rng.choice(
+                (0, 1, 2, 3, 16384, 16385, 2 ** 31 - 1, 2 ** 31, 2 ** 32 - 1, step - 1, step + 1))
+        size = min(values[1] * values[2], 1 << 16) if values[1] < 1 << 16 else 64
+        if rng.random() < 0.3:
+            size = rng.randrange(size + 1)
+        data = bytes(rng.randrange(256) for _ in range(min(size, 64))) * (size // 64 + 1)
+        return b"".join(v.to_bytes(4, "little") for v in values) + _pack_text(encoding) + \
+            _pack_text(data[:size])
+
+
 HARNESSES: Dict[str, Callable[[], Harness]] = {
     "scenario": ScenarioHarness,
     "plan": PlanHarness,
@@ -949,6 +1224,10 @@ HARNESSES: Dict[str, Callable[[], Harness]] = {
     "cli": CliHarness,
     "services": ServiceHarness,
     "relay": RelayHarness,
+    "pcd": PcdHarness,
+    "image": ImageHarness,
+    "cloud_msg": CloudMessageHarness,
+    "image_msg": ImageMessageHarness,
 }
 
 

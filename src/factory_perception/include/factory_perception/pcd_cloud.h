@@ -19,7 +19,25 @@ struct OwnedCloud
   CloudView view() const;
 };
 
-// false with a one-line reason (missing file, not a PCD, no float32 x y z ...).
+// A PCD header as declared, checked for consistency (the data is not read).
+struct PcdHeader
+{
+  std::uint64_t width = 0, height = 0, points = 0;
+  std::uint64_t point_step = 0;        // [bytes] sum of SIZE x COUNT
+  std::uint64_t values_per_point = 0;  // sum of COUNT
+  std::string data;                    // ascii | binary | binary_compressed
+  std::size_t data_offset = 0;         // [bytes] where the data starts in the file
+};
+
+// "" and the header, or what is wrong with it (one line, no path). `text`: the file's start.
+std::string parsePcdHeader(const std::string& text, PcdHeader* header);
+// "" if `data_bytes` (the file after the header) can hold what the header declares, before
+// anything is allocated for it; binary_compressed also gives its two declared sizes [bytes].
+std::string checkPcdBody(const PcdHeader& header, std::uint64_t data_bytes, std::uint64_t compressed_bytes = 0,
+                         std::uint64_t uncompressed_bytes = 0);
+
+// false with a one-line reason (missing file, not a PCD, no float32 x y z, a declared size the
+// file cannot hold ...). Memory is bounded by the file's real size.
 bool readPcd(const std::string& path, OwnedCloud* cloud, std::string* error);
 
 // Writes a cloud (all its fields, organised as it is) as binary_compressed PCD; false with a

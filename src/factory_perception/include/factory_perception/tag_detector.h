@@ -54,8 +54,24 @@ struct TagDetectorSettings
   int max_hamming = 1;               // bits the decoder may correct, 0..2
   double min_decision_margin = 0.0;  // detections below are dropped
 };
+// Decoding that keeps false tags out, per family: a family with few bits between its codes
+// (tag16h5: 5) turns texture into tags when the decoder may correct bits, so it corrects none
+// and needs a clear margin. The tools' and the node's defaults; docs/perception.md has the table.
+struct FamilyDecoding
+{
+  int max_hamming = 1;
+  double min_decision_margin = 0.0;
+};
+// The defaults for a supported family (tag36h11's for an unknown name: checkSettings names it).
+FamilyDecoding familyDecoding(const std::string& family);
+
 // "" if usable; else the setting, the rule and what was found.
 std::string checkSettings(const TagDetectorSettings& settings);
+
+// The smallest image side libapriltag 3.3 survives at this decimation: its quad detection
+// reads outside its buffers (SIGSEGV) when the decimated image is under 3 px tall (a 1 or 2 px
+// tall image at full resolution). Both sides are held to it; no tag fits in less anyway.
+int minimumImageSide(double quad_decimate);
 
 struct TagDetection
 {
@@ -89,9 +105,12 @@ public:
 
   const TagDetectorSettings& settings() const { return settings_; }
   const TagFamily& family() const { return *family_; }
+  int minimumImageSide() const;
 
-  // gray: CV_8UC1 (TagError otherwise). Sorted by id.
+  // gray: CV_8UC1, each side at least minimumImageSide() (TagError otherwise). Sorted by id.
   std::vector<TagDetection> detect(const cv::Mat& gray) const;
+  // "" if detect() can take the image: checkImage, then each side at least minimumImageSide().
+  std::string checkInput(const RawImage& image) const;
   // Checks the image first: a bad one is an error result, never an exception.
   DetectionResult detect(const RawImage& image) const;
 
