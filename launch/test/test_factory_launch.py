@@ -600,3 +600,18 @@ def test_factory_launch_refuses_a_bad_cameras_file_with_one_line(tmp_path):
                     "busy, idle"]
     assert "Traceback" not in result.stderr
     assert not os.path.exists(tmp_path / "generated")          # nothing was written
+
+
+def test_the_workshop_is_accepted_with_kinects_and_cameras(tmp_path):
+    """The three-team workshop of issue 21 (tests/scenarios/workshop_three_teams.yaml): every
+    floor has a Kinect mounting and every pit stop keeps the tags that may meet there apart."""
+    path = os.path.join(PACKAGES.get_path("factory_tests"), "scenarios",
+                        "workshop_three_teams.yaml")
+    workshop = load_scenario(path)
+    documents = floor_documents(workshop)
+    files = floor_files(str(tmp_path), workshop, documents)
+    assert set(files.kinects) == set(workshop.team_names)
+    slots, why = pit_stop_slots(workshop)
+    assert why == "" and set(slots) == {r.name for t in workshop.teams for r in t.robots}
+    text = launch_xml(path, workshop, {}, files)
+    assert "--unseen-floors" not in text and "--crowded-pit-stops" not in text
