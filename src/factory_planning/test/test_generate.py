@@ -179,3 +179,14 @@ def test_the_mock_perception_fit_is_the_bring_ups():
         for team in parse_scenario_text(generate.generate(seed, None, fit), "p.yaml").teams:
             ws = team.workspace
             kinect_sim.default_body_pose(ws.width * ws.cell_size, ws.height * ws.cell_size)
+
+
+def test_kept_soak_regressions_still_validate():
+    """The scenarios of failed soak seeds (tests/scenarios/soak/) stay valid fixtures, each
+    naming its seed and its failure."""
+    from scenario_builder import REPO
+    kept = sorted((REPO / "tests" / "scenarios" / "soak").glob("*.yaml"))
+    for path in kept:
+        text = path.read_text()
+        assert text.startswith("# Soak regression: `cogfactory generate --seed "), path.name
+        parse_scenario_text(text, path.name)

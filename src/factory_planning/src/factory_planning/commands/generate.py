@@ -52,7 +52,7 @@ def mock_perception_fit() -> generate.Fit:
         except ValueError:
             return False
         return True
-    return generate.Fit(floor_seen=floor_seen, min_cell=min_cell_for)
+    return generate.Fit(floor_seen=floor_seen, min_cell=min_cell_for, option="--perception")
 
 
 def run(args: argparse.Namespace) -> int:
