@@ -16,6 +16,7 @@ add_message_files(FILES
   RobotPose.msg
   RobotPoseArray.msg
   RobotState.msg
+  RunVerdict.msg
   TagDetection.msg
   TagDetectionArray.msg
   TeamOutcome.msg

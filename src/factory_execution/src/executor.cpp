@@ -16,6 +16,29 @@ const char* const DONE = "done";
 const char* const FAILED = "failed";
 }  // namespace state
 
+namespace cause
+{
+const char* const NONE = "none";
+const char* const TASK_FAILED = "task_failed";
+const char* const STEP_TIMEOUT = "step_timeout";
+const char* const DEVIATION = "deviation";
+const char* const ROBOT_LOST = "robot_lost";
+const char* const SERVER_LOST = "server_lost";
+const char* const ROBOT_UNREACHABLE = "robot_unreachable";
+const char* const POSE_SOURCE_SILENT = "pose_source_silent";
+const char* const ARRIVAL = "arrival";
+const char* const ARRIVAL_TIMEOUT = "arrival_timeout";
+const char* const UNEXPECTED_ARRIVAL = "unexpected_arrival";
+const char* const OBSTACLE = "obstacle";
+const char* const RESTART_MISMATCH = "restart_mismatch";
+const char* const REPLAN_FAILED = "replan_failed";
+const char* const PLAN_REJECTED = "plan_rejected";
+const char* const HOLD = "hold";
+const char* const RECOORDINATION_FAILED = "recoordination_failed";
+const char* const NOT_STARTED = "not_started";
+const char* const RUN_STORE = "run_store";
+}  // namespace cause
+
 namespace mediator
 {
 const char* const COORDINATING = "coordinating";
@@ -67,6 +90,15 @@ std::string joined(const std::vector<std::string>& names)
   for (const auto& n : names)
     out += (out.empty() ? "" : ", ") + n;
   return out;
+}
+
+// A cause with its robots.
+Cause because(const char* kind, const std::vector<std::string>& robots = {})
+{
+  Cause c;
+  c.kind = kind;
+  c.robots = robots;
+  return c;
 }
 
 bool startsWith(const std::string& s, const char* prefix)
@@ -148,13 +180,15 @@ void Executor::addBorrowed(const std::string& borrowed, const Cell* seen_at)
 
 // ---------------------------------------------------------------- status and time
 
-void Executor::publish(const std::string& st, int step, const std::vector<std::string>& busy, const std::string& detail)
+void Executor::publish(const std::string& st, int step, const std::vector<std::string>& busy, const std::string& detail,
+                       const Cause& why)
 {
   StatusReport s;
   s.state = st;
   s.step = step;
   s.makespan = schedule_.makespan();
   s.busy = busy;
+  s.cause = why;
   s.detail = detail;
   io_.publishStatus(s);
   if (st != last_state_ || detail != last_detail_)
@@ -171,15 +205,22 @@ void Executor::publish(const std::string& st, int step, const std::vector<std::s
   last_detail_ = detail;
 }
 
-void Executor::fail(int step, const std::string& detail, bool with_step)
+void Executor::fail(int step, const std::string& detail, const Cause& why, bool with_step)
 {
   failed_ = true;
   failed_step_ = step;
+  failed_cause_ = why;
   failed_detail_ = (with_step ? "step " + std::to_string(step) + ": " : std::string()) + detail + " (" +
                    secs(elapsed()) + " into the run)";
-  publish(state::FAILED, step, {}, failed_detail_);
+  publish(state::FAILED, step, {}, failed_detail_, why);
   ended_ = state::FAILED;
   keep(step);  // a restarted executor reports the same failure instead of running again
+}
+
+void Executor::setWhy(const char* kind, const std::vector<std::string>& robots, const std::string& text)
+{
+  why_ = text;
+  why_cause_ = because(kind, robots);
 }
 
 bool Executor::pause(double seconds)
@@ -232,6 +273,7 @@ RunOutcome Executor::run()
     RunOutcome out;
     out.state = failed_ ? state::FAILED : "stopped";
     out.step = failed_step_;
+    out.cause = failed_cause_;
     out.detail = failed_ ? failed_detail_ : "shutting down";
     out.replans = replans_;
     return out;
@@ -254,13 +296,15 @@ RunOutcome Executor::run()
         out.state = stored.ended;
         out.step = stored.step;
         out.detail = stored.end_detail;
+        out.cause = because(stored.end_cause.c_str(), stored.end_robots);
         out.replans = stored.replans;
         failed_ = stored.ended == state::FAILED;
         failed_step_ = stored.step;
         failed_detail_ = stored.end_detail;
+        failed_cause_ = out.cause;
         io_.log(LogLevel::WARN,
                 settings_.team + ": restarted after the run ended (" + stored.ended + "); nothing to run");
-        publish(stored.ended, stored.step, {}, stored.end_detail);
+        publish(stored.ended, stored.step, {}, stored.end_detail, out.cause);
         return out;
       }
       if (!resume(stored, first, t, pending))
@@ -326,6 +370,7 @@ RunOutcome Executor::run()
   publish(state::DONE, schedule_.makespan(), {}, out.detail);
   ended_ = state::DONE;
   failed_detail_ = out.detail;  // kept as the end's detail
+  failed_cause_ = Cause();
   keep(schedule_.makespan());
   return out;
 }
@@ -347,7 +392,7 @@ bool Executor::waitForStart(PlanData& plan)
     const MediatorStatus ms = io_.mediatorStatus();
     if (mediator && ms.is(mediator::ERROR))
     {
-      fail(0, "not started: mediator reports " + ms.detail, false);
+      fail(0, "not started: mediator reports " + ms.detail, because(cause::NOT_STARTED), false);
       return false;
     }
     // after a re-coordination the mediator's latched status says so instead of DONE (a
@@ -367,7 +412,8 @@ bool Executor::waitForStart(PlanData& plan)
                                     (ms.state.empty() ? std::string("no /mediator/status")
                                                       : "last: " + ms.state + ", '" + ms.detail + "'") +
                                     ")";
-      fail(0, "not started: " + what + " within " + param(settings_.start_timeout_s) + " (~start_timeout)", false);
+      fail(0, "not started: " + what + " within " + param(settings_.start_timeout_s) + " (~start_timeout)",
+           because(cause::NOT_STARTED), false);
       return false;
     }
     io_.sleep(0.05);
@@ -384,7 +430,7 @@ bool Executor::adoptFirstPlan(const PlanData& plan)
   if (!invalid.empty())
   {
     schedule_ = s;
-    fail(0, "plan rejected: " + invalid);
+    fail(0, "plan rejected: " + invalid, because(cause::PLAN_REJECTED));
     return false;
   }
   commitments_ = plan.commitments;
@@ -414,8 +460,10 @@ bool Executor::waitForServersAtStart()
         return false;
       if (io_.now() > deadline)
       {
-        fail(0, r + ": action server " + io_.serverName(r) + " not available after " +
-                    param(settings_.server_timeout_s) + " (~server_timeout); is its driver running?");
+        fail(0,
+             r + ": action server " + io_.serverName(r) + " not available after " + param(settings_.server_timeout_s) +
+                 " (~server_timeout); is its driver running?",
+             because(cause::SERVER_LOST, { r }));
         return false;
       }
       io_.sleep(0.1);
@@ -474,6 +522,8 @@ void Executor::keep(int t)
   p.replans = replans_;
   p.ended = ended_;
   p.end_detail = ended_.empty() ? std::string() : failed_detail_;
+  p.end_cause = ended_.empty() ? std::string() : failed_cause_.kind;
+  p.end_robots = ended_.empty() ? std::vector<std::string>() : failed_cause_.robots;
   p.commitments = commitments_;
   p.robot_types = robot_types_;
   p.robots = tracker_.entries();
@@ -513,7 +563,7 @@ Executor::Stored Executor::readProgress(ExecutorProgress& p)
     fail(0,
          "restarted, but its run store cannot be read: " + error +
              "; not resumed (a restart from step 0 would run steps and lends again)",
-         false);
+         because(cause::RUN_STORE), false);
     return Stored::UNUSABLE;
   }
   const std::string where = io_.progressLocation();
@@ -521,7 +571,8 @@ Executor::Stored Executor::readProgress(ExecutorProgress& p)
   if (!error.empty())
   {
     store_unusable_ = true;
-    fail(0, "restarted, but " + error + " (a restart from step 0 would run steps and lends again)", false);
+    fail(0, "restarted, but " + error + " (a restart from step 0 would run steps and lends again)",
+         because(cause::RUN_STORE), false);
     return Stored::UNUSABLE;
   }
   if (p.run_id != settings_.run_id || p.team != settings_.team)
@@ -546,7 +597,7 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
   {
     schedule_ = stored;
     store_unusable_ = true;
-    fail(p.step, "restarted, but the plan in its run store is not executable: " + invalid);
+    fail(p.step, "restarted, but the plan in its run store is not executable: " + invalid, because(cause::RUN_STORE));
     return false;
   }
   t = p.step;
@@ -607,8 +658,9 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
     else
     {
       io_.log(LogLevel::WARN, at + ": the later latched plan does not fit the tracked state (" + problem + ")");
-      why_ = "restarted at step " + std::to_string(t) + " with a later plan that does not fit the tracked state (" +
-             problem + ")";
+      setWhy(cause::RESTART_MISMATCH, {},
+             "restarted at step " + std::to_string(t) + " with a later plan that does not fit the tracked state (" +
+                 problem + ")");
       next = Next::REPLAN;
     }
   }
@@ -622,6 +674,7 @@ bool Executor::resume(const ExecutorProgress& p, const PlanData& latched, int& t
   if (checkResumedPoses(t, next == Next::REPLAN) == Next::REPLAN)
   {
     why_ = plan_why.empty() ? why_ : plan_why + "; " + why_.substr(why_.find(" and the robots") + 5);
+    why_cause_.kind = cause::RESTART_MISMATCH;
     next = Next::REPLAN;
   }
   else
@@ -666,6 +719,7 @@ Executor::Next Executor::checkResumedPoses(int t, bool replanning)
     if (a.action == "move")
       targets[a.robot] = a.to;
   std::string mismatches;
+  std::vector<std::string> moved;
   for (const auto& snap : tracker_.robots())
   {
     if (!snap.cell_known)
@@ -699,6 +753,7 @@ Executor::Next Executor::checkResumedPoses(int t, bool replanning)
                                   formatCell(c) + ", the target of its move of step " + std::to_string(t));
       continue;
     }
+    moved.push_back(realName(snap.robot));
     mismatches += (mismatches.empty() ? "" : "; ") + realName(snap.robot) + " is on " + formatCell(c) +
                   ", the tracked state has " + formatCell(snap.cell) +
                   (target != targets.end()
@@ -710,9 +765,16 @@ Executor::Next Executor::checkResumedPoses(int t, bool replanning)
   }
   if (mismatches.empty())
     return Next::GO;
-  why_ = "restarted at step " + std::to_string(t) +
-         " and the robots are not where the tracked state has them: " + mismatches;
+  setWhy(cause::RESTART_MISMATCH, moved,
+         "restarted at step " + std::to_string(t) +
+             " and the robots are not where the tracked state has them: " + mismatches);
   return Next::REPLAN;
+}
+
+std::string Executor::missingRobot(const std::string& borrowed) const
+{
+  const auto it = on_the_way_.find(borrowed);
+  return it == on_the_way_.end() ? borrowed : it->second.robot;
 }
 
 std::string Executor::describeMissing(const std::string& borrowed) const
@@ -753,15 +815,28 @@ Executor::Next Executor::boundary(int t)
   if (next != Next::GO)
     return next;
   why_.clear();
+  why_cause_ = Cause();
   if (steps_done_ > 0 && !waitForPoseSource(t))
     return Next::STOPPED;
   const Next poses = steps_done_ > 0 ? checkPoses(t) : Next::GO;
   const std::string pose_why = why_;
+  const Cause pose_cause = why_cause_;
   const Next obstacles = checkObstacles(t);
   if (poses == Next::REPLAN && obstacles == Next::REPLAN)
+  {
+    // the pose's cause first (it came first); the robots of both
     why_ = pose_why + "; " + why_;
+    const std::vector<std::string> robots = why_cause_.robots;
+    why_cause_ = pose_cause;
+    for (const auto& r : robots)
+      if (!listed(why_cause_.robots, r))
+        why_cause_.robots.push_back(r);
+  }
   else if (poses == Next::REPLAN)
+  {
     why_ = pose_why;
+    why_cause_ = pose_cause;
+  }
   return poses == Next::REPLAN || obstacles == Next::REPLAN ? Next::REPLAN : Next::GO;
 }
 
@@ -774,7 +849,8 @@ Executor::Next Executor::takeOfferedPlan(int t)
     const std::string problem = adoptRecoordinated(pending_, t, from);
     if (!problem.empty())
     {
-      fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem);
+      fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem,
+           because(cause::PLAN_REJECTED));
       return Next::FAILED;
     }
   }
@@ -811,7 +887,8 @@ Executor::Next Executor::takeOfferedPlan(int t)
     const std::string problem = adoptRecoordinated(p, t, from);
     if (!problem.empty())
     {
-      fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem);
+      fail(t, "the re-coordinated plan (from step " + std::to_string(from) + ") is rejected: " + problem,
+           because(cause::PLAN_REJECTED));
       return Next::FAILED;
     }
     if (recoordinated)
@@ -860,7 +937,8 @@ Executor::Next Executor::checkObstacles(int t)
                                   " away from the remaining plan: no replan");
     return Next::GO;
   }
-  why_ = "obstacle at " + formatCell(hit.cell) + " on the plan: " + hit.describe();
+  setWhy(cause::OBSTACLE, { realName(hit.robot) },
+         "obstacle at " + formatCell(hit.cell) + " on the plan: " + hit.describe());
   return Next::REPLAN;
 }
 
@@ -891,8 +969,9 @@ Executor::Next Executor::checkPoses(int t)
       const double since = since_it->second;
       if (now - since <= settings_.pose_timeout_s)
         continue;  // not long enough to call it lost
-      why_ = "robot lost: " + realName(p) + " not seen for " + secs(now - since) + " (~pose_timeout " +
-             param(settings_.pose_timeout_s) + ")" + (snap.cell_known ? "; last on " + formatCell(snap.cell) : "");
+      setWhy(cause::ROBOT_LOST, { realName(p) },
+             "robot lost: " + realName(p) + " not seen for " + secs(now - since) + " (~pose_timeout " +
+                 param(settings_.pose_timeout_s) + ")" + (snap.cell_known ? "; last on " + formatCell(snap.cell) : ""));
       dropRobot(p, why_);
       return Next::REPLAN;
     }
@@ -922,7 +1001,7 @@ Executor::Next Executor::checkPoses(int t)
                   realName(p).c_str(), d, r != reference_.end() ? "where it stood on" : "the centre of",
                   formatCell(snap.cell).c_str(), tolerance_m, settings_.deviation_tolerance_cells,
                   formatCell(at).c_str());
-    why_ = buf;
+    setWhy(cause::DEVIATION, { realName(p) }, buf);
     if (!geometry_.contains(at))
     {
       why_ += ", outside the workspace";
@@ -967,7 +1046,7 @@ bool Executor::waitForPoseSource(int t)
                              "source is silent (restarted?); waiting up to " +
                              param(settings_.reconnect_timeout_s) + " (~reconnect_timeout) before calling them lost";
   io_.log(LogLevel::WARN, settings_.team + ": " + detail);
-  publish(state::WAITING, t, {}, detail);
+  publish(state::WAITING, t, {}, detail, because(cause::POSE_SOURCE_SILENT));
   while (silent())
   {
     if (io_.shuttingDown())
@@ -1039,7 +1118,7 @@ bool Executor::processArrivals(int t)
                                     ") arrived after a borrowed robot of that type was given up; it is not used");
         continue;
       }
-      fail(t, error);
+      fail(t, error, because(cause::UNEXPECTED_ARRIVAL, { e.robot }));
       return false;
     }
     if (tracker_.present(name))
@@ -1082,14 +1161,16 @@ Executor::Next Executor::waitForArrivals(int t)
         break;
       if (!announced)
       {
-        publish(state::WAITING, t, {}, "waiting for " + a.robot + " to arrive");
+        publish(state::WAITING, t, {}, "waiting for " + a.robot + " to arrive",
+                because(cause::ARRIVAL, { missingRobot(a.robot) }));
         announced = true;
       }
       if (io_.now() > deadline)
       {
         given_up_.insert(a.robot);
-        why_ = describeMissing(a.robot) + " did not arrive within " + param(settings_.arrival_timeout_s) +
-               " (~arrival_timeout; no robot_arrived for team " + settings_.team + ")";
+        setWhy(cause::ARRIVAL_TIMEOUT, { missingRobot(a.robot) },
+               describeMissing(a.robot) + " did not arrive within " + param(settings_.arrival_timeout_s) +
+                   " (~arrival_timeout; no robot_arrived for team " + settings_.team + ")");
         return Next::REPLAN;
       }
       io_.sleep(0.05);
@@ -1108,15 +1189,17 @@ Executor::Next Executor::ensureServers(int t, const std::vector<std::string>& ro
     const double lost_at = io_.now();
     publish(state::WAITING, t, {},
             "step " + std::to_string(t) + ": " + r + ": action server " + io_.serverName(r) +
-                " not connected; waiting up to " + param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)");
+                " not connected; waiting up to " + param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)",
+            because(cause::SERVER_LOST, { r }));
     while (!healthy(io_.server(r)))
     {
       if (io_.shuttingDown())
         return Next::STOPPED;
       if (io_.now() - lost_at > settings_.reconnect_timeout_s)
       {
-        why_ = r + ": action server " + io_.serverName(r) + " not connected for " +
-               param(settings_.reconnect_timeout_s) + " (~reconnect_timeout); is its driver running?";
+        setWhy(cause::SERVER_LOST, { r },
+               r + ": action server " + io_.serverName(r) + " not connected for " +
+                   param(settings_.reconnect_timeout_s) + " (~reconnect_timeout); is its driver running?");
         dropRobot(p, why_);
         return Next::REPLAN;
       }
@@ -1153,7 +1236,7 @@ std::set<std::string> Executor::cancelRunning(const std::vector<std::string>& bu
 }
 
 void Executor::stepFailed(int t, const std::vector<PlanAction>& planned, const std::set<std::string>& ok,
-                          const std::set<std::string>& blocked_robots, const std::string& why)
+                          const std::set<std::string>& blocked_robots, const std::string& why, const Cause& cause)
 {
   std::set<std::string> ok_plan, blocked_plan;
   for (const auto& r : ok)
@@ -1179,6 +1262,7 @@ void Executor::stepFailed(int t, const std::vector<PlanAction>& planned, const s
     }
   }
   why_ = why;
+  why_cause_ = cause;
 }
 
 Executor::Next Executor::runStep(int t)
@@ -1259,10 +1343,10 @@ Executor::Next Executor::runStep(int t)
     return v;
   };
   // The step cannot complete: cancel the others, keep what succeeded anyway, replan.
-  auto giveUp = [&](const std::string& r, const std::string& why) {
+  auto giveUp = [&](const std::string& r, const std::string& why, const char* kind) {
     const std::set<std::string> done_anyway = cancelRunning(others(r));
     ok.insert(done_anyway.begin(), done_anyway.end());
-    stepFailed(t, planned, ok, blocked_robots, why);
+    stepFailed(t, planned, ok, blocked_robots, why, because(kind, { r }));
     return Next::REPLAN;
   };
   // Sends a task again unless its robot has meanwhile left the move's path (then replans from
@@ -1271,8 +1355,10 @@ Executor::Next Executor::runStep(int t)
     Cell at;
     if (run.task.action == "move" && run.from_known && poseCell(run.plan_name, at) && at != run.from &&
         at != run.task.to)
-      return giveUp(r, r + ": " + after + " during its " + describeTask(run.task) + " and the robot is on " +
-                           formatCell(at) + ", off its path " + formatCell(run.from) + "->" + formatCell(run.task.to));
+      return giveUp(r,
+                    r + ": " + after + " during its " + describeTask(run.task) + " and the robot is on " +
+                        formatCell(at) + ", off its path " + formatCell(run.from) + "->" + formatCell(run.task.to),
+                    cause::DEVIATION);
     io_.sendTask(r, run.task);
     run.sent_at = io_.now();
     run.retry_at = -1.0;
@@ -1296,22 +1382,25 @@ Executor::Next Executor::runStep(int t)
           io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": " + r + ": action server " +
                                       io_.serverName(r) + " back after " + secs(now - run.lost_at));
           if (run.reissued)
-            return giveUp(r, r + ": action server " + io_.serverName(r) + " lost again during its " +
-                                 describeTask(run.task) + " (re-issued once already)");
+            return giveUp(r,
+                          r + ": action server " + io_.serverName(r) + " lost again during its " +
+                              describeTask(run.task) + " (re-issued once already)",
+                          cause::SERVER_LOST);
           // Nothing of the task took effect that re-issuing it would not finish: send it again.
           if (sendAgain(r, run, "its driver restarted") != Next::GO)
             return Next::REPLAN;
           run.reissued = true;
           publish(state::RUNNING, t, barrier.busy(),
                   "step " + std::to_string(t) + ": " + r + ": " + describeTask(run.task) +
-                      " re-issued after its action server came back");
+                      " re-issued after its action server came back",
+                  because(cause::SERVER_LOST, { r }));
         }
         else if (now - run.lost_at > settings_.reconnect_timeout_s)
         {
           const std::string why = r + ": action server " + io_.serverName(r) + " lost during its " +
                                   describeTask(run.task) + " and not back within " +
                                   param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)";
-          giveUp(r, why);
+          giveUp(r, why, cause::SERVER_LOST);
           dropRobot(run.plan_name, why);
           return Next::REPLAN;
         }
@@ -1344,13 +1433,13 @@ Executor::Next Executor::runStep(int t)
                                        describeTask(run.task) + " again every " + param(settings_.retry_period_s) +
                                        " for up to " + param(settings_.reconnect_timeout_s) + " (~reconnect_timeout)";
             io_.log(LogLevel::WARN, settings_.team + ": " + detail);
-            publish(state::WAITING, t, barrier.busy(), detail);
+            publish(state::WAITING, t, barrier.busy(), detail, because(cause::ROBOT_UNREACHABLE, { r }));
           }
           if (now - run.unreachable_since > settings_.reconnect_timeout_s)
           {
             const std::string why = robotSays(r, reason) + " (still after " + param(settings_.reconnect_timeout_s) +
                                     ", ~reconnect_timeout)";
-            giveUp(r, why);
+            giveUp(r, why, cause::ROBOT_UNREACHABLE);
             dropRobot(run.plan_name, why);
             return Next::REPLAN;
           }
@@ -1388,14 +1477,14 @@ Executor::Next Executor::runStep(int t)
                                    "; waiting up to " + param(settings_.reconnect_timeout_s) +
                                    " for its driver to come back (~reconnect_timeout)";
         io_.log(LogLevel::WARN, settings_.team + ": " + detail);
-        publish(state::WAITING, t, barrier.busy(), detail);
+        publish(state::WAITING, t, barrier.busy(), detail, because(cause::SERVER_LOST, { r }));
         continue;
       }
       if (now - run.sent_at > settings_.step_timeout_s)
         late.push_back(r);
     }
     if (barrier.failed())
-      return giveUp(barrier.failedRobot(), barrier.failure());
+      return giveUp(barrier.failedRobot(), barrier.failure(), cause::TASK_FAILED);
     if (!late.empty())
     {
       const std::set<std::string> done_anyway = cancelRunning(barrier.busy());
@@ -1409,7 +1498,8 @@ Executor::Next Executor::runStep(int t)
       blocked_robots.insert(still.begin(), still.end());
       stepFailed(t, planned, ok, blocked_robots,
                  "step barrier: " + joined(still) + " not done within " + param(settings_.step_timeout_s) +
-                     " (~step_timeout)");
+                     " (~step_timeout)",
+                 because(cause::STEP_TIMEOUT, still));
       return Next::REPLAN;
     }
     if (!barrier.complete())
@@ -1470,12 +1560,15 @@ std::string Executor::checkPlan(const PlanData& plan, const StepSchedule& s, int
 bool Executor::replan(int t)
 {
   const std::string why = why_;
+  const Cause trigger = why_cause_;  // a fault it cannot replan around stays the failure's cause
   if (replans_ >= settings_.max_replans)
   {
-    fail(t, why + "; " +
-                (settings_.max_replans == 0
-                     ? std::string("replanning is off (~max_replans 0)")
-                     : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")"));
+    fail(t,
+         why + "; " +
+             (settings_.max_replans == 0
+                  ? std::string("replanning is off (~max_replans 0)")
+                  : "no replan left (~max_replans " + std::to_string(settings_.max_replans) + ")"),
+         trigger);
     return false;
   }
   ReplanRequest req;
@@ -1492,8 +1585,10 @@ bool Executor::replan(int t)
                 settings_.team + ": " + snap.robot + " has no action in the plan and no pose: left out of the replan");
         continue;
       }
-      fail(t, why + "; cannot replan: the cell of " + realName(snap.robot) +
-                  " is unknown (no executed move, no localisation)");
+      fail(t,
+           why + "; cannot replan: the cell of " + realName(snap.robot) +
+               " is unknown (no executed move, no localisation)",
+           trigger);
       return false;
     }
     tracker_.setCell(snap.robot, c);
@@ -1511,7 +1606,8 @@ bool Executor::replan(int t)
       req.extra_obstacles.push_back(c);
   publish(state::REPLANNING, t, {},
           "step " + std::to_string(t) + ": replanning (" + std::to_string(replans_ + 1) + "/" +
-              std::to_string(settings_.max_replans) + ") after " + why);
+              std::to_string(settings_.max_replans) + ") after " + why,
+          trigger);
   io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": asking for a new plan (" +
                               std::to_string(req.robots.size()) + " robot(s), " + std::to_string(req.done.size()) +
                               " stage(s) done, " + std::to_string(req.extra_obstacles.size()) + " extra obstacle(s))");
@@ -1521,8 +1617,8 @@ bool Executor::replan(int t)
   if (!reply.ok)
   {
     if (reply.planner_answered && settings_.recoord_timeout_s > 0)
-      return reportAndHold(t, why + "; replan failed: " + reply.error);
-    fail(t, why + "; replan failed: " + reply.error);
+      return reportAndHold(t, why + "; replan failed: " + reply.error, trigger);
+    fail(t, why + "; replan failed: " + reply.error, because(cause::REPLAN_FAILED, trigger.robots));
     return false;
   }
   const StepSchedule s(reply.plan.actions, reply.plan.makespan);
@@ -1533,7 +1629,7 @@ bool Executor::replan(int t)
     problem = checkPlan(reply.plan, s, t, commitments_);
   if (!problem.empty())
   {
-    fail(t, why + "; replanned plan rejected: " + problem);
+    fail(t, why + "; replanned plan rejected: " + problem, because(cause::PLAN_REJECTED, trigger.robots));
     return false;
   }
   ++replans_;
@@ -1568,7 +1664,7 @@ std::string Executor::adoptRecoordinated(const PlanData& p, int t, int from)
   return "";
 }
 
-bool Executor::reportAndHold(int t, const std::string& why)
+bool Executor::reportAndHold(int t, const std::string& why, const Cause& trigger)
 {
   // What the team can no longer keep: the borrows whose robot it gave up, else every commitment
   // still ahead.
@@ -1602,7 +1698,7 @@ bool Executor::reportAndHold(int t, const std::string& why)
     return false;
   if (!reply.accepted)
   {
-    fail(t, why + "; not re-coordinated: " + reply.error);
+    fail(t, why + "; not re-coordinated: " + reply.error, because(cause::RECOORDINATION_FAILED, trigger.robots));
     return false;
   }
   io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": reported to the mediator (" +
@@ -1635,7 +1731,8 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
   publish(state::WAITING, t, {},
           "step " + std::to_string(t) + ": holding the robots for the mediator's re-coordination (" +
               (reporter ? "reported: " : "") + why + "); up to " + param(settings_.recoord_timeout_s) +
-              " (~recoordination_timeout)");
+              " (~recoordination_timeout)",
+          because(cause::HOLD));
   long long before = before_hold ? *before_hold : recoordination_seen_;
   // A queued report: the re-coordination under way is another team's; this team's is the one
   // whose status serves it.
@@ -1651,7 +1748,8 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
     const MediatorStatus ms = io_.mediatorStatus();
     if (ms.is(mediator::ERROR))
     {
-      fail(t, "held for the mediator's re-coordination, which failed: " + ms.detail);
+      fail(t, "held for the mediator's re-coordination, which failed: " + ms.detail,
+           because(cause::RECOORDINATION_FAILED));
       return false;
     }
     if (ms.is(mediator::RECOORDINATING))
@@ -1686,8 +1784,10 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
         recoordination_seen_ = ms.stamp_ns;
         if (reporter)
         {
-          fail(t, "re-coordinated from step " + std::to_string(ms.from_step) +
-                      " but the mediator assigned this team no new plan");
+          fail(t,
+               "re-coordinated from step " + std::to_string(ms.from_step) +
+                   " but the mediator assigned this team no new plan",
+               because(cause::RECOORDINATION_FAILED));
           return false;
         }
         io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": re-coordinated from step " +
@@ -1706,7 +1806,8 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
         const std::string problem = adoptRecoordinated(*plan, t, ms.from_step);
         if (!problem.empty())
         {
-          fail(t, "the re-coordinated plan (from step " + std::to_string(ms.from_step) + ") is rejected: " + problem);
+          fail(t, "the re-coordinated plan (from step " + std::to_string(ms.from_step) + ") is rejected: " + problem,
+               because(cause::PLAN_REJECTED));
           return false;
         }
         return true;
@@ -1719,7 +1820,8 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
                " (~recoordination_timeout; mediator: " + (ms.state.empty() ? "no status" : ms.state) +
                (ms.is(mediator::RECOORDINATED) && ms.assigns(settings_.team) ? ", its plan for this team not received"
                                                                              : "") +
-               ")");
+               ")",
+           because(cause::RECOORDINATION_FAILED));
       return false;
     }
     io_.sleep(0.05);

@@ -356,6 +356,8 @@ public:
     m.step = s.step;
     m.makespan = s.makespan;
     m.busy_robots = s.busy;
+    m.cause = s.cause.kind;
+    m.robots = s.cause.robots;
     m.detail = s.detail;
     status_pub_.publish(m);
     if (s.step != last_step_)

@@ -237,6 +237,8 @@ std::string formatProgress(const ExecutorProgress& p)
   y << YAML::Key << "replans" << YAML::Value << p.replans;
   y << YAML::Key << "ended" << YAML::Value << YAML::DoubleQuoted << p.ended;
   y << YAML::Key << "end_detail" << YAML::Value << YAML::DoubleQuoted << p.end_detail;
+  y << YAML::Key << "end_cause" << YAML::Value << YAML::DoubleQuoted << p.end_cause;
+  y << YAML::Key << "end_robots" << YAML::Value << YAML::Flow << p.end_robots;
   y << YAML::Key << "plan" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "stamp_ns" << YAML::Value << p.plan.stamp_ns;
   y << YAML::Key << "assignment_ns" << YAML::Value << p.plan.assignment_ns;
@@ -351,6 +353,8 @@ std::string parseProgress(const std::string& text, const std::string& where, Exe
     p.replans = r.get<int>(root, "replans", "");
     p.ended = r.get<std::string>(root, "ended", "");
     p.end_detail = r.get<std::string>(root, "end_detail", "");
+    p.end_cause = r.get<std::string>(root, "end_cause", "");
+    p.end_robots = r.get<std::vector<std::string>>(root, "end_robots", "");
     const YAML::Node plan = r.need(root, "plan", "");
     p.plan.stamp_ns = r.get<long long>(plan, "stamp_ns", "plan.");
     p.plan.assignment_ns = r.get<long long>(plan, "assignment_ns", "plan.");

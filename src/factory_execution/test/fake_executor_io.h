@@ -143,6 +143,14 @@ public:
         return true;
     return false;
   }
+  // A status in `state` with this cause and exactly these robots was published.
+  bool sawCause(const std::string& state, const char* kind, const std::vector<std::string>& robots) const
+  {
+    for (const auto& st : statuses)
+      if (st.state == state && st.cause.kind == kind && st.cause.robots == robots)
+        return true;
+    return false;
+  }
   // Time of the first status whose detail contains `text`; -1 if none.
   double firstDetail(const std::string& text) const
   {

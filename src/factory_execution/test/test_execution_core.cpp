@@ -437,15 +437,18 @@ TEST(ExecutorProgress, TheHoldRoundTrips)
   EXPECT_EQ(back.hold.mediator_status_ns, p.hold.mediator_status_ns);
 }
 
-// A store of the release before the typed mediator status (version 1: the hold kept the status
-// sentence) is refused with one line naming the versions.
+// A store of an earlier release (version 1: the hold kept the status sentence; 2: no end cause)
+// is refused with one line naming the versions.
 TEST(ExecutorProgress, AStoreOfTheFormerVersionIsRefused)
 {
-  ExecutorProgress p = sampleProgress();
-  p.version = 1;
-  ExecutorProgress back;
-  const std::string error = parseProgress(formatProgress(p), "store", back);
-  EXPECT_EQ(error, "store: version 1 is not 2 (written by another release)");
+  for (int version : { 1, 2 })
+  {
+    ExecutorProgress p = sampleProgress();
+    p.version = version;
+    ExecutorProgress back;
+    const std::string error = parseProgress(formatProgress(p), "store", back);
+    EXPECT_EQ(error, "store: version " + std::to_string(version) + " is not 3 (written by another release)");
+  }
 }
 
 TEST(ExecutorProgress, EveryTruncationIsRefusedWithOneLine)

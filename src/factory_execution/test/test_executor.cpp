@@ -254,6 +254,9 @@ TEST_F(ExecutorTest, RejectsAnInvalidPlan)
   expectOneLineFailure(out, 0);
   EXPECT_TRUE(contains(io->last().detail, "step 0: plan rejected: step 0 w1: two actions in one step"))
       << io->last().detail;
+  EXPECT_EQ(io->last().cause.kind, cause::PLAN_REJECTED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{}));
+  EXPECT_EQ(out.cause.kind, cause::PLAN_REJECTED);
   EXPECT_TRUE(io->robot("w1").sent.empty());
 }
 
@@ -308,6 +311,9 @@ TEST_F(ExecutorTest, MediatorErrorMeansNotStarted)
   const RunOutcome out = run();
   expectOneLineFailure(out, 0);
   EXPECT_TRUE(contains(io->last().detail, "not started: mediator reports error: team2 cannot plan"));
+  EXPECT_EQ(io->last().cause.kind, cause::NOT_STARTED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{}));
+  EXPECT_EQ(out.cause.kind, cause::NOT_STARTED);
   EXPECT_TRUE(io->robot("w1").sent.empty());
 }
 
@@ -331,6 +337,9 @@ TEST_F(ExecutorTest, AMissingDriverAtTheStartIsReportedAfterServerTimeout)
   EXPECT_TRUE(contains(io->last().detail, "w1: action server /w1/execute not available after 5 s (~server_timeout); "
                                           "is its driver running?"))
       << io->last().detail;
+  EXPECT_EQ(io->last().cause.kind, cause::SERVER_LOST);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "w1" }));
+  EXPECT_EQ(out.cause.kind, cause::SERVER_LOST);
 }
 
 // ---------------------------------------------------------------- task failures and replans
@@ -361,6 +370,8 @@ TEST_F(ExecutorTest, TaskAbortReplansFromTheTrackedState)
   EXPECT_GE(io->robot("w2").cancels, 1);
   EXPECT_TRUE(io->sawState(state::REPLANNING));
   EXPECT_GE(io->firstDetail("step 1: replanning (1/2) after w1: cell (9,9) is outside the workspace"), 0.0);
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::TASK_FAILED, { "w1" }));
+  EXPECT_EQ(io->last().cause.kind, cause::NONE);  // done
   EXPECT_TRUE(
       contains(io->last().detail, "after 1 replan(s); replanned at step 1 (w1: cell (9,9) is outside the workspace)"))
       << io->last().detail;
@@ -405,6 +416,7 @@ TEST_F(ExecutorTest, ATaskWhoseDriverCannotReachItsRobotIsTriedAgain)
   EXPECT_EQ(run().state, "done") << io->last().detail;
   EXPECT_TRUE(io->replans.empty());
   EXPECT_GE(io->firstDetail("step 0: w1: no odom from the youBot yet; trying its move to (2,1) again every 1 s"), 0.0);
+  EXPECT_TRUE(io->sawCause(state::WAITING, cause::ROBOT_UNREACHABLE, { "w1" }));
   EXPECT_LT(io->firstDetail("w1: w1:"), 0.0);
   EXPECT_EQ(actions(io->robot("w1")),
             (std::vector<std::string>{ "0:move to (2,1)", "0:move to (2,1)", "0:move to (2,1)", "1:move to (3,1)" }));
@@ -425,6 +437,7 @@ TEST_F(ExecutorTest, ARobotItsDriverNeverReachesLeavesThePlan)
   EXPECT_FALSE(hasCell(io->replans[0].extra_obstacles, 2, 1));  // its target is not blocked
   EXPECT_TRUE(contains(io->last().detail, "w1: NXT link lost: no reply (still after 5 s, ~reconnect_timeout)"))
       << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::ROBOT_UNREACHABLE, { "w1" }));
 }
 
 TEST_F(ExecutorTest, ReplanFailureEndsTheRunWithOneLine)
@@ -442,6 +455,9 @@ TEST_F(ExecutorTest, ReplanFailureEndsTheRunWithOneLine)
   EXPECT_TRUE(contains(io->last().detail, "step 1: w1: STALLED: no progress for 2.0 s; replan failed: team1: no plan "
                                           "within 12 steps under the commitments ("))
       << io->last().detail;
+  EXPECT_EQ(io->last().cause.kind, cause::REPLAN_FAILED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "w1" }));
+  EXPECT_EQ(out.cause.kind, cause::REPLAN_FAILED);
 }
 
 TEST_F(ExecutorTest, NoReplanServiceEndsTheRun)
@@ -464,6 +480,10 @@ TEST_F(ExecutorTest, ReplanningOffFailsAtOnce)
   const RunOutcome out = run();
   expectOneLineFailure(out, 0);
   EXPECT_TRUE(contains(io->last().detail, "w1: blocked; replanning is off (~max_replans 0)"));
+  // a fault it cannot replan around stays the failure's cause
+  EXPECT_EQ(io->last().cause.kind, cause::TASK_FAILED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "w1" }));
+  EXPECT_EQ(out.cause.kind, cause::TASK_FAILED);
   EXPECT_TRUE(io->replans.empty());
 }
 
@@ -481,6 +501,7 @@ TEST_F(ExecutorTest, StepTimeoutCancelsAndReplans)
   EXPECT_GE(io->robot("w1").cancels, 1);
   EXPECT_TRUE(contains(io->last().detail, "step barrier: w1 not done within 10 s (~step_timeout)"))
       << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::STEP_TIMEOUT, { "w1" }));
   EXPECT_LT(io->clock(), 20.0);
 }
 
@@ -518,6 +539,9 @@ TEST_F(ExecutorTest, ASecondFailureWithNoReplanLeftFails)
   const RunOutcome out = run();
   expectOneLineFailure(out, 2);
   EXPECT_TRUE(contains(io->last().detail, "step 2: w1: second; no replan left (~max_replans 1)")) << io->last().detail;
+  EXPECT_EQ(io->last().cause.kind, cause::TASK_FAILED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "w1" }));
+  EXPECT_EQ(out.cause.kind, cause::TASK_FAILED);
   EXPECT_EQ(io->replans.size(), 1u);
 }
 
@@ -671,6 +695,7 @@ TEST_F(ExecutorTest, ADeviationReplansFromWhereTheRobotIs)
   EXPECT_TRUE(contains(io->last().detail, "deviation: w1 is 0.30 m from the centre of (2,1) (tolerance 0.25 m = 0.5 "
                                           "cell), in (3,1)"))
       << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::DEVIATION, { "w1" }));
 }
 
 TEST_F(ExecutorTest, WithinHalfACellIsNoDeviation)
@@ -699,6 +724,7 @@ TEST_F(ExecutorTest, AnIdleRobotPushedOffItsCellIsADeviation)
   ASSERT_EQ(io->replans.size(), 1u);
   EXPECT_EQ(inRequest(io->replans[0], "w2")->cell, makeCell(4, 1));
   EXPECT_TRUE(contains(io->last().detail, "deviation: w2 is 0.50 m from the centre of (5,1)")) << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::DEVIATION, { "w2" }));
 }
 
 TEST_F(ExecutorTest, ARobotNotSeenForPoseTimeoutIsLostAndLeftOut)
@@ -717,6 +743,7 @@ TEST_F(ExecutorTest, ARobotNotSeenForPoseTimeoutIsLostAndLeftOut)
   EXPECT_TRUE(hasCell(r.extra_obstacles, 5, 1));  // it is still somewhere there
   EXPECT_TRUE(contains(io->last().detail, "robot lost: w2 not seen for 3.")) << io->last().detail;
   EXPECT_TRUE(contains(io->last().detail, "(~pose_timeout 3 s); last on (5,1)")) << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::ROBOT_LOST, { "w2" }));
 }
 
 TEST_F(ExecutorTest, APoseSourceSilentForAWhileIsWaitedForAndNoRobotIsLost)
@@ -733,6 +760,7 @@ TEST_F(ExecutorTest, APoseSourceSilentForAWhileIsWaitedForAndNoRobotIsLost)
   EXPECT_TRUE(io->replans.empty()) << "robots called lost while only their pose source was gone";
   EXPECT_TRUE(io->logged(LogLevel::WARN, "the pose source is silent"));
   EXPECT_TRUE(io->logged(LogLevel::INFO, "robot poses back after"));
+  EXPECT_TRUE(io->sawCause(state::WAITING, cause::POSE_SOURCE_SILENT, {}));
 }
 
 TEST_F(ExecutorTest, APoseSourceThatStaysSilentMeansTheRobotsAreLostAfterReconnectTimeout)
@@ -745,6 +773,11 @@ TEST_F(ExecutorTest, APoseSourceThatStaysSilentMeansTheRobotsAreLostAfterReconne
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "failed");
   EXPECT_TRUE(contains(io->last().detail, "robot lost: w1 not seen for 1")) << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::ROBOT_LOST, { "w1" }));
+  // no replan service here: the replan of the lost robot fails
+  EXPECT_EQ(io->last().cause.kind, cause::REPLAN_FAILED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "w1" }));
+  EXPECT_EQ(out.cause.kind, cause::REPLAN_FAILED);
   EXPECT_GE(io->firstDetail("robot lost"), io->firstDetail("the pose source is silent") + 10.0);
 }
 
@@ -817,6 +850,8 @@ TEST_F(ExecutorTest, ABorrowedRobotThatNeverArrivesIsReplannedWithout)
   const RunOutcome out = run();
   EXPECT_EQ(out.state, "done") << io->last().detail;
   EXPECT_GE(io->firstDetail("waiting for borrowed:wet_worker:1 to arrive"), 0.0);
+  EXPECT_TRUE(io->sawCause(state::WAITING, cause::ARRIVAL, { "borrowed:wet_worker:1" }));
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::ARRIVAL_TIMEOUT, { "borrowed:wet_worker:1" }));
   ASSERT_EQ(io->replans.size(), 1u);
   EXPECT_EQ(io->replans[0].from_step, 2);
   EXPECT_EQ(inRequest(io->replans[0], "borrowed:wet_worker:1"), nullptr);
@@ -840,6 +875,9 @@ TEST_F(ExecutorTest, AnUnexpectedArrivalFailsClearly)
   const RunOutcome out = run();
   expectOneLineFailure(out, 1);
   EXPECT_TRUE(contains(io->last().detail, "x9 arrived as borrowed:wet_worker:3, which the plan does not use"));
+  EXPECT_EQ(io->last().cause.kind, cause::UNEXPECTED_ARRIVAL);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "x9" }));
+  EXPECT_EQ(out.cause.kind, cause::UNEXPECTED_ARRIVAL);
 }
 
 TEST_F(ExecutorTest, ALendIsPublishedAndTheRobotLeavesTheTeam)
@@ -879,6 +917,8 @@ TEST_F(ExecutorTest, AVanishedServerIsSeenInSecondsAndTheTaskReissuedWhenItIsBac
   ASSERT_GE(seen, 0.0);
   EXPECT_LE(seen - killed_at, s.server_lost_s + 0.1) << "a dead driver must cost seconds, not the step timeout";
   EXPECT_GE(io->firstDetail("move to (3,1) re-issued after its action server came back"), killed_at + 8.0);
+  EXPECT_TRUE(io->sawCause(state::WAITING, cause::SERVER_LOST, { "w1" }));
+  EXPECT_TRUE(io->sawCause(state::RUNNING, cause::SERVER_LOST, { "w1" }));
   EXPECT_EQ(actions(io->robot("w1")),
             (std::vector<std::string>{ "0:move to (2,1)", "1:move to (3,1)", "1:move to (3,1)", "2:move to (4,1)" }));
   EXPECT_TRUE(io->replans.empty());
@@ -919,6 +959,7 @@ TEST_F(ExecutorTest, AServerThatStaysAwayIsReplannedWithoutItsRobot)
   EXPECT_TRUE(contains(io->last().detail, "w1: action server /w1/execute lost during its move to (3,1) and not back "
                                           "within 30 s (~reconnect_timeout)"))
       << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::SERVER_LOST, { "w1" }));
 }
 
 TEST_F(ExecutorTest, AReplanThatStillUsesADeadRobotIsRejected)
@@ -934,6 +975,9 @@ TEST_F(ExecutorTest, AReplanThatStillUsesADeadRobotIsRejected)
   expectOneLineFailure(out, 0);
   EXPECT_TRUE(contains(io->last().detail, "replanned plan rejected: it uses w1, which left the team's plan"))
       << io->last().detail;
+  EXPECT_EQ(io->last().cause.kind, cause::PLAN_REJECTED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "w1" }));
+  EXPECT_EQ(out.cause.kind, cause::PLAN_REJECTED);
 }
 
 TEST_F(ExecutorTest, ARestartedDriverWithTheRobotOffItsPathIsReplanned)
@@ -956,6 +1000,7 @@ TEST_F(ExecutorTest, ARestartedDriverWithTheRobotOffItsPathIsReplanned)
   EXPECT_TRUE(contains(io->last().detail, "w1: its driver restarted during its move to (2,1) and the robot is on "
                                           "(1,2), off its path (1,1)->(2,1)"))
       << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::DEVIATION, { "w1" }));
 }
 
 TEST_F(ExecutorTest, ASilentServerIsLostToo)
@@ -1031,6 +1076,7 @@ TEST_F(ObstacleTest, AnObstacleOnTheRemainingPlanStopsTheTeamAtTheNextBoundaryAn
   EXPECT_TRUE(
       contains(io->last().detail, "replanned at step 1 (obstacle at (4,1) on the plan: w1 enters (4,1) at step 2)"))
       << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::OBSTACLE, { "w1" }));
   for (const auto& t : io->robot("w1").sent)
     EXPECT_FALSE(t.action == "move" && t.to == makeCell(4, 1)) << "w1 was sent into the obstacle";
 }
@@ -1080,6 +1126,9 @@ TEST_F(ObstacleTest, WhenNoPlanKeepsTheCommitmentsTheStatusSaysWhy)
   EXPECT_TRUE(contains(io->last().detail, "step 1: obstacle at (4,1) on the plan: w1 enters (4,1) at step 2; replan "
                                           "failed: team1: no plan within 12 steps under the commitments"))
       << io->last().detail;
+  EXPECT_EQ(io->last().cause.kind, cause::REPLAN_FAILED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "w1" }));
+  EXPECT_EQ(out.cause.kind, cause::REPLAN_FAILED);
 }
 
 TEST_F(ObstacleTest, AReplannedPlanThatEntersTheObstacleIsRejected)
@@ -1302,6 +1351,7 @@ TEST_F(RestartTest, RobotsNotWhereTheStoreHasThemMeanAReplanFromThere)
   EXPECT_TRUE(
       contains(io->last().detail, "w1 is on (2,3), the tracked state has (2,1) (its move of step 1 goes to (3,1))"))
       << io->last().detail;
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::RESTART_MISMATCH, { "w1" }));
 }
 
 TEST_F(RestartTest, ATruncatedOrDamagedStoreFailsClearlyAndRunsNothing)
@@ -1343,6 +1393,9 @@ TEST_F(RestartTest, AnUnreadableStoreFailsClearly)
   EXPECT_TRUE(io->robot("w1").sent.empty());
   EXPECT_TRUE(contains(io->last().detail, "its run store cannot be read: /r/team1_executor.yaml: unreadable state"))
       << io->last().detail;
+  EXPECT_EQ(io->last().cause.kind, cause::RUN_STORE);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{}));
+  EXPECT_EQ(out.cause.kind, cause::RUN_STORE);
 }
 
 TEST_F(RestartTest, TheProgressOfAnotherRunIsNeverResumed)
@@ -1374,6 +1427,26 @@ TEST_F(RestartTest, ARestartAfterTheEndReportsTheEndAgainAndRunsNothing)
   EXPECT_EQ(io->last().state, state::DONE);
   EXPECT_EQ(io->last().detail, detail);
   EXPECT_EQ(io->robot("w1").sent.size(), 2u);
+}
+
+// A failed run restarted says the same failure again: its cause and robots too (run store).
+TEST_F(RestartTest, ARestartAfterAFailureReportsItsCauseAgain)
+{
+  s.max_replans = 0;
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").script = { fails("w1: blocked") };
+  const PlanData p = stamped(plan(2, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1) }), 100);
+  io->offerPlan(p);
+  ASSERT_EQ(run().state, "failed");
+  io->statuses.clear();
+  io->offerPlan(p);
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "failed");
+  EXPECT_EQ(io->last().state, state::FAILED);
+  EXPECT_EQ(io->last().cause.kind, cause::TASK_FAILED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "w1" }));
+  EXPECT_EQ(out.cause.kind, cause::TASK_FAILED);
+  EXPECT_EQ(io->robot("w1").sent.size(), 1u);
 }
 
 TEST_F(RestartTest, AStoreThatCannotBeWrittenIsLoggedOnceAndTheRunGoesOn)
@@ -1442,6 +1515,11 @@ TEST_F(ExecutorTest, ABorrowedRobotThatNeverArrivesIsNamedByTheLendersRelayedTra
                                           "within 20 s"))
       << io->last().detail;
   EXPECT_TRUE(io->logged(LogLevel::INFO, "iw3 of team2 is on its way as borrowed:wet_worker:1"));
+  // the real robot the lender released, not the borrowed name
+  EXPECT_TRUE(io->sawCause(state::REPLANNING, cause::ARRIVAL_TIMEOUT, { "iw3" }));
+  EXPECT_EQ(io->last().cause.kind, cause::REPLAN_FAILED);
+  EXPECT_EQ(io->last().cause.robots, (std::vector<std::string>{ "iw3" }));
+  EXPECT_EQ(out.cause.kind, cause::REPLAN_FAILED);
 }
 
 // ---------------------------------------------------------------- shutdown
@@ -1519,6 +1597,7 @@ TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinated
   // held, not failed, for the re-coordination
   EXPECT_FALSE(io->sawState("failed"));
   EXPECT_GE(io->firstDetail("step 2: holding the robots for the mediator's re-coordination (reported: "), 0.0);
+  EXPECT_TRUE(io->sawCause(state::WAITING, cause::HOLD, {}));
   EXPECT_GE(io->firstDetail("(~recoordination_timeout)"), 0.0);
   // the new plan (new commitments, the borrowed name of the robot given up reused) ran to its end
   EXPECT_EQ(out.step, 9);
@@ -1608,6 +1687,7 @@ TEST_F(ExecutorTest, AHoldForTheMediatorIsBounded)
   const RunOutcome out = run();
   expectOneLineFailure(out, 1);
   EXPECT_TRUE(contains(out.detail, "no re-coordination within 40 s (~recoordination_timeout")) << out.detail;
+  EXPECT_EQ(out.cause.kind, cause::RECOORDINATION_FAILED);
   EXPECT_GE(io->clock() - reported_at, 40.0);
   EXPECT_LT(io->clock() - reported_at, 45.0);
 }
@@ -1645,6 +1725,9 @@ TEST_F(ExecutorTest, ARefusedReportOrAFailedRecoordinationFailsTheTeam)
     };
     const RunOutcome out = run();
     expectOneLineFailure(out, 1);
+    // the robot given up is the one the refused report concerns; a lost replan call is the replan's failure
+    EXPECT_EQ(out.cause.kind, variant == 2 ? cause::REPLAN_FAILED : cause::RECOORDINATION_FAILED) << variant;
+    EXPECT_EQ(io->last().cause.kind, out.cause.kind);
     if (variant == 0)
       EXPECT_TRUE(contains(out.detail, "; not re-coordinated: a re-coordination is under way")) << out.detail;
     else if (variant == 1)

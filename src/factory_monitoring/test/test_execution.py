@@ -47,9 +47,10 @@ def plan_msg(team, makespan, actions):
                 cost_values=[float(len(actions))])
 
 
-def status(team, state, step, makespan=3, detail="", busy=()):
+def status(team, state, step, makespan=3, detail="", busy=(), cause="none", robots=()):
     return ExecutionStatus(team=team, state=state, step=step, makespan=makespan,
-                           busy_robots=list(busy), detail=detail)
+                           busy_robots=list(busy), detail=detail, cause=cause,
+                           robots=list(robots))
 
 
 def tf(parent, child, x, y, yaw=0.0):
@@ -130,7 +131,8 @@ def test_a_replanned_step_runs_again_with_the_new_plan_and_keeps_its_cause(tmp_p
         (10.0, "/solo/execution/status", status("solo", "running", 0)),
         (12.0, "/solo/execution/status", status("solo", "running", 1)),
         (13.0, "/solo/execution/status",
-         status("solo", "replanning", 1, detail="step 1: w1: no progress for 2.0 s")),
+         status("solo", "replanning", 1, detail="step 1: w1: no progress for 2.0 s",
+                cause=ExecutionStatus.TASK_FAILED, robots=["w1"])),
         (13.5, "/solo/plan", plan_msg("solo", 4, replanned)),
         (14.0, "/solo/execution/status", status("solo", "running", 1, makespan=4)),
         (15.0, "/solo/execution/status", status("solo", "running", 2, makespan=4)),
@@ -144,12 +146,13 @@ def test_a_replanned_step_runs_again_with_the_new_plan_and_keeps_its_cause(tmp_p
     first, again = [b for b in solo.executed if b.step == 1]
     assert (first.action, first.outcome) == ("move", "failed")     # the failure names w1
     assert (again.action, again.label, again.outcome) == ("change_tool", "none", "ok")
-    assert [(r.step, r.cause) for r in solo.replans] == [(1, "step 1: w1: no progress for 2.0 s")]
+    assert [(r.step, r.cause, r.robots, r.detail) for r in solo.replans] == [
+        (1, "task_failed", ["w1"], "step 1: w1: no progress for 2.0 s")]
     assert (solo.planned_makespan, solo.final_makespan, solo.steps_done) == (3, 4, 4)
     text = summary(report, report.global_plan)
     assert "solo: planned makespan 3 (3.0 s); executed 4 step(s) in 9.0 s, final plan " \
            "makespan 4, done; 1 replan(s)" in text
-    assert "  solo at 13.0 s, step 1: step 1: w1: no progress for 2.0 s" in text
+    assert "  solo at 13.0 s, step 1: [task_failed: w1] step 1: w1: no progress for 2.0 s" in text
 
 
 def test_a_replan_from_the_next_step_keeps_the_step_in_flight_executed(tmp_path):
@@ -183,17 +186,34 @@ def test_an_aborted_run_ends_its_last_step_at_the_bag_end_and_says_so(tmp_path):
 def test_a_failed_step_is_a_fault_and_the_other_robots_of_it_are_cancelled(tmp_path):
     actions = [{"t": 0, "robot": "w1", "action": "move", "to": [2, 1]},
                {"t": 0, "robot": "w2", "action": "move", "to": [3, 1]}]
+    # the detail names w1 too (e.g. a driver's line): the status's robots decide, not the words
     report = read_bag(write(str(tmp_path / "f.bag"), [
         (0.0, "/solo/plan", plan_msg("solo", 1, actions)),
         (2.0, "/solo/execution/status", status("solo", "running", 0, makespan=1)),
         (3.0, "/solo/execution/status",
-         status("solo", "failed", 0, makespan=1, detail="step 0: w2: STALLED: no progress"))]))
+         status("solo", "failed", 0, makespan=1, detail="step 0: w1 blocks w2: STALLED",
+                cause=ExecutionStatus.TASK_FAILED, robots=["w2"]))]))
     solo = team_executions(report)[0]["solo"]
     assert [(r.step, r.outcome, r.end_s) for r in solo.runs] == [(0, "failed", 3.0)]
     assert {b.robot: b.outcome for b in solo.executed} == {"w1": "cancelled", "w2": "failed"}
-    assert solo.failures == [(3.0, 0, "step 0: w2: STALLED: no progress")]
-    assert "  solo failed at 3.0 s, step 0: step 0: w2: STALLED: no progress" in \
+    assert [(f.time_s, f.step, f.cause, f.robots) for f in solo.failures] == [
+        (3.0, 0, "task_failed", ["w2"])]
+    assert "  solo failed at 3.0 s, step 0: [task_failed: w2] step 0: w1 blocks w2: STALLED" in \
         summary(report, {"makespan": 1, "teams": {"solo": {"makespan": 1, "actions": actions}}})
+
+
+def test_a_failure_without_robots_fails_every_action_of_its_step(tmp_path):
+    # a cause that names no robot (or a bag of a release before the field): nobody cancelled
+    actions = [{"t": 0, "robot": "w1", "action": "move", "to": [2, 1]},
+               {"t": 0, "robot": "w2", "action": "move", "to": [3, 1]}]
+    report = read_bag(write(str(tmp_path / "g.bag"), [
+        (0.0, "/solo/plan", plan_msg("solo", 1, actions)),
+        (2.0, "/solo/execution/status", status("solo", "running", 0, makespan=1)),
+        (3.0, "/solo/execution/status",
+         status("solo", "failed", 0, makespan=1, detail="step 0: w2: replan failed",
+                cause=ExecutionStatus.REPLAN_FAILED))]))
+    solo = team_executions(report)[0]["solo"]
+    assert {b.robot: b.outcome for b in solo.executed} == {"w1": "failed", "w2": "failed"}
 
 
 # Two teams: lender lends w2 at its step 1; borrower uses it as borrowed:wet_worker:1 from step 2.

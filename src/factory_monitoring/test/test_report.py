@@ -10,9 +10,10 @@ import pytest
 import rosbag
 from std_msgs.msg import String
 
-from factory_msgs.msg import Cell, ExecutionStatus, ObstacleGrid, Plan, TimedAction
+from factory_msgs.msg import Cell, ExecutionStatus, ObstacleGrid, Plan, RunVerdict, TimedAction
 from factory_monitoring.report import (ReportError, ThrottledProgress, read_bag, require_plan,
                                        summary, write_report)
+from factory_monitoring.watchdog import COMPLETED
 from factory_planning.scenario import parse_scenario_text
 from factory_planning.validator import validate_plan
 
@@ -415,8 +416,24 @@ def status(team, state, step, makespan=12, detail=""):
     return ExecutionStatus(team=team, state=state, step=step, makespan=makespan, detail=detail)
 
 
+def verdict(state, detail, cause="none", **fields):
+    return RunVerdict(state=state, detail=detail, cause=cause, **fields)
+
+
 @pytest.mark.parametrize("extra, expected", [
-    # the watchdog's verdict, whatever the statuses say
+    # the watchdog's verdict, whatever the statuses say (its state decides, not its words)
+    ([(4.0, "/team1/execution/status", status("team1", "running", 3)),
+      (5.0, "/factory/run", verdict(RunVerdict.RUNNING, "teams team1, team2")),
+      (9.0, "/factory/run", verdict(RunVerdict.STOPPED, "no progress of any team for 60 s",
+                                    RunVerdict.STALL))],
+     "run: stopped by watchdog: no progress of any team for 60 s (at 9.0 s of the bag)"),
+    ([(4.0, "/factory/run", verdict(RunVerdict.FATAL, "team team1 failed at step 3",
+                                    RunVerdict.TEAM_FAILED, team="team1", step=3,
+                                    execution_cause="robot_lost", robots=["w1"])),
+      (4.5, "/team1/execution/status", status("team1", "done", 12)),
+      (4.6, "/team2/execution/status", status("team2", "done", 12))],
+     "run: fatal fault: team team1 failed at step 3 (at 4.0 s of the bag)"),
+    # an old bag's String verdicts
     ([(4.0, "/team1/execution/status", status("team1", "running", 3)),
       (5.0, "/factory/run", String(data="running: teams team1, team2")),
       (9.0, "/factory/run", String(data="stopped by watchdog: no progress of any team for 60 s"))],
@@ -529,4 +546,8 @@ def test_an_old_bag_with_string_statuses_still_reports():
     assert not report.mediator_failed
     assert require_plan(report)["makespan"] == 5
     assert set(report.team_plans) == {"busy", "idle"}
-    assert any(text.startswith("completed:") for _, text in report.run_states)
+    assert [v.kind for _, v in report.run_states if v.ended] == [COMPLETED]
+    # its execution statuses have no cause and no robots: read by presence
+    statuses = [s for records in report.statuses.values() for s in records]
+    assert statuses and all((s.cause, s.robots) == ("", []) for s in statuses)
+    assert summary(report, require_plan(report)).splitlines()[2].startswith("run: completed: ")

@@ -1,8 +1,12 @@
 """factory_monitoring.watchdog: how a run ends, decided from statuses on a fake clock (no ROS)."""
 import pytest
 
+from factory_msgs.msg import RunVerdict
+from std_msgs.msg import String
+
+from factory_monitoring import watchdog
 from factory_monitoring.watchdog import (ABORTED, COMPLETED, FATAL, STOPPED, RunWatchdog,
-                                         WatchdogSettings, parse_run_status)
+                                         WatchdogSettings, parse_run_status, verdict_fields)
 
 TEAMS = ("team1", "team2")
 
@@ -41,6 +45,7 @@ def test_no_progress_for_the_stall_timeout_stops_and_names_the_gone_node():
     assert "no progress of any team for 60 s" in end.what
     assert "last progress: team1: running at step 3" in end.what
     assert "/team1/executor (gone for 50 s)" in end.what
+    assert (end.cause, end.gone_nodes) == (watchdog.STALL, ("/team1/executor",))
     assert "team1 running at step 3/12" in end.what
 
 
@@ -55,10 +60,14 @@ def test_a_respawned_node_is_not_gone_and_transfers_are_progress():
 
 def test_a_failed_team_that_stays_failed_is_a_fatal_fault():
     w = coordinated()
-    w.on_team_status("team1", "failed", 4, 12, "step 4: w1: STALLED; no replan left", 150.0)
+    w.on_team_status("team1", "failed", 4, 12, "step 4: w1: STALLED; no replan left", 150.0,
+                     "task_failed", ["w1"])
     assert w.check(159.0, TEAMS) is None
     end = w.check(160.0, TEAMS)
     assert end.kind == FATAL
+    # the team, its step, its cause and robots as fields, from the status's fields
+    assert (end.cause, end.team, end.step, end.execution_cause, end.robots) == (
+        watchdog.TEAM_FAILED, "team1", 4, "task_failed", ("w1",))
     assert end.what.startswith("team team1 failed at step 4 50.0 s into the run")
     assert end.what.endswith("step 4: w1: STALLED; no replan left")
 
@@ -75,6 +84,7 @@ def test_a_mediator_error_is_a_fatal_fault_and_the_first_verdict_stays():
     w.on_mediator_status("error", "error: team busy does not answer", 5.0)
     end = w.check(5.0, TEAMS)
     assert end.kind == FATAL and "team busy does not answer" in end.what
+    assert end.cause == watchdog.MEDIATOR_ERROR and end.team == ""
     assert w.abort(6.0, "SIGINT") is end
 
 
@@ -106,7 +116,7 @@ def test_coordination_that_never_ends_is_stopped():
 def test_abort_says_where_the_teams_were():
     w = coordinated()
     end = w.abort(140.0, "the launch was stopped (SIGINT, Ctrl-C)")
-    assert end.kind == ABORTED
+    assert (end.kind, end.cause) == (ABORTED, watchdog.SIGINT)
     assert end.text().startswith("aborted by SIGINT: the launch was stopped (SIGINT, Ctrl-C) "
                                  "40.0 s into the run; team1 running at step 0/12")
 
@@ -115,6 +125,28 @@ def test_abort_says_where_the_teams_were():
 def test_settings_are_checked(bad):
     with pytest.raises(ValueError, match="stall_timeout_s"):
         RunWatchdog(WatchdogSettings(stall_timeout_s=bad), started_at=0.0)
+
+
+def test_the_constants_are_the_messages():
+    assert (watchdog.RUNNING, COMPLETED, STOPPED, FATAL, ABORTED) == (
+        RunVerdict.RUNNING, RunVerdict.COMPLETED, RunVerdict.STOPPED, RunVerdict.FATAL,
+        RunVerdict.ABORTED)
+    assert (watchdog.NONE, watchdog.STALL, watchdog.COORDINATION_TIMEOUT, watchdog.MEDIATOR_ERROR,
+            watchdog.TEAM_FAILED, watchdog.SIGINT) == (
+        RunVerdict.NONE, RunVerdict.STALL, RunVerdict.COORDINATION_TIMEOUT,
+        RunVerdict.MEDIATOR_ERROR, RunVerdict.TEAM_FAILED, RunVerdict.SIGINT)
+
+
+def test_a_verdict_is_read_by_its_fields_and_an_old_string_by_its_words():
+    msg = RunVerdict(state=RunVerdict.FATAL, cause=RunVerdict.TEAM_FAILED, team="team1", step=4,
+                     execution_cause="robot_lost", robots=["w1"], detail="completed: not really")
+    end = verdict_fields(msg)
+    assert (end.kind, end.cause, end.team, end.step, end.robots) == (
+        FATAL, watchdog.TEAM_FAILED, "team1", 4, ("w1",))
+    assert end.ended and end.text() == "fatal fault: completed: not really"
+    old = verdict_fields(String(data="stopped by watchdog: no progress"))
+    assert (old.kind, old.what, old.cause, old.ended) == (STOPPED, "no progress", "none", True)
+    assert not verdict_fields(String(data="running: teams a, b")).ended
 
 
 def test_run_status_text_round_trips():

@@ -174,6 +174,38 @@ extern const char* const RECOORDINATED;
 extern const char* const ERROR;
 }  // namespace mediator
 
+// Why the executor is in its state (factory_msgs/ExecutionStatus cause; the .msg says when
+// each is used). Readers act on it and on the robots concerned, never on `detail`.
+namespace cause
+{
+extern const char* const NONE;
+extern const char* const TASK_FAILED;
+extern const char* const STEP_TIMEOUT;
+extern const char* const DEVIATION;
+extern const char* const ROBOT_LOST;
+extern const char* const SERVER_LOST;
+extern const char* const ROBOT_UNREACHABLE;
+extern const char* const POSE_SOURCE_SILENT;
+extern const char* const ARRIVAL;
+extern const char* const ARRIVAL_TIMEOUT;
+extern const char* const UNEXPECTED_ARRIVAL;
+extern const char* const OBSTACLE;
+extern const char* const RESTART_MISMATCH;
+extern const char* const REPLAN_FAILED;
+extern const char* const PLAN_REJECTED;
+extern const char* const HOLD;
+extern const char* const RECOORDINATION_FAILED;
+extern const char* const NOT_STARTED;
+extern const char* const RUN_STORE;
+}  // namespace cause
+
+// A cause with the robots it concerns (real names).
+struct Cause
+{
+  std::string kind = cause::NONE;
+  std::vector<std::string> robots;
+};
+
 struct MediatorStatus
 {
   std::string state;                  // one of mediator::…; empty: none received yet
@@ -200,6 +232,7 @@ struct StatusReport
   int step = 0;
   int makespan = 0;
   std::vector<std::string> busy;  // robots (real names) whose task of this step runs
+  Cause cause;                    // why it is in this state (cause::NONE: nothing wrong)
   std::string detail;
 };
 
@@ -279,6 +312,7 @@ struct RunOutcome
 {
   std::string state;  // done | failed | stopped (shutdown)
   int step = 0;
+  Cause cause;  // failed: why
   std::string detail;
   int replans = 0;
 };
@@ -339,6 +373,8 @@ private:
   // "borrowed:wet_worker:1 (w3 of team2, released at step 4)", or the name alone when no
   // relayed transfer_out named its real robot.
   std::string describeMissing(const std::string& borrowed) const;
+  // The real robot a relayed transfer_out named for `borrowed`, else the borrowed name.
+  std::string missingRobot(const std::string& borrowed) const;
   bool adoptFirstPlan(const PlanData& plan);
   bool waitForServersAtStart();
   void seedCellsFromPoses();
@@ -355,7 +391,7 @@ private:
   bool replan(int t);  // false: failed (status says why) or shutting down
   // Re-coordination (docs/execution.md, "The hold"): report what the team cannot keep and hold
   // the robots until the mediator's new plan; false: failed (status says why) or shutting down.
-  bool reportAndHold(int t, const std::string& why);
+  bool reportAndHold(int t, const std::string& why, const Cause& cause);
   // The hold reported by this team ended (`held`: re-coordinated): clears it from the progress.
   // Shutting down during the hold leaves it there for a restart.
   bool endHold(int t, bool held);
@@ -384,7 +420,7 @@ private:
   // A step that cannot complete: applies what succeeded, blocks the targets of the moves of
   // `blocked_robots`, places robots whose move did not succeed from their poses, sets why_.
   void stepFailed(int t, const std::vector<PlanAction>& planned, const std::set<std::string>& ok,
-                  const std::set<std::string>& blocked_robots, const std::string& why);
+                  const std::set<std::string>& blocked_robots, const std::string& why, const Cause& cause);
 
   bool freshPose(const std::string& plan_name, PoseSample& pose);
   void noteSeen(const std::string& plan_name);  // updates last_seen_ from the pose source
@@ -392,9 +428,12 @@ private:
   bool healthy(const ServerLink& link) const;
   std::set<Cell> occupied() const;
 
-  void publish(const std::string& state, int step, const std::vector<std::string>& busy, const std::string& detail);
+  void publish(const std::string& state, int step, const std::vector<std::string>& busy, const std::string& detail,
+               const Cause& why = Cause());
   // Status failed: "step <t>: <detail> (<s> s into the run)"; `with_step` false drops "step t: ".
-  void fail(int step, const std::string& detail, bool with_step = true);
+  void fail(int step, const std::string& detail, const Cause& why, bool with_step = true);
+  // The reason of a pending replan: its cause, its robots and its line.
+  void setWhy(const char* kind, const std::vector<std::string>& robots, const std::string& text);
   bool pause(double seconds);  // false when shutting down
   double elapsed() const { return io_.now() - run_start_; }
   std::string realName(const std::string& plan_name) const { return bindings_.resolve(plan_name); }
@@ -437,7 +476,9 @@ private:
   int replans_ = 0;
   std::string history_;  // "; replanned at step 1 (fw1: …)"
   std::string why_;      // the reason of a pending replan
+  Cause why_cause_;      // its cause
   std::string failed_detail_;
+  Cause failed_cause_;
   int failed_step_ = 0;
   bool failed_ = false;
   double run_start_ = 0.0;

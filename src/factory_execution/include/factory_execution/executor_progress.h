@@ -37,7 +37,8 @@ struct HoldProgress
 
 struct ExecutorProgress
 {
-  int version = 2;     // 2: typed mediator status (hold.mediator_status_ns), plan.assignment_ns
+  // 2: typed mediator status (hold.mediator_status_ns), plan.assignment_ns; 3: the end's cause
+  int version = 3;
   std::string run_id;  // the master's /run_id it was written in (never read in another run)
   std::string team;
   PlanData plan;       // the plan being run (its stamp, makespan, actions, commitments, robot types)
@@ -46,6 +47,8 @@ struct ExecutorProgress
   int replans = 0;     // replans used
   std::string ended;   // "" running | done | failed
   std::string end_detail;
+  std::string end_cause;                              // the end's ExecutionStatus cause ("" running)
+  std::vector<std::string> end_robots;                // the robots it concerns
   std::vector<Commitment> commitments;                // the team's commitments (kept by every replan)
   std::map<std::string, std::string> robot_types;     // own robots -> type
   std::map<std::string, StateTracker::Entry> robots;  // the StateTracker's state, by plan name

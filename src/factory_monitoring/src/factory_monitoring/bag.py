@@ -23,6 +23,7 @@ from typing import Any, Callable, Dict, List, Optional, Tuple
 import rosbag
 
 from factory_monitoring import topics
+from factory_monitoring.watchdog import RunEnd, verdict_fields
 from factory_planning.coordination_progress import Snapshot, progress_text
 from factory_planning.coordination_status import ERROR, Status, status_fields
 from factory_planning.assembly import (AssemblyError, assemble, summary_from_fields,
@@ -36,6 +37,7 @@ TRANSFER_TYPE = "factory_msgs/TransferEvent"
 PROGRESS_TYPE = "factory_msgs/CoordinationProgress"
 COORDINATION_STATUS_TYPE = "factory_msgs/CoordinationStatus"
 STRING_TYPE = "std_msgs/String"
+RUN_VERDICT_TYPE = "factory_msgs/RunVerdict"
 TF_TYPE = "tf2_msgs/TFMessage"
 LOG_TYPE = "rosgraph_msgs/Log"
 COMPRESSED_IMAGE_TYPE = "sensor_msgs/CompressedImage"
@@ -91,6 +93,8 @@ class StatusRecord:
     makespan: int
     busy: List[str]
     detail: str
+    cause: str = ""        # ExecutionStatus.cause ("" in a bag of an older release)
+    robots: List[str] = field(default_factory=list)   # the robots it concerns
 
 
 @dataclass
@@ -101,6 +105,8 @@ class ExecutionRecord:
     step: int              # the last step reported
     makespan: int
     detail: str            # the last detail
+    cause: str = ""        # the last cause ("" in a bag of an older release)
+    robots: List[str] = field(default_factory=list)
     started_s: Optional[float] = None   # [s] since the bag start: first `running`
     ended_s: Optional[float] = None     # [s] since the bag start: `done` or `failed`
 
@@ -181,7 +187,8 @@ class BagReport:
     # each team's pit stop centre [m] in its workspace frame (tf <team>/pit_stop)
     pit_stops: Dict[str, Tuple[float, float]] = field(default_factory=dict)
     problems: List[LogRecord] = field(default_factory=list)         # WARN and worse
-    run_states: List[Tuple[float, str]] = field(default_factory=list)  # /factory/run (watchdog)
+    # /factory/run: the watchdog's verdicts (an old bag's String verdicts too)
+    run_states: List[Tuple[float, RunEnd]] = field(default_factory=list)
     step_duration_s: Optional[float] = None              # the scenario's, when given
     # /mediator/progress: (time [s] since the bag start, the mediator's snapshot)
     progress: List[Tuple[float, Snapshot]] = field(default_factory=list)
@@ -246,6 +253,8 @@ def _wanted(topic: str, msg_type: str) -> bool:
         return True         # an old bag's (before the typed messages)
     if topic == topics.MEDIATOR_STATUS and msg_type == COORDINATION_STATUS_TYPE:
         return True
+    if topic == topics.FACTORY_RUN and msg_type == RUN_VERDICT_TYPE:
+        return True
     if topic == topics.MEDIATOR_PROGRESS and msg_type == PROGRESS_TYPE:
         return True
     if topic.endswith("/" + topics.AR_VIEW_JPEG) and msg_type == COMPRESSED_IMAGE_TYPE:
@@ -304,8 +313,8 @@ class _Reader:
             status = status_fields(msg)
             self.report.mediator_statuses.append((time_s, status))
             self.report.events.append(Event(time_s, "mediator", status.detail))
-        elif topic == topics.FACTORY_RUN and msg_type == STRING_TYPE:
-            self.report.run_states.append((time_s, msg.data))
+        elif topic == topics.FACTORY_RUN and msg_type in (RUN_VERDICT_TYPE, STRING_TYPE):
+            self.report.run_states.append((time_s, verdict_fields(msg)))
         elif msg_type == PROGRESS_TYPE:
             self.progress(msg, time_s)
         elif msg_type == PLAN_TYPE:
@@ -400,11 +409,15 @@ class _Reader:
         detail = f" ({msg.detail})" if msg.detail else ""
         self.report.events.append(Event(time_s, team, f"execution {msg.state}, step {msg.step}/"
                                                       f"{msg.makespan}{detail}"))
+        # cause and robots by presence: a bag of an older release has neither
+        cause, robots = getattr(msg, "cause", ""), list(getattr(msg, "robots", []))
         self.report.statuses.setdefault(team, []).append(StatusRecord(
-            time_s, msg.state, msg.step, msg.makespan, list(msg.busy_robots), msg.detail))
+            time_s, msg.state, msg.step, msg.makespan, list(msg.busy_robots), msg.detail,
+            cause, robots))
         record = self.report.executions.setdefault(team, ExecutionRecord(team, "", 0, 0, ""))
         record.state, record.step, record.makespan, record.detail = \
             msg.state, msg.step, msg.makespan, msg.detail
+        record.cause, record.robots = cause, robots
         if msg.state == "running" and record.started_s is None:
             record.started_s = time_s
         if msg.state in ("done", "failed"):

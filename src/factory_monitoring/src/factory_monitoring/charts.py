@@ -90,8 +90,8 @@ def draw_execution_gantt(executions: Dict[str, TeamExecution],
                         linewidth=1.2)
             axes.text(replan.time_s - t0, low, " replan", fontsize=6, color="#6c757d",
                       va="bottom")
-        for time_s, _, _ in execution.failures:
-            axes.plot([time_s - t0], [low + 0.1], marker="X", color="#d62828", markersize=8)
+        for failure in execution.failures:
+            axes.plot([failure.time_s - t0], [low + 0.1], marker="X", color="#d62828", markersize=8)
         if execution.ended_s is not None or execution.final_state:
             end = (execution.ended_s if execution.ended_s is not None else
                    max([b.end_s for b in execution.executed] or [t0])) - t0

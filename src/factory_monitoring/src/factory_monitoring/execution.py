@@ -40,13 +40,18 @@ class StepRun:
     outcome: str            # ok | failed | replanned | interrupted (the bag ended)
     detail: str = ""
     plan: Optional[PlanVersion] = None
+    robots: List[str] = field(default_factory=list)   # failed / replanned: the robots concerned
 
 
 @dataclass
-class Replan:
+class Fault:
+    """A replan or a failure as the team's status told it: `cause` and `robots` are the
+    ExecutionStatus fields ("" and [] in a bag of an older release), `detail` its line."""
     time_s: float
     step: int
-    cause: str
+    detail: str
+    cause: str = ""
+    robots: List[str] = field(default_factory=list)
 
 
 @dataclass
@@ -61,8 +66,8 @@ class TeamExecution:
     runs: List[StepRun] = field(default_factory=list)
     planned: List[Bar] = field(default_factory=list)
     executed: List[Bar] = field(default_factory=list)
-    replans: List[Replan] = field(default_factory=list)
-    failures: List[Tuple[float, int, str]] = field(default_factory=list)
+    replans: List[Fault] = field(default_factory=list)
+    failures: List[Fault] = field(default_factory=list)
 
     @property
     def steps_done(self) -> int:
@@ -118,6 +123,7 @@ def step_runs(statuses: Sequence[StatusRecord], versions: Sequence[PlanVersion],
             elif status.state == "failed":
                 current.end_s, current.outcome, current.detail = \
                     status.time_s, "failed", status.detail
+                current.robots = list(status.robots)
             elif status.state == "replanning" and status.step > current.step:
                 # replanning from the next step: the step in flight finished first
                 current.end_s, current.outcome = status.time_s, "ok"
@@ -125,6 +131,7 @@ def step_runs(statuses: Sequence[StatusRecord], versions: Sequence[PlanVersion],
             elif status.state == "replanning":
                 current.end_s, current.outcome, current.detail = \
                     status.time_s, "replanned", status.detail
+                current.robots = list(status.robots)
                 restart = True
         elif status.state == "replanning":
             restart = True
@@ -250,21 +257,14 @@ def team_executions(report: BagReport) -> Tuple[Dict[str, TeamExecution], float]
                 origin + (action["t"] + 1) * nominal))
         _executed_bars(report, execution, binding)
         for status in statuses:
+            fault = Fault(status.time_s, status.step, status.detail, status.cause,
+                          list(status.robots))
             if status.state == "replanning":
-                execution.replans.append(Replan(status.time_s, status.step, status.detail))
+                execution.replans.append(fault)
             elif status.state == "failed":
-                execution.failures.append((status.time_s, status.step, status.detail))
+                execution.failures.append(fault)
         result[team] = execution
     return result, nominal
-
-
-def _failed_robot(detail: str, robots: Sequence[str]) -> Optional[str]:
-    """The robot a failure names ("step 3: w2: no progress ..." -> w2)."""
-    for token in detail.replace(",", " ").replace("(", " ").split():
-        name = token.rstrip(":")
-        if name in robots:
-            return name
-    return None
 
 
 def _executed_bars(report: BagReport, execution: TeamExecution,
@@ -277,9 +277,9 @@ def _executed_bars(report: BagReport, execution: TeamExecution,
         if run.plan is None:
             continue
         actions = [a for a in run.plan.actions if a["t"] == run.step]
-        robots = [_real(a["robot"], binding) for a in actions]
-        failed = _failed_robot(run.detail, robots + [a["robot"] for a in actions]) \
-            if run.outcome in ("failed", "replanned") else None
+        # the robots the status names (ExecutionStatus.robots); none named (a cause without
+        # robots, a bag of an older release): every action of the step counts as failed
+        failed = set(run.robots)
         for action in actions:
             robot = _real(action["robot"], binding)
             start, end = run.start_s, run.end_s
@@ -287,8 +287,8 @@ def _executed_bars(report: BagReport, execution: TeamExecution,
             if run.outcome == "interrupted":
                 outcome = "interrupted"
             elif run.outcome in ("failed", "replanned"):
-                outcome = "failed" if failed in (robot, action["robot"]) or failed is None \
-                    else "cancelled"
+                outcome = "failed" if not failed or robot in failed or \
+                    action["robot"] in failed else "cancelled"
             if action["action"] == "lend" and robot in lends:
                 start = min(max(lends[robot], run.start_s), run.end_s)
                 end = min(run.end_s, start + 0.1 * max(run.end_s - run.start_s, 0.1))

@@ -16,9 +16,8 @@ from typing import Any, Callable, Dict, List, Optional, Tuple
 
 from factory_monitoring.bag import (LOG_ERROR, BagReport, ReportError, ThrottledProgress,
                                     change_text, read_bag, require_plan)
-from factory_monitoring.execution import (TeamExecution, TransferOutcome, team_executions,
+from factory_monitoring.execution import (Fault, TeamExecution, TransferOutcome, team_executions,
                                           transfer_outcomes)
-from factory_monitoring.watchdog import END_KINDS, parse_run_status
 from factory_planning.coordination_progress import progress_text
 from factory_planning.plan_io import cost_text
 
@@ -76,14 +75,21 @@ def recorded_line(report: BagReport) -> str:
         (f"; not in the bag: {', '.join(missing)}" if missing else "")
 
 
+def fault_text(fault: Fault) -> str:
+    """`[cause: robots] detail`; a bag of an older release has no cause: the detail alone."""
+    robots = f": {', '.join(fault.robots)}" if fault.robots else ""
+    tag = f"[{fault.cause}{robots}] " if fault.cause else ""
+    return tag + (fault.detail or "(no detail given)")
+
+
 def run_ending(report: BagReport) -> str:
     """How the run ended, one line: the watchdog's verdict on /factory/run (completed, stopped
     by watchdog, fatal fault, aborted by SIGINT), or, in a bag without one, what the statuses
     show (a bag closed while teams were still executing was stopped from outside)."""
-    ends = [(t, text) for t, text in report.run_states if parse_run_status(text)[0] in END_KINDS]
+    ends = [(t, verdict) for t, verdict in report.run_states if verdict.ended]
     if ends:
-        time_s, text = ends[0]
-        return f"run: {text} (at {time_s:.1f} s of the bag)"
+        time_s, verdict = ends[0]
+        return f"run: {verdict.text()} (at {time_s:.1f} s of the bag)"
     if report.mediator_failed:
         return (f"run: fatal fault: the mediator: {report.last_mediator_status} "
                 "(no verdict recorded)")
@@ -189,10 +195,9 @@ def summary(report: BagReport, plan: Dict[str, Any],
         replans = [(r.time_s, t, r) for t, e in executed.items() for r in e.replans]
         lines.append("replans:" if replans else "replans: none")
         for time_s, team, r in sorted(replans, key=lambda x: x[0]):
-            cause = r.cause or "(no cause given)"
-            lines.append(f"  {team} at {time_s:.1f} s, step {r.step}: {cause}")
-    faults = [(time_s, team, step, detail) for team, e in executions.items()
-              for time_s, step, detail in e.failures]
+            lines.append(f"  {team} at {time_s:.1f} s, step {r.step}: {fault_text(r)}")
+    faults = [(f.time_s, team, f.step, fault_text(f)) for team, e in executions.items()
+              for f in e.failures]
     errors = [p for p in report.problems if p.level >= LOG_ERROR]
     warnings = Counter(p.node for p in report.problems if p.level < LOG_ERROR)
     if faults or report.problems:

@@ -1,26 +1,39 @@
 """The factory's run watchdog, ROS-free: it follows the mediator's status, every team's
 execution status, the transfer events and the nodes on the master, and decides how the run
-ends. A run ends exactly one way (RunEnd): `completed` (every team done), `stopped by
-watchdog` (no progress of any team for `stall_timeout_s`, or coordination not done within
-`coordination_timeout_s`), `fatal fault` (the mediator reported an error, or a team failed
-and stayed failed for `failed_grace_s`) or `aborted by SIGINT` (the operator stopped the
-launch). Each verdict names what failed, where and when (seconds into the run).
+ends. A run ends exactly one way (RunEnd): `completed` (every team done), `stopped` by the
+watchdog (no progress of any team for `stall_timeout_s`, or coordination not done within
+`coordination_timeout_s`), `fatal` (the mediator reported an error, or a team failed and
+stayed failed for `failed_grace_s`) or `aborted` (the operator stopped the launch, SIGINT).
+Each verdict carries its cause, the team, step and robots concerned as fields
+(factory_msgs/RunVerdict) and one line for people naming what failed, where and when.
 
 The node (`factory_watchdog`) feeds it and publishes its verdict latched on /factory/run;
-the report reads it back from the bag (factory_monitoring.bag)."""
+the report reads it back from the bag (factory_monitoring.bag; `verdict_fields` also reads an
+old bag's std_msgs/String verdict)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence, Set, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
 from factory_planning.coordination_status import DONE, ERROR, RECOORDINATED, RECOORDINATING
 
-COMPLETED = "completed"
-STOPPED = "stopped by watchdog"
-FATAL = "fatal fault"
-ABORTED = "aborted by SIGINT"
+# states: the constants of factory_msgs/RunVerdict
 RUNNING = "running"
+COMPLETED = "completed"
+STOPPED = "stopped"
+FATAL = "fatal"
+ABORTED = "aborted"
 END_KINDS = (COMPLETED, STOPPED, FATAL, ABORTED)
+# causes (RunVerdict)
+NONE = "none"
+STALL = "stall"
+COORDINATION_TIMEOUT = "coordination_timeout"
+MEDIATOR_ERROR = "mediator_error"
+TEAM_FAILED = "team_failed"
+SIGINT = "sigint"
+# how a verdict's line starts, for people (and how an old bag's String verdict started)
+WORDS = {RUNNING: "running", COMPLETED: "completed", STOPPED: "stopped by watchdog",
+         FATAL: "fatal fault", ABORTED: "aborted by SIGINT"}
 
 
 @dataclass(frozen=True)
@@ -39,20 +52,43 @@ class WatchdogSettings:
 
 @dataclass(frozen=True)
 class RunEnd:
-    kind: str          # one of END_KINDS
-    what: str          # one line: what failed (or what completed), where and when
+    """One /factory/run verdict (factory_msgs/RunVerdict without its header and teams)."""
+    kind: str          # RUNNING or one of END_KINDS (RunVerdict.state)
+    what: str          # one line: what failed (or what completed), where and when (detail)
+    cause: str = NONE  # RunVerdict cause: why an end is not completed
+    team: str = ""     # team_failed: the team
+    step: int = 0      # team_failed: its step
+    execution_cause: str = ""                # team_failed: its ExecutionStatus.cause
+    robots: Tuple[str, ...] = ()             # team_failed: the robots concerned
+    gone_nodes: Tuple[str, ...] = ()         # stopped: the factory's nodes that had gone
 
     def text(self) -> str:
-        """The /factory/run message: `<kind>: <what>`."""
-        return f"{self.kind}: {self.what}"
+        """The line for people (logs, the report): `<state words>: <what>`."""
+        return f"{WORDS.get(self.kind, self.kind)}: {self.what}"
+
+    @property
+    def ended(self) -> bool:
+        return self.kind in END_KINDS
 
 
 def parse_run_status(text: str) -> Tuple[str, str]:
-    """`<kind>: <what>` -> (kind, what); an unknown kind is returned as it is."""
-    for kind in END_KINDS + (RUNNING,):
-        if text == kind or text.startswith(kind + ":"):
-            return kind, text[len(kind):].lstrip(":").strip()
+    """An old bag's std_msgs/String verdict `<state words>: <what>` -> (state, what); an
+    unknown one is returned as it is. Only for bags recorded before RunVerdict."""
+    for kind, words in WORDS.items():
+        if text == words or text.startswith(words + ":"):
+            return kind, text[len(words):].lstrip(":").strip()
     return text, ""
+
+
+def verdict_fields(msg: Any) -> RunEnd:
+    """A RunVerdict (live or read from a bag) as a RunEnd, or an old bag's std_msgs/String
+    verdict (its state from its words, the only place a verdict's sentence is read: an old
+    bag holds nothing else)."""
+    if hasattr(msg, "state"):
+        return RunEnd(msg.state, msg.detail, msg.cause, msg.team, msg.step, msg.execution_cause,
+                      tuple(msg.robots), tuple(msg.gone_nodes))
+    kind, what = parse_run_status(str(getattr(msg, "data", msg)))
+    return RunEnd(kind, what)
 
 
 @dataclass
@@ -61,6 +97,8 @@ class TeamView:
     step: int = -1
     makespan: int = -1
     detail: str = ""
+    cause: str = ""                    # ExecutionStatus.cause
+    robots: List[str] = field(default_factory=list)
     failed_since: Optional[float] = None
 
 
@@ -104,11 +142,13 @@ class RunWatchdog:
                 self.coordinated_at = now
 
     def on_team_status(self, team: str, state: str, step: int, makespan: int, detail: str,
-                       now: float) -> None:
+                       now: float, cause: str = "", robots: Sequence[str] = ()) -> None:
+        """A team's ExecutionStatus by its fields; `detail` is only quoted."""
         view = self.teams.setdefault(team, TeamView())
         if (state, step, makespan) != (view.state, view.step, view.makespan):
             self.progress(now, f"{team}: {state} at step {step}")
         view.state, view.step, view.makespan, view.detail = state, step, makespan, detail
+        view.cause, view.robots = cause, list(robots)
         if state == "failed":
             if view.failed_since is None:
                 view.failed_since = now
@@ -144,7 +184,8 @@ class RunWatchdog:
 
     def abort(self, now: float, why: str) -> RunEnd:
         if self.ended is None:
-            self.ended = RunEnd(ABORTED, f"{why} {self.when(now)}; {self.team_summary()}")
+            self.ended = RunEnd(ABORTED, f"{why} {self.when(now)}; {self.team_summary()}",
+                                SIGINT)
         return self.ended
 
     def team_summary(self) -> str:
@@ -156,7 +197,8 @@ class RunWatchdog:
     def decide(self, now: float, expected_teams: Sequence[str]) -> Optional[RunEnd]:
         s = self.settings
         if self.mediator_state == ERROR:
-            return RunEnd(FATAL, f"the mediator: {self.mediator_status} ({self.when(now)})")
+            return RunEnd(FATAL, f"the mediator: {self.mediator_status} ({self.when(now)})",
+                          MEDIATOR_ERROR)
         teams = list(expected_teams) or sorted(self.teams)
         if teams and all(self.teams.get(t, TeamView()).state == "done" for t in teams):
             return RunEnd(COMPLETED, f"every team done ({self.team_summary()}), "
@@ -168,19 +210,22 @@ class RunWatchdog:
                 return RunEnd(FATAL, f"team {team} failed at step {view.step} "
                                      f"{view.failed_since - self.started_at:.1f} s into the "
                                      f"run and did not recover within {s.failed_grace_s:g} s "
-                                     f"(failed_grace): {view.detail}")
+                                     f"(failed_grace): {view.detail}",
+                              TEAM_FAILED, team, view.step, view.cause, tuple(view.robots))
         if self.coordinated_at is None:
             if now - self.started_at >= s.coordination_timeout_s:
                 return RunEnd(STOPPED, f"the mediator did not finish coordinating within "
                                        f"{s.coordination_timeout_s:g} s "
                                        f"(coordination_timeout; last status "
-                                       f"'{self.mediator_status or 'none'}'){self.gone_text(now)}")
+                                       f"'{self.mediator_status or 'none'}'){self.gone_text(now)}",
+                              COORDINATION_TIMEOUT, gone_nodes=tuple(sorted(self.gone_since)))
             return None
         if now - self.last_progress >= s.stall_timeout_s:
             return RunEnd(STOPPED, f"no progress of any team for {now - self.last_progress:.0f} s "
                                    f"(stall_timeout {s.stall_timeout_s:g} s), {self.when(now)}; "
                                    f"last progress: {self.last_progress_what}; "
-                                   f"{self.team_summary()}{self.gone_text(now)}")
+                                   f"{self.team_summary()}{self.gone_text(now)}",
+                          STALL, gone_nodes=tuple(sorted(self.gone_since)))
         return None
 
     def gone_text(self, now: float) -> str:
