@@ -493,6 +493,7 @@ teams:
 """, "b.yaml")
     document = executor_floor(scenario.team("t0"))
     assert document["pit_stop"] == [2, 1]
+    assert document["line_cells"] == [[2, 3]]          # toy y at slot 2 of a 3-row grid
     assert document["batteries"] == {"a": 9, "b": 14}
     # a borrowed wet worker arrives full at the team's largest wet-worker battery (the planner's)
     assert document["borrowed_batteries"] == {"wet_worker": 14}

@@ -175,10 +175,13 @@ def workspace_geometry(team: Team) -> Dict:
 
 def executor_floor(team: Team) -> Dict:
     """A team's own floor file, for its executor: its geometry, its pit stop (where a borrowed
-    robot stands when it arrives) and the battery capacities of its robots and, per type, of
+    robot stands when it arrives), its toys' line cells (with the pit stop, kept free of
+    perceived obstacles as the team planner keeps them) and the battery capacities of its robots and, per type, of
     the robots it may borrow (the planner's rule: `Team.type_capacities`)."""
     document: Dict = {"workspaces": {team.name: workspace_geometry(team)},
-                      "pit_stop": list(team.workspace.pit_stop)}
+                      "pit_stop": list(team.workspace.pit_stop),
+                      "line_cells": [list(c) for c in sorted(
+                          {tuple(team.workspace.line_cell(toy.slot)) for toy in team.toys})]}
     batteries = {r.name: r.battery for r in team.robots if r.battery is not None}
     if batteries:
         document["batteries"] = batteries

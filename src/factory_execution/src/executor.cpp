@@ -162,6 +162,16 @@ void Executor::setPitStop(const Cell& pit_stop)
   have_pit_stop_ = true;
 }
 
+void Executor::setLineCells(const std::vector<Cell>& cells)
+{
+  line_cells_ = std::set<Cell>(cells.begin(), cells.end());
+}
+
+bool Executor::keptFree(const Cell& c) const
+{
+  return line_cells_.count(c) || (have_pit_stop_ && c == pit_stop_);
+}
+
 void Executor::addBorrowed(const std::string& borrowed, const Cell* seen_at)
 {
   tracker_.addRobot(borrowed);
@@ -258,7 +268,15 @@ bool Executor::poseCell(const std::string& plan_name, Cell& cell)
 std::set<Cell> Executor::occupied() const
 {
   std::set<Cell> out = obstacles_.static_cells;
-  out.insert(obstacles_.perceived_cells.begin(), obstacles_.perceived_cells.end());
+  for (const auto& c : obstacles_.perceived_cells)
+  {
+    if (!keptFree(c))
+      out.insert(c);
+    else if (ignored_perceived_.insert(c).second)
+      io_.log(LogLevel::WARN,
+              settings_.team + ": perceived obstacle at " + formatCell(c) +
+                  " ignored: the pit stop and the line cells stay free, as the team planner keeps them");
+  }
   return out;
 }
 
@@ -1600,7 +1618,9 @@ bool Executor::replan(int t)
   req.done = tracker_.done();
   std::set<Cell> extra(blocked_.begin(), blocked_.end());
   extra.insert(dropped_cells_.begin(), dropped_cells_.end());
-  extra.insert(obstacles_.perceived_cells.begin(), obstacles_.perceived_cells.end());
+  for (const auto& c : obstacles_.perceived_cells)
+    if (!keptFree(c))
+      extra.insert(c);
   for (const auto& c : extra)
     if (!robot_cells.count(c))
       req.extra_obstacles.push_back(c);

@@ -718,6 +718,7 @@ struct TeamFloor
   std::map<std::string, int> borrowed_capacities;  // ~borrowed_batteries/<type>
   bool have_pit_stop = false;                      // ~pit_stop [x, y]
   Cell pit_stop;
+  std::vector<Cell> line_cells;  // ~line_cells [[x, y], ...]
 };
 
 std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeometry& geometry, bool& have_geometry,
@@ -792,6 +793,22 @@ std::string readSettings(ros::NodeHandle& pnh, ExecutorSettings& s, WorkspaceGeo
       return "~pit_stop must be the pit stop's cell [x, y] (1-based)";
     floor.have_pit_stop = true;
     floor.pit_stop = Cell{ pit_stop[0], pit_stop[1] };
+  }
+  XmlRpc::XmlRpcValue lines;
+  if (pnh.getParam("line_cells", lines))
+  {
+    const std::string form = "~line_cells must be a list of cells [[x, y], ...] (1-based)";
+    if (lines.getType() != XmlRpc::XmlRpcValue::TypeArray)
+      return form;
+    for (int i = 0; i < lines.size(); ++i)
+    {
+      XmlRpc::XmlRpcValue& c = lines[i];
+      if (c.getType() != XmlRpc::XmlRpcValue::TypeArray || c.size() != 2 ||
+          c[0].getType() != XmlRpc::XmlRpcValue::TypeInt || c[1].getType() != XmlRpc::XmlRpcValue::TypeInt ||
+          static_cast<int>(c[0]) < 1 || static_cast<int>(c[1]) < 1)
+        return form;
+      floor.line_cells.push_back(Cell{ static_cast<int>(c[0]), static_cast<int>(c[1]) });
+    }
   }
 
   // The workspace: deviation checks, and cells of robots that have not moved (replans).
@@ -882,6 +899,7 @@ int main(int argc, char** argv)
     executor.setBorrowedCapacity(kv.first, kv.second);
   if (floor.have_pit_stop)
     executor.setPitStop(floor.pit_stop);
+  executor.setLineCells(floor.line_cells);
   io.advertise();
 
   ros::AsyncSpinner spinner(2);

@@ -1094,6 +1094,25 @@ TEST_F(ObstacleTest, AnObstacleADiagonalMovePassesIsOnThePlan)
       << io->last().detail;
 }
 
+TEST_F(ExecutorTest, APerceivedObstacleOnALineCellOrThePitStopIsNoObstacleAsForThePlanner)
+{
+  // The team planner keeps the pit stop and its toys' line cells free whatever perception says
+  // (team_host): a replan would come back through them and be refused, so they do not block.
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").usual = succeeds(1.0);
+  io->grid(perceived({}));
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 4, 2), mv(3, "w1", 5, 3) }));
+  io->at(0.6, [&] { io->grid(perceived({ makeCell(5, 3), makeCell(1, 1) })); });
+  Executor e(s, *io);
+  e.setGeometry(ws);
+  e.setPitStop(makeCell(1, 1));
+  e.setLineCells({ makeCell(5, 3) });
+  const RunOutcome out = e.run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty());
+  EXPECT_TRUE(io->logged(LogLevel::WARN, "perceived obstacle at (5,3) ignored: the pit stop and the line cells"));
+}
+
 TEST_F(ObstacleTest, AnObstacleAwayFromThePlanOrRemovedCausesNoReplan)
 {
   io->at(0.6, [&] { io->grid(perceived({ makeCell(1, 3), makeCell(2, 1) })); });  // away, and behind w1 at step 1

@@ -332,6 +332,10 @@ public:
   // The team's pit stop: where a borrowed robot stands when it arrives (DESIGN section 4), so
   // its cell is known even before (or without) a pose of it.
   void setPitStop(const Cell& pit_stop);
+  // The line cells of the team's toys: with the pit stop, cells the team planner keeps free
+  // whatever perception says (a plan needs them), so a perceived obstacle there is no obstacle
+  // for the executor either, or its replans would be refused.
+  void setLineCells(const std::vector<Cell>& cells);
 
   // Runs one plan to its end: done, failed (status says what, where, when) or stopped. Bounded.
   RunOutcome run();
@@ -426,7 +430,8 @@ private:
   void noteSeen(const std::string& plan_name);  // updates last_seen_ from the pose source
   bool poseCell(const std::string& plan_name, Cell& cell);
   bool healthy(const ServerLink& link) const;
-  std::set<Cell> occupied() const;
+  std::set<Cell> occupied() const;     // static and perceived cells, less keptFree ones
+  bool keptFree(const Cell& c) const;  // the pit stop or a line cell
 
   void publish(const std::string& state, int step, const std::vector<std::string>& busy, const std::string& detail,
                const Cause& why = Cause());
@@ -449,6 +454,8 @@ private:
   std::map<std::string, int> borrowed_capacities_;  // by robot type
   Cell pit_stop_;
   bool have_pit_stop_ = false;
+  std::set<Cell> line_cells_;
+  mutable std::set<Cell> ignored_perceived_;  // said once each
 
   PlanData plan_;  // the plan being executed
   StepSchedule schedule_;
