@@ -616,3 +616,11 @@ def test_the_workshop_is_accepted_with_kinects_and_cameras(tmp_path):
     assert why == "" and set(slots) == {r.name for t in workshop.teams for r in t.robots}
     text = launch_xml(path, workshop, {}, files)
     assert "--unseen-floors" not in text and "--crowded-pit-stops" not in text
+
+
+def test_a_launch_directory_with_double_underscores_loads_with_perception(tmp_path, scenario):
+    # roslaunch refuses `__` inside $(eval ...): no path may be written into one
+    directory = tmp_path / "runs__here"
+    config = load(generate(directory, scenario), "perception:=true", "execute:=false")
+    pose = config.params["/busy/mock_kinect/kinect_pose"].value
+    assert len(pose) == 6

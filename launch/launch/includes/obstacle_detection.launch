@@ -10,6 +10,7 @@
   <arg name="team" doc="team name, also the namespace"/>
   <arg name="hardware" default="mock" doc="mock | real"/>
   <arg name="kinect_pose" default="" doc="mounting calibration of this team's Kinect; empty: mock_kinect mounts itself where it sees the whole grid (a real Kinect needs one)"/>
+  <arg name="placed_kinect_pose" default="" doc="hardware:=mock without kinect_pose: the mounting generate_launch placed the mock at; empty: mock_kinect mounts itself where it sees the whole grid"/>
   <arg name="camera_info" default="$(find factory_config)/perception/kinect_depth.yaml" doc="the depth camera's intrinsics, YAML"/>
   <arg name="robot_pose_source" default="tf" doc="tf | robot_poses | ground_truth | none"/>
   <arg name="rate" default="10.0" doc="[Hz] mock Kinect frames"/>
@@ -28,6 +29,8 @@
       <rosparam command="load" file="$(find factory_hardware_mocks)/config/mock_kinect.yaml"/>
       <rosparam command="load" file="$(arg camera_info)" ns="camera_info"/>
       <rosparam if="$(eval kinect_pose != '')" command="load" file="$(arg kinect_pose)"/>
+      <rosparam if="$(eval kinect_pose == '' and placed_kinect_pose != '')" command="load"
+                file="$(arg placed_kinect_pose)"/>
       <param if="$(eval share == '')" name="scenario_yaml"
              command="rosrun factory_planning cogfactory view $(arg scenario) --team $(arg team)"/>
       <param unless="$(eval share == '')" name="scenario_yaml" textfile="$(arg share)"/>

@@ -23,7 +23,8 @@
   <arg name="robot_tags" default="" doc="localization:=camera: robot_tags this team's camera may see"/>
   <arg name="mock_robot_tags" default="" doc="localization:=camera, mock: robot_tags of every robot"/>
   <arg name="tags" default="" doc="localization:=camera: the run's tag list (tag sizes and mounts, generated from the scenario); empty: camera.launch's default"/>
-  <arg name="kinect_pose" default="" doc="perception:=true: YAML with the team's kinect_pose; empty: the mock mounts itself"/>
+  <arg name="kinect_pose" default="" doc="perception:=true: YAML with the team's kinect_pose (its calibration); empty: none given"/>
+  <arg name="placed_kinect_pose" default="" doc="perception:=true, mock: YAML with the mounting generate_launch placed the mock Kinect at; empty: the mock mounts itself"/>
 
   <include file="$(find factory_bringup)/launch/includes/workspace.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -41,6 +42,7 @@
     <arg name="team" value="$(arg team)"/>
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="kinect_pose" value="$(arg kinect_pose)"/>
+    <arg name="placed_kinect_pose" value="$(arg placed_kinect_pose)"/>
     <arg name="machine" value="$(arg machine)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="output" value="$(arg output)"/>

@@ -573,9 +573,12 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
             ("robot_tags", files.robot_tags.get(team.name, "")),
             ("mock_robot_tags", files.robot_tags_all), ("tags", files.tags),
             ("share", files.team_shares[team.name]),
-            # a placed mounting stands for the mock's; a real Kinect needs its calibration
-            ("kinect_pose", files.kinects.get(team.name, "") if team.name in files.given_kinects
-             else f"$(eval {files.kinects.get(team.name, '')!r} if hardware == 'mock' else '')")]
+            # a given mounting serves both; a placed one only the mock (a real Kinect needs
+            # its calibration): obstacle_detection.launch chooses, no path inside an $(eval)
+            ("kinect_pose", files.kinects[team.name] if team.name in files.given_kinects
+             else ""),
+            ("placed_kinect_pose", "" if team.name in files.given_kinects
+             else files.kinects.get(team.name, ""))]
             + placed(team.name))
         slots = pit_stop_slots(scenario)[0] if files.slots else {}
         for robot in team.robots:
