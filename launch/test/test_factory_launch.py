@@ -17,10 +17,10 @@ import roslaunch.xmlloader
 import yaml
 
 from factory_bringup.factory_launch import (PARK_MARGIN_M, TAG_PITCH_M, LaunchError,
-                                            LaunchSettings, executor_floor, floor_documents,
-                                            floor_files,
-                                            launch_xml, load_cameras, parking_spots,
-                                            pit_stop_slots, prune, write_launch)
+                                            LaunchSettings, camera_problem, executor_floor,
+                                            floor_documents, floor_files, launch_xml,
+                                            load_cameras, parking_spots, pit_stop_slots, prune,
+                                            write_launch)
 from factory_bringup.machines import parse_machines
 from factory_planning.scenario import load_scenario, parse_scenario_text
 
@@ -581,7 +581,7 @@ def test_a_bad_cameras_file_is_refused_with_one_line(tmp_path, text, message):
      "localization:=camera needs a `tag:` on every robot; w1, w2 have none"),
     ({"localization": "camera", "hardware": "real", "placed_cameras": ("team2",)},
      "hardware:=real localization:=camera: no camera for team2 in the cameras file"),
-    ({"localization": "camera", "crowded_pit_stops": "up to 12 robots may stand"},
+    ({"localization": "camera", "camera_problem": "up to 12 robots may stand"},
      "localization:=camera: up to 12 robots may stand"),
 ])
 def test_what_the_cameras_would_lack_is_refused(settings, message):
@@ -615,7 +615,7 @@ def test_the_workshop_is_accepted_with_kinects_and_cameras(tmp_path):
     slots, why = pit_stop_slots(workshop)
     assert why == "" and set(slots) == {r.name for t in workshop.teams for r in t.robots}
     text = launch_xml(path, workshop, {}, files)
-    assert "--unseen-floors" not in text and "--crowded-pit-stops" not in text
+    assert "--unseen-floors" not in text and "--camera-problem" not in text
 
 
 def test_a_launch_directory_with_double_underscores_loads_with_perception(tmp_path, scenario):
@@ -624,3 +624,23 @@ def test_a_launch_directory_with_double_underscores_loads_with_perception(tmp_pa
     config = load(generate(directory, scenario), "perception:=true", "execute:=false")
     pose = config.params["/busy/mock_kinect/kinect_pose"].value
     assert len(pose) == 6
+
+
+def test_a_placed_camera_shows_the_tags_large_enough_or_is_refused(tmp_path):
+    # 0.95 m cells of soak seed 14: the 640x480 mock camera would show 0.12 m tags ~15 px wide
+    seed14 = load_scenario(os.path.join(PACKAGES.get_path("factory_tests"), "scenarios", "soak",
+                                        "soak_seed_14.yaml"))
+    toy = load_scenario(os.path.join(PACKAGES.get_path("factory_config"), "scenarios",
+                                     "toy_factory.yaml"))
+    for scenario, calibration in ((toy, "640x480"), (seed14, "1280x960")):
+        documents = floor_documents(scenario)
+        for team in scenario.team_names:
+            assert documents[f"camera_{team}.yaml"]["camera_info_url"].endswith(
+                f"overhead_camera_{calibration}.yaml")
+    far = crowded(1, teams=2, cell=1.5)             # 7.5 m across: even 1280x960 is too coarse
+    documents = floor_documents(far)
+    files = floor_files(str(tmp_path), far, documents)
+    assert "camera_t0.yaml" not in documents and "t0" not in files.cameras
+    why = camera_problem(far, files)
+    assert why.startswith("t0's placed mock camera would show its 0.12 m tags")
+    assert "give its camera in cameras:=FILE or use smaller cells" in why

@@ -68,6 +68,10 @@ PRUNE_AGE_S = 24 * 3600.0
 # Cameras: the mock calibration (factory_config/perception) a placed camera uses, and the
 # highest tag above the floor its placement allows for [m].
 MOCK_CALIBRATION = "overhead_camera_640x480.yaml"
+# ... and for floors where it would show the tags smaller than MIN_TAG_PX (at full resolution:
+# ar_localization finds quads at half of it, quad_decimate 2).
+MOCK_CALIBRATION_LARGE = "overhead_camera_1280x960.yaml"
+MIN_TAG_PX = 20.0
 TAG_MOUNTS = "tag_mounts.yaml"       # the tag mount per hardware kind (the run's tag list)
 TAG_HEIGHT = 0.15
 # Parking spots in a shared pit stop: a tag's footprint is its black square (the shipped tags
@@ -108,9 +112,10 @@ class LaunchSettings:
     # teams whose floor no mock Kinect mounting sees whole, and that the cameras file gives no
     # kinect_pose: perception:=true on mock hardware is refused with them
     unseen_floors: Tuple[str, ...] = ()
-    # why the pit stops cannot keep the robots' tags apart ("" when they can, pit_stop_slots):
-    # localization:=camera is refused with it
-    crowded_pit_stops: str = ""
+    # why the cameras cannot localise every robot ("" when they can): pit stops too small to
+    # keep the tags apart (pit_stop_slots), a placed mock camera too high to read them
+    # (placed_camera); localization:=camera is refused with it
+    camera_problem: str = ""
 
     def check(self) -> None:
         if self.hardware not in HARDWARE:
@@ -131,8 +136,8 @@ class LaunchSettings:
                               f"{', '.join(LOCALIZATIONS)}")
         if self.localization == "camera" and self.untagged:
             raise LaunchError(camera_needs_tags(self.untagged))     # as check-scenario
-        if self.localization == "camera" and self.crowded_pit_stops:
-            raise LaunchError(f"localization:=camera: {self.crowded_pit_stops}")
+        if self.localization == "camera" and self.camera_problem:
+            raise LaunchError(f"localization:=camera: {self.camera_problem}")
         if self.perception and self.hardware == "mock" and self.unseen_floors:
             raise LaunchError(
                 f"perception:=true: no Kinect mounting sees the whole floor of "
@@ -176,8 +181,9 @@ def workspace_geometry(team: Team) -> Dict:
 def executor_floor(team: Team) -> Dict:
     """A team's own floor file, for its executor: its geometry, its pit stop (where a borrowed
     robot stands when it arrives), its toys' line cells (with the pit stop, kept free of
-    perceived obstacles as the team planner keeps them) and the battery capacities of its robots and, per type, of
-    the robots it may borrow (the planner's rule: `Team.type_capacities`)."""
+    perceived obstacles as the team planner keeps them) and the battery capacities of its
+    robots and, per type, of the robots it may borrow (the planner's rule:
+    `Team.type_capacities`)."""
     document: Dict = {"workspaces": {team.name: workspace_geometry(team)},
                       "pit_stop": list(team.workspace.pit_stop),
                       "line_cells": [list(c) for c in sorted(
@@ -257,9 +263,39 @@ def mock_camera_pose(team: Team, calibration: Dict) -> List[float]:
             0.0, round(math.pi / 2, 6), round(ws.origin[2] + math.pi / 2, 6)]
 
 
-def mock_calibration() -> Dict:
-    with open(config_path(MOCK_CALIBRATION), encoding="utf-8") as stream:
+def mock_calibration(name: str = MOCK_CALIBRATION) -> Dict:
+    with open(config_path(name), encoding="utf-8") as stream:
         return yaml.safe_load(stream)
+
+
+def tag_pixels(team: Team, calibration: Dict, tag_edge_m: float) -> float:
+    """How wide [px] a tag of `tag_edge_m` at the highest tag height looks to the camera
+    mock_camera_pose places over the team's workspace with `calibration`."""
+    z = mock_camera_pose(team, calibration)[2]
+    return tag_edge_m * calibration["camera_matrix"]["data"][0] / (z - TAG_HEIGHT)
+
+
+def smallest_tag(scenario: Scenario, team: Team, mounts: Dict[str, Dict]) -> float:
+    """The edge [m] of the smallest tag the team's camera must read: its robots' and the other
+    teams' exchangeable ones' (the tag mount of each robot's hardware kind)."""
+    exchangeable = {n for n, rt in scenario.robot_types.items() if rt.exchangeable}
+    return min(float(mounts[r.hardware]["size"]) for t in scenario.teams for r in t.robots
+               if t.name == team.name or r.type in exchangeable)
+
+
+def placed_camera(team: Team, tag_edge_m: float) -> Tuple[Optional[Dict], str]:
+    """The camera entry of a team without one in the cameras file: straight above its
+    workspace, the 640x480 mock calibration, or the 1280x960 one where that shows the tags
+    smaller than MIN_TAG_PX; None and why when neither shows them that large."""
+    for name in (MOCK_CALIBRATION, MOCK_CALIBRATION_LARGE):
+        calibration = mock_calibration(name)
+        if tag_pixels(team, calibration, tag_edge_m) >= MIN_TAG_PX:
+            return {"camera_pose": mock_camera_pose(team, calibration),
+                    "camera_info_url": f"package://factory_config/perception/{name}"}, ""
+    return None, (f"{team.name}'s placed mock camera would show its {tag_edge_m:g} m tags "
+                  f"{tag_pixels(team, calibration, tag_edge_m):.0f} px wide (at least "
+                  f"{MIN_TAG_PX:g} needed, at 1280x960) over its floor; give its camera in "
+                  "cameras:=FILE or use smaller cells")
 
 
 def config_path(name: str) -> str:
@@ -360,16 +396,16 @@ def camera_documents(scenario: Scenario, cameras: Dict[str, Dict]) -> Dict[str, 
                                                 load_tag_mounts(config_path(TAG_MOUNTS))),
                  "slots.yaml": {"slots": {name: list(slot) for name, slot in
                                           pit_stop_slots(scenario)[0].items()}}}
-    calibration = None
+    mounts = load_tag_mounts(config_path(TAG_MOUNTS))
     for team in scenario.teams:
         documents[f"robot_tags_{team.name}.yaml"] = {"robot_tags": {
             r.name: int(r.tag) for t in scenario.teams for r in t.robots
             if t.name == team.name or r.type in exchangeable}}
         entry = {k: v for k, v in cameras.get(team.name, {}).items() if k != KINECT_KEY}
         if not entry:
-            calibration = calibration or mock_calibration()
-            entry = {"camera_pose": mock_camera_pose(team, calibration),
-                     "camera_info_url": f"package://factory_config/perception/{MOCK_CALIBRATION}"}
+            entry, _ = placed_camera(team, smallest_tag(scenario, team, mounts))
+            if entry is None:
+                continue                # localization:=camera is refused (camera_refusal)
         documents[f"camera_{team.name}.yaml"] = entry
     return documents
 
@@ -403,7 +439,8 @@ def floor_files(directory: str, scenario: Scenario, documents: Dict[str, Dict],
         files.tags = os.path.join(directory, "tags.yaml")
         for team in scenario.teams:
             files.robot_tags[team.name] = os.path.join(directory, f"robot_tags_{team.name}.yaml")
-            files.cameras[team.name] = os.path.join(directory, f"camera_{team.name}.yaml")
+            if f"camera_{team.name}.yaml" in documents:
+                files.cameras[team.name] = os.path.join(directory, f"camera_{team.name}.yaml")
     for team in scenario.teams:
         if f"kinect_{team.name}.yaml" in documents:
             files.kinects[team.name] = os.path.join(directory, f"kinect_{team.name}.yaml")
@@ -507,8 +544,23 @@ class _Builder:
             + "\n"
 
 
+def camera_problem(scenario: Scenario, files: FloorFiles) -> str:
+    """Why localization:=camera cannot work for this factory, or "" (LaunchSettings)."""
+    if untagged_robots(scenario):
+        return ""                       # refused for that already, naming the robots
+    why = pit_stop_slots(scenario)[1]
+    if why:
+        return why
+    blind = [t for t in scenario.team_names if t not in files.cameras]
+    if blind:
+        team = scenario.team(blind[0])
+        return placed_camera(team, smallest_tag(
+            scenario, team, load_tag_mounts(config_path(TAG_MOUNTS))))[1]
+    return ""
+
+
 def check_options_command(untagged: Sequence[str] = (), placed_cameras: Sequence[str] = (),
-                          unseen_floors: Sequence[str] = (), crowded_pit_stops: str = "") -> str:
+                          unseen_floors: Sequence[str] = (), camera_problem: str = "") -> str:
     """The parameter command of the generated file that checks its args at parse time (with
     the scenario's facts the options depend on)."""
     command = "rosrun factory_bringup generate_launch --check-options " + " ".join(
@@ -519,8 +571,8 @@ def check_options_command(untagged: Sequence[str] = (), placed_cameras: Sequence
         command += f" --placed-cameras '{' '.join(placed_cameras)}'"
     if unseen_floors:
         command += f" --unseen-floors '{' '.join(unseen_floors)}'"
-    if crowded_pit_stops:
-        command += f" --crowded-pit-stops '{crowded_pit_stops}'"
+    if camera_problem:
+        command += f" --camera-problem '{camera_problem}'"
     return command
 
 
@@ -544,8 +596,7 @@ def launch_xml(scenario_file: str, scenario: Scenario, machines: Dict[str, Machi
     placed_cameras = [t for t in scenario.team_names if not has_camera(cameras or {}, t)]
     unseen_floors = [t for t in scenario.team_names if t not in files.kinects]
     launch.element("param", {"name": "factory/options", "command": check_options_command(
-        untagged_robots(scenario), placed_cameras, unseen_floors,
-        pit_stop_slots(scenario)[1])})
+        untagged_robots(scenario), placed_cameras, unseen_floors, camera_problem(scenario, files))})
     launch.element("param", {"name": "factory/robot_tf", "value": ROBOT_TF})
     for name in scenario.team_names + [MEDIATOR]:
         if name in machines:
