@@ -1,7 +1,8 @@
 <launch>
   <!-- The run's end (docs/reliability.md): the factory watchdog follows every team and the
-       mediator and publishes how the run ended on /factory/run (latched: completed | stopped
-       by watchdog | fatal fault | aborted by SIGINT, naming what failed, where and when). On a
+       mediator and publishes how the run ended on /factory/run (factory_msgs/RunVerdict,
+       latched: completed | stopped | fatal | aborted, with its cause, the team, step and robots
+       concerned, and a line naming what failed, where and when). On a
        stall or a fatal fault it exits, and being the one `required` node it stops the launch,
        so the recorder closes the bag. The launch guard stops every process of the launch when
        roslaunch itself is killed (SIGKILL), so none is left behind. Both run where roslaunch
