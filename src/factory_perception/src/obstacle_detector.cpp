@@ -38,6 +38,12 @@ std::string checkSettings(const ObstacleDetectorSettings& s)
     return bad("floor_band", s.floor_band, "must be >= 0 m");
   if (!(s.column_size > 0.0))
     return bad("column_size", s.column_size, "must be > 0 m");
+  if (!(s.min_obstacle_area >= 1e-6))
+    return bad("min_obstacle_area", s.min_obstacle_area, "must be >= 1e-6 m^2 (1 mm^2)");
+  if (!(s.depth_noise >= 0.0 && s.depth_noise < 0.1))
+    return bad("depth_noise", s.depth_noise, "must be in [0, 0.1) 1/m (Kinect v1: 2.85e-3)");
+  if (!(s.noise_sigmas >= 0.0 && s.noise_sigmas <= 10.0))
+    return bad("noise_sigmas", s.noise_sigmas, "must be in [0, 10]");
   if (!(s.min_column_fill > 0.0 && s.min_column_fill <= 1.0))
     return bad("min_column_fill", s.min_column_fill, "must be in (0, 1]");
   {
@@ -53,8 +59,8 @@ std::string checkSettings(const ObstacleDetectorSettings& s)
     return bad("min_visible_fraction", s.min_visible_fraction, "must be in (0, 1]");
   if (!(s.edge_margin >= 0.0))
     return bad("edge_margin", s.edge_margin, "must be >= 0 m");
-  if (!(s.min_evidence > 0.0 && s.min_evidence <= 1.0))
-    return bad("min_evidence", s.min_evidence, "must be in (0, 1]");
+  if (!(s.min_evidence >= 0.0 && s.min_evidence <= 1.0))
+    return bad("min_evidence", s.min_evidence, "must be in [0, 1]");
   if (s.min_obstacle_columns < 1)
     return bad("min_obstacle_columns", s.min_obstacle_columns, "must be >= 1");
   if (s.frames_to_occupy < 1)
@@ -79,6 +85,10 @@ std::string checkSettings(const ObstacleDetectorSettings& s)
       return bad("floor_iterations", s.floor_iterations, "must be >= 1");
     if (s.min_floor_inliers < 3)
       return bad("min_floor_inliers", s.min_floor_inliers, "must be >= 3");
+    if (!(s.min_floor_fraction >= 0.0 && s.min_floor_fraction <= 1.0))
+      return bad("min_floor_fraction", s.min_floor_fraction, "must be in [0, 1]");
+    if (!(s.floor_distance < s.floor_fit_band))
+      return bad("floor_distance", s.floor_distance, "must be below floor_fit_band");
     if (!(s.max_floor_tilt > 0.0 && s.max_floor_tilt < M_PI / 2))
       return bad("max_floor_tilt", s.max_floor_tilt, "must be in (0, pi/2) rad");
     if (!(s.max_floor_offset > 0.0))
@@ -160,6 +170,70 @@ struct ObstacleDetector::Impl
   std::uint32_t expected_width = 0, expected_height = 0;
   bool have_expected = false;
 
+  // Per column: the height threshold and the floor band at its depth (the noise model).
+  std::vector<float> threshold, band_below;
+  float deepest_band = 0.f, highest_threshold = 0.f;
+
+  // A column is an obstacle when about half its expected points are above its threshold: the
+  // threshold is against the noise of that median, 1.25 sigma / sqrt(expected points).
+  void computeThresholds(const RigidTransform& to_workspace, bool with_expected)
+  {
+    const int columns = width_cells() * k * k;
+    threshold.assign(columns, float(s.min_height));
+    band_below.assign(columns, float(s.floor_band));
+    const auto& r = to_workspace.r;
+    const double ox = to_workspace.t[0], oy = to_workspace.t[1], oz = to_workspace.t[2];
+    const factory_geometry::WorkspaceGeometry& g = ws.geometry;
+    for (int y = 1; y <= height; ++y)
+      for (int x = 1; x <= width; ++x)
+      {
+        const factory_geometry::Point2D c = g.cellCentreLocal(Cell{ x, y });
+        for (int sy = 0; sy < k; ++sy)
+          for (int sx = 0; sx < k; ++sx)
+          {
+            const double px = c.x - cell / 2 + (sx + 0.5) * column, py = c.y - cell / 2 + (sy + 0.5) * column;
+            // depth of the column's floor point: the optical axis is the rotation's third column
+            const double depth = r[2] * (px - ox) + r[5] * (py - oy) + r[8] * (0.0 - oz);
+            const double sigma = std::fabs(oz) * s.depth_noise * std::max(0.0, depth);
+            const int j = index(Cell{ x, y }) * k * k + sy * k + sx;
+            const double points = with_expected ? std::max(1.0, double(expected[j])) : 1.0;
+            threshold[j] = float(std::max(s.min_height, s.noise_sigmas * 1.25 * sigma / std::sqrt(points)));
+            band_below[j] = float(std::max(s.floor_band, 3.0 * sigma));  // a point's own noise
+          }
+      }
+    deepest_band = *std::max_element(band_below.begin(), band_below.end());
+    highest_threshold = *std::max_element(threshold.begin(), threshold.end());
+  }
+
+  // Rays of the pixels (every second one, counted four times) that meet z = 0 within the fit
+  // area: what the bare floor in view gives the fit.
+  double floorInView(const RigidTransform& to_workspace, std::uint32_t width_px, std::uint32_t height_px) const
+  {
+    PinholeIntrinsics cam = s.camera;
+    const double scale_x = double(width_px) / cam.width, scale_y = double(height_px) / cam.height;
+    cam.fx *= scale_x;
+    cam.cx = (cam.cx + 0.5) * scale_x - 0.5;
+    cam.fy *= scale_y;
+    cam.cy = (cam.cy + 0.5) * scale_y - 0.5;
+    const auto& r = to_workspace.r;
+    const double ox = to_workspace.t[0], oy = to_workspace.t[1], oz = to_workspace.t[2];
+    const double m = s.floor_fit_margin;
+    double hits = 0.0;
+    for (std::uint32_t v = 0; v < height_px; v += 2)
+      for (std::uint32_t u = 0; u < width_px; u += 2)
+      {
+        const double rx = (u - cam.cx) / cam.fx, ry = (v - cam.cy) / cam.fy;
+        const double dz = r[6] * rx + r[7] * ry + r[8];
+        if (dz > -1e-9)
+          continue;
+        const double t = -oz / dz;
+        const double x = ox + t * (r[0] * rx + r[1] * ry + r[2]), y = oy + t * (r[3] * rx + r[4] * ry + r[5]);
+        if (x >= -m && y >= -m && x <= ws.widthM() + m && y <= ws.heightM() + m)
+          hits += 4.0;
+      }
+    return hits;
+  }
+
   // Casts every pixel's ray onto z = 0 and counts the hits per column.
   void computeExpected(const RigidTransform& to_workspace, std::uint32_t width, std::uint32_t height)
   {
@@ -187,6 +261,7 @@ struct ObstacleDetector::Impl
           expected[col] += 1.f;
       }
     expected_for = to_workspace;
+    have_thresholds = false;  // they depend on the expected counts
     expected_width = width;
     expected_height = height;
     have_expected = true;
@@ -206,6 +281,8 @@ struct ObstacleDetector::Impl
     const int sy = std::min(k - 1, std::max(0, int((y - (centre.y - cell / 2)) / column)));
     return index(c) * k * k + sy * k + sx;
   }
+  RigidTransform thresholds_for;
+  bool have_thresholds = false;
   CameraPose fit_pose;
   bool need_fit = true;
   int drift_frames = 0;
@@ -217,7 +294,8 @@ struct ObstacleDetector::Impl
 
   int index(const Cell& c) const { return (c.y - 1) * width + (c.x - 1); }
 
-  bool fitFloor(const Cloud::ConstPtr& cloud)
+  // floor_in_view: what the bare floor would give the fit (0: unknown, unorganised cloud)
+  bool fitFloor(const Cloud::ConstPtr& cloud, double floor_in_view)
   {
     floor.fits++;
     pcl::CropBox<pcl::PointXYZ> crop;
@@ -291,6 +369,24 @@ struct ObstacleDetector::Impl
       floor.error = why.str();
       return false;
     }
+    // A plane near the band's edge has its inliers cut off by the band: it may be noise or a
+    // table top, and the floor itself is outside the band (the pose is off by more than it).
+    if (std::fabs(offset) > s.floor_fit_band - s.floor_distance)
+    {
+      why << "the best plane is " << offset << " m from z = 0, at the edge of the fit band of +-" << s.floor_fit_band
+          << " m (more than " << s.floor_fit_band - s.floor_distance
+          << " m): not trusted; check the camera pose's height";
+      floor.error = why.str();
+      return false;
+    }
+    if (floor_in_view > 0.0 && inliers.indices.size() < s.min_floor_fraction * floor_in_view)
+    {
+      why << "the best plane holds " << inliers.indices.size() << " points where the floor in view gives about "
+          << long(floor_in_view) << " (need " << int(100 * s.min_floor_fraction)
+          << "%): not the floor; is the camera pose right, or the floor covered?";
+      floor.error = why.str();
+      return false;
+    }
     double sum2 = 0.0;
     for (int i : inliers.indices)
     {
@@ -323,7 +419,11 @@ ObstacleDetector::ObstacleDetector(const TeamWorkspace& workspace, const Obstacl
   m.width = workspace.geometry.width;
   m.height = workspace.geometry.height;
   m.cell = workspace.geometry.cell_size;
-  m.k = std::max(1, int(std::lround(m.cell / settings.column_size)));
+  // at most half the side of the smallest solid part: it then covers a whole column anywhere
+  // A solid part of min(min_obstacle_area, a quarter of the cell) covers a whole column.
+  const double column_edge =
+      std::min({ settings.column_size, std::sqrt(settings.min_obstacle_area) / 2, workspace.geometry.cell_size / 4 });
+  m.k = std::max(1, int(std::ceil(m.cell / column_edge - 1e-9)));
   m.column = m.cell / m.k;
   const int per_cell = m.k * m.k;
   const int edge = int(std::ceil(settings.edge_margin / m.column - 1e-9));  // columns
@@ -418,7 +518,8 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
       m.need_fit = false;
       m.drift_frames = 0;
       result.refitted = true;
-      if (!m.fitFloor(m.in_workspace))
+      const double in_view = view.height > 1 ? m.floorInView(toTransform(pose), view.width, view.height) : 0.0;
+      if (!m.fitFloor(m.in_workspace, in_view))
       {
         m.floor.valid = false;
         m.floor.correction = RigidTransform();
@@ -431,21 +532,29 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
   pcl::transformPointCloud(raw, *m.in_workspace, toEigen(to_workspace));
   result.timings.transform = msSince(t);
 
-  // --- the workspace box and the height band
-  pcl::CropBox<pcl::PointXYZ> crop;
-  crop.setMin(Eigen::Vector4f(0.f, 0.f, -float(s.floor_band), 1.f));
-  crop.setMax(Eigen::Vector4f(float(m.ws.widthM()), float(m.ws.heightM()), float(s.max_height), 1.f));
-  crop.setInputCloud(m.in_workspace);
-  crop.filter(*m.cropped);
-  result.cropped_points = static_cast<int>(m.cropped->size());
-  result.timings.crop = msSince(t);
-
   // --- what the bare floor would give each column (organised clouds: one ray per pixel)
   const bool organised = view.height > 1;
   if (organised && (!m.have_expected || m.expected_width != view.width || m.expected_height != view.height ||
                     m.expected_for.r != to_workspace.r || m.expected_for.t != to_workspace.t))
     m.computeExpected(to_workspace, view.width, view.height);
   result.timings.expected = msSince(t);
+
+  if (!m.have_thresholds || m.thresholds_for.r != to_workspace.r || m.thresholds_for.t != to_workspace.t)
+  {
+    m.computeThresholds(to_workspace, organised);
+    m.thresholds_for = to_workspace;
+    m.have_thresholds = true;
+  }
+
+  // --- the workspace box and the height band (each column's band is applied when binning)
+
+  pcl::CropBox<pcl::PointXYZ> crop;
+  crop.setMin(Eigen::Vector4f(0.f, 0.f, -m.deepest_band, 1.f));
+  crop.setMax(Eigen::Vector4f(float(m.ws.widthM()), float(m.ws.heightM()), float(s.max_height), 1.f));
+  crop.setInputCloud(m.in_workspace);
+  crop.filter(*m.cropped);
+  result.cropped_points = static_cast<int>(m.cropped->size());
+  result.timings.crop = msSince(t);
 
   // --- columns
   const int cells = m.width * m.height, per_cell = m.k * m.k;
@@ -456,12 +565,12 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
   for (const pcl::PointXYZ& p : *m.cropped)
   {
     const int col = m.columnOf(p.x, p.y);
-    if (col < 0)
-      continue;  // on the far edge of the box (half-open cells)
+    if (col < 0 || p.z < -m.band_below[col])
+      continue;  // on the far edge of the box (half-open cells), or below the column's floor band
     m.total[col]++;
-    if (p.z >= s.min_height)
+    if (p.z >= m.threshold[col])
       m.above[col]++;
-    if (std::fabs(p.z) < s.floor_band)
+    if (std::fabs(p.z) < m.band_below[col])
     {
       m.floor_n[col]++;
       m.floor_sum[col] += p.z;
@@ -618,6 +727,36 @@ const TeamWorkspace& ObstacleDetector::workspace() const
 const ObstacleDetectorSettings& ObstacleDetector::settings() const
 {
   return impl_->s;
+}
+
+double ObstacleDetector::columnSize() const
+{
+  return impl_->column;
+}
+
+std::vector<Cell> ObstacleDetector::unresolvedCells() const
+{
+  const Impl& m = *impl_;
+  std::vector<Cell> out;
+  if (!m.have_expected)
+    return out;
+  const int per_cell = m.k * m.k;
+  for (int y = 1; y <= m.height; ++y)
+    for (int x = 1; x <= m.width; ++x)
+    {
+      const int ci = m.index(Cell{ x, y });
+      int resolved = 0;
+      for (int j = ci * per_cell; j < (ci + 1) * per_cell; ++j)
+        resolved += !m.in_edge[j] && m.expected[j] >= m.s.min_column_points;
+      if (double(resolved) / m.usable[ci] < m.s.min_visible_fraction)
+        out.push_back(Cell{ x, y });
+    }
+  return out;
+}
+
+double ObstacleDetector::maxHeightThreshold() const
+{
+  return impl_->have_thresholds ? impl_->highest_threshold : impl_->s.min_height;
 }
 
 void ObstacleDetector::requestRefit()

@@ -85,6 +85,9 @@ public:
     number("max_height", s.max_height);
     number("floor_band", s.floor_band);
     number("column_size", s.column_size);
+    number("min_obstacle_area", s.min_obstacle_area);
+    number("depth_noise", s.depth_noise);
+    number("noise_sigmas", s.noise_sigmas);
     whole("min_column_points", s.min_column_points);
     number("min_column_fill", s.min_column_fill);
     number("column_obstacle_ratio", s.column_obstacle_ratio);
@@ -103,6 +106,7 @@ public:
     number("floor_distance", s.floor_distance);
     whole("floor_iterations", s.floor_iterations);
     whole("min_floor_inliers", s.min_floor_inliers);
+    number("min_floor_fraction", s.min_floor_fraction);
     number("max_floor_tilt", s.max_floor_tilt);
     number("max_floor_offset", s.max_floor_offset);
     number("refit_offset", s.refit_offset);
@@ -353,6 +357,17 @@ private:
       else
         ROS_WARN("%s: floor fit failed: %s; using the calibrated pose as it is", team_.c_str(), f.error.c_str());
     }
+    if (!resolution_said_)  // once: what this camera pose can and cannot see
+    {
+      resolution_said_ = true;
+      const std::vector<Cell> unresolved = detector_->unresolvedCells();
+      ROS_INFO("%s: columns of %.1f cm; height threshold %.1f..%.1f cm over the grid (depth noise)", team_.c_str(),
+               detector_->columnSize() * 100, settings_.min_height * 100, detector_->maxHeightThreshold() * 100);
+      if (!unresolved.empty())
+        ROS_WARN("%s: %zu cell(s) %s cannot be resolved from this camera pose (too few pixels a column at their "
+                 "range, or out of view): reported unknown, never free",
+                 team_.c_str(), unresolved.size(), cellList(unresolved).c_str());
+    }
     const std::vector<CellState> states = detector_->states();
     if (r.changed)
       ROS_INFO("%s: perceived obstacles now %s (were %s)", team_.c_str(), cellList(detector_->perceivedCells()).c_str(),
@@ -577,7 +592,7 @@ private:
   std::string pose_source_ = "tf";
   std::string ground_truth_topic_ = "/{robot}/ground_truth";
   double tf_timeout_s_ = 0.1, robot_wait_s_ = 10.0, robot_pose_timeout_s_ = 2.0, cloud_timeout_s_ = 2.0;
-  bool have_camera_info_ = false, first_map_ = true;
+  bool have_camera_info_ = false, first_map_ = true, resolution_said_ = false;
   ros::Publisher obstacles_pub_, grid_pub_, markers_pub_, diagnostics_pub_;
   ros::Subscriber cloud_sub_, info_sub_, poses_sub_;
   std::vector<ros::Subscriber> truth_subs_;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <set>
@@ -293,6 +294,127 @@ void expectRejected(ObstacleDetector& d, const CloudView& v, const char* what, c
   EXPECT_EQ(cellSet(d.perceivedCells()), cellSet(map_before)) << what << ": the last good map must stay";
 }
 }  // namespace
+
+namespace
+{
+// A floor of `side` m square in cells of `cell` m, no scenario obstacle, no robot.
+TeamWorkspace squareFloor(double side, double cell)
+{
+  TeamWorkspace ws;
+  ws.team = "team1";
+  ws.geometry.width = int(std::lround(side / cell));
+  ws.geometry.height = ws.geometry.width;
+  ws.geometry.cell_size = cell;
+  return ws;
+}
+
+// The Kinect straight above (x, y) at `height` m, looking down.
+CameraPose straightDown(double x, double y, double height)
+{
+  return opticalFromBody(CameraPose{ x, y, height, 0.0, M_PI / 2, M_PI / 2 });
+}
+
+CellState afterFrames(ObstacleDetector& d, const SyntheticScene& scene, const CameraPose& pose, Cell c,
+                      std::uint32_t seed)
+{
+  for (int i = 0; i < 4; ++i)
+    EXPECT_TRUE(d.process(render(scene, seed + i, pose).view(), pose, {}, kFrame).ok);
+  return d.state(c);
+}
+
+const char* name(CellState s)
+{
+  return s == CellState::Occupied ? "occupied" : s == CellState::Free ? "free" : "unknown";
+}
+}  // namespace
+
+TEST(ObstacleDetector, SmallCellsSeeSmallObjects)
+{
+  // 5 cm cells (a LEGO factory on a table): one 5 cm column a cell and two needed made every
+  // such cell free whatever stood in it. A 3 cm cube 1.5 m below the camera is occupied.
+  const TeamWorkspace ws = squareFloor(0.5, 0.05);
+  ObstacleDetector d(ws, ObstacleDetectorSettings());
+  EXPECT_LE(d.columnSize(), 0.0125 + 1e-9);
+  const CameraPose pose = straightDown(0.25, 0.25, 1.5);
+  const SyntheticScene scene = sceneWith(ws, { boxInCell(ws, Cell{ 4, 6 }, 0.03, 0.03) });
+  EXPECT_EQ(afterFrames(d, scene, pose, Cell{ 4, 6 }, 500), CellState::Occupied);
+  EXPECT_EQ(cellSet(d.perceivedCells()), (std::set<std::pair<int, int>>{ { 4, 6 } }));
+}
+
+TEST(ObstacleDetector, BareFloorFarAwayIsNeverAnObstacle)
+{
+  // The mock mounts the Kinect straight above a large floor, 4 m up: the corners are 4.6 m
+  // away, where the depth noise (sigma 6 cm along the ray) is four times the fixed 1.5 cm.
+  const TeamWorkspace ws = squareFloor(4.0, 0.5);
+  ObstacleDetector d(ws, ObstacleDetectorSettings());
+  const CameraPose pose = straightDown(2.0, 2.0, 4.0);
+  for (int i = 0; i < 8; ++i)
+    ASSERT_TRUE(d.process(render(sceneWith(ws, {}), 900 + i, pose).view(), pose, {}, kFrame).ok);
+  EXPECT_EQ(d.perceivedCells(), std::vector<Cell>());
+  EXPECT_GT(d.maxHeightThreshold(), d.settings().min_height);
+  int free_cells = 0;
+  for (CellState st : d.states())
+    free_cells += st == CellState::Free;
+  EXPECT_GT(free_cells, 0);
+}
+
+TEST(ObstacleDetector, AFloorPlaneAtTheEdgeOfItsBandIsRefused)
+{
+  // The calibrated height 12 cm off: the real floor is outside the +-10 cm fit band, and
+  // the best plane in it is noise and edges. Before, such a plane (+9.7 cm, 880 inliers
+  // where the floor gives 43 000) was the floor and every cell turned occupied.
+  const TeamWorkspace ws = toyTeam();
+  CameraPose believed_body = kinectBody();
+  believed_body.z += 0.12;
+  ObstacleDetector d(ws, ObstacleDetectorSettings());
+  const FrameResult r = run(d, sceneWith(ws, {}), 1, 1300, {}, opticalFromBody(believed_body));
+  EXPECT_TRUE(r.refitted);
+  EXPECT_FALSE(d.floor().valid);
+  EXPECT_TRUE(d.floor().error.find("edge of the fit band") != std::string::npos ||
+              d.floor().error.find("where the floor in view gives") != std::string::npos ||
+              d.floor().error.find("floor samples") != std::string::npos)
+      << d.floor().error;
+}
+
+TEST(ObstacleDetector, CellsTooFarToResolveAreUnknownNeverFree)
+{
+  // 5 cm cells seen from 4 m: 1.25 cm columns get about 3 pixels each; a sensor that needs 8
+  // a column cannot resolve them, so nothing can be said about any cell.
+  const TeamWorkspace ws = squareFloor(1.0, 0.05);
+  ObstacleDetectorSettings s;
+  s.min_column_points = 8;
+  ObstacleDetector d(ws, s);
+  const CameraPose pose = straightDown(0.5, 0.5, 4.0);
+  afterFrames(d, sceneWith(ws, {}), pose, Cell{ 1, 1 }, 700);
+  EXPECT_EQ(d.unresolvedCells().size(), std::size_t(20 * 20));
+  for (CellState st : d.states())
+    EXPECT_EQ(st, CellState::Unknown);
+}
+
+TEST(ObstacleDetector, ResolutionTable)
+{
+  // The table: cells of 5, 10, 50 cm x cubes of 3, 8, 20 cm at 1..4 m below the camera.
+  for (double cell : { 0.05, 0.10, 0.50 })
+    for (double size : { 0.03, 0.08, 0.20 })
+    {
+      std::string line;
+      for (double height : { 1.0, 2.0, 3.0, 4.0 })
+      {
+        const TeamWorkspace ws = squareFloor(cell * 9, cell);
+        ObstacleDetector d(ws, ObstacleDetectorSettings());
+        const double centre = cell * 4.5;
+        const SceneBox cube{ centre - size / 2, centre - size / 2, 0.0, centre + size / 2, centre + size / 2, size };
+        const CellState st = afterFrames(d, sceneWith(ws, { cube }), straightDown(centre, centre, height), Cell{ 5, 5 },
+                                         300);
+        line += std::string(" ") + name(st);
+        if (size >= 0.08 && height <= 2.0)
+          EXPECT_EQ(st, CellState::Occupied) << cell << " " << size << " " << height;
+        if (cell <= 0.10 && height <= 1.5)  // the 3 cm at 1.5 m, in small cells
+          EXPECT_EQ(st, CellState::Occupied) << cell << " " << size << " " << height;
+      }
+      std::printf("resolution: cell %.2f m, cube %.2f m, at 1 2 3 4 m:%s\n", cell, size, line.c_str());
+    }
+}
 
 TEST(ObstacleDetector, BadCloudsGiveAnErrorAndKeepTheLastMap)
 {

@@ -49,13 +49,24 @@ struct ObstacleDetectorSettings
   double min_valid_fraction = 0.02;  // fewer finite points than this fraction: the frame is rejected
   // --- the height band, workspace frame, floor at z = 0
   double min_height = 0.015;  // [m] a point at or above is obstacle; below is floor (and its noise)
-  double max_height = 1.0;    // [m] points above are ignored (people, the ceiling)
-  double floor_band = 0.05;   // [m] points below -floor_band are dropped (holes, outliers)
+  // The depth noise: sigma = depth_noise * z^2 along the ray (Kinect v1: 2.85e-3 1/m), which is
+  // a height sigma of camera height * depth_noise * z at a floor column of depth z. A column's
+  // height threshold is at least noise_sigmas of its median's sigma (1.25 sigma / sqrt of its
+  // expected points), its floor band at least 3 sigma: both grow with depth^2.
+  double depth_noise = 2.85e-3;  // [1/m]
+  double noise_sigmas = 3.0;
+  double max_height = 1.0;   // [m] points above are ignored (people, the ceiling)
+  double floor_band = 0.05;  // [m] points below -floor_band are dropped (holes, outliers)
   // --- evidence
   // The depth camera's model: it says how many points the bare floor gives each column from the
   // current pose (the "expected" count), so evidence is normalised by what the camera could see.
-  PinholeIntrinsics camera;            // Kinect v1 registered depth by default; scaled to the cloud's size
-  double column_size = 0.05;           // [m] edge of the columns a cell is split into
+  PinholeIntrinsics camera;  // Kinect v1 registered depth by default; scaled to the cloud's size
+  // [m] largest column edge. Columns are at most half the side of min_obstacle_area and a
+  // quarter of the cell, so a solid part of min(min_obstacle_area, cell^2 / 4) covers a whole
+  // column wherever it stands; the camera's footprint at a column's range decides whether the
+  // column is resolved (min_column_points) or unknown.
+  double column_size = 0.05;
+  double min_obstacle_area = 0.0009;   // [m^2] a solid part of min(this, cell^2 / 4) above the threshold marks its cell
   int min_column_points = 3;           // a column the floor would give fewer points is out of view
   double min_column_fill = 0.3;        // a column holding less of its expected points is hidden (unknown)
   double column_obstacle_ratio = 0.5;  // points in the band, over the expected, that make an obstacle column
@@ -63,7 +74,9 @@ struct ObstacleDetectorSettings
   // [m] columns this close to the grid's outer edge give no evidence: depth noise runs along
   // the rays, and carries floor points from beyond the far edge into the box, lifted
   double edge_margin = 0.0;
-  double min_evidence = 0.02;    // obstacle share of the seen part of a cell that is evidence
+  // obstacle share of the seen part of a cell that is evidence (0: the area rule alone; with 0
+  // single noise columns of the oblique toy view turn cells occupied, see docs/perception.md)
+  double min_evidence = 0.02;
   int min_obstacle_columns = 2;  // and at least this many obstacle columns
   // --- hysteresis
   int frames_to_occupy = 3;  // N: consecutive frames with evidence before a cell is occupied
@@ -78,8 +91,11 @@ struct ObstacleDetectorSettings
   // [m] RANSAC inlier distance: wider than the depth noise at 3 m (sigma ~2.5 cm), so the least
   // squares refit on the inliers sees the whole noisy floor, not a slice biased to one tilt
   double floor_distance = 0.04;
-  int floor_iterations = 200;             // RANSAC iterations
-  int min_floor_inliers = 300;            // fewer: no floor found
+  int floor_iterations = 200;   // RANSAC iterations
+  int min_floor_inliers = 300;  // fewer: no floor found
+  // a plane is the floor only if its inliers are at least this share of the points the floor
+  // in view would give (organised clouds), and it lies inside the fit band by floor_distance
+  double min_floor_fraction = 0.3;
   double max_floor_tilt = 0.17;           // [rad] a plane tilted more (~10 deg) is not the floor
   double max_floor_offset = 0.10;         // [m] a plane farther from z = 0 is not the floor
   double refit_offset = 0.008;            // [m] floor drift (a cell's mean floor height) that triggers a refit
@@ -181,6 +197,12 @@ public:
   const FloorFit& floor() const;
   const TeamWorkspace& workspace() const;
   const ObstacleDetectorSettings& settings() const;
+  double columnSize() const;  // [m] the columns' edge, from the cell and min_obstacle_area
+  // After a frame: cells whose columns the camera cannot resolve from this pose (too few
+  // pixels a column at their range, or out of view): always unknown, never free.
+  std::vector<Cell> unresolvedCells() const;
+  // [m] the highest height threshold over the grid (the noise model at the farthest column)
+  double maxHeightThreshold() const;
   // The next frame fits the floor again.
   void requestRefit();
   // Forget every perceived cell (the scenario's stay).
