@@ -45,7 +45,8 @@ def test_headless_without_a_display_and_rviz_with_one(tmp_path, bag):
     result = roslaunch(tmp_path, "--nodes", "factory_bringup", "replay.launch", f"bag:={bag}",
                        display=":99")
     assert result.returncode == 0, result.stderr
-    assert sorted(result.stdout.split()) == ["/factory_player", "/rviz"]
+    # with rviz, the recorded JPEG AR views are decompressed for its image displays
+    assert sorted(result.stdout.split()) == ["/ar_view_decompress", "/factory_player", "/rviz"]
 
 
 def test_the_player_gets_the_clock_rate_start_and_bag(tmp_path, bag):
