@@ -141,11 +141,12 @@ foreach(t ar_localization camera_node detect_tags calibrate_camera bench_tags)
 endforeach()
 
 # The fuzz harnesses' target (src/factory_planning/test/fuzzers.py): every perception input
-# check in one process; not installed.
+# check in one process (installed like the benchmarks, so `make fuzz` works on an install).
 add_executable(perception_fuzz_target test/perception_fuzz_target.cpp)
 target_include_directories(perception_fuzz_target PRIVATE test)
 target_link_libraries(perception_fuzz_target ${PROJECT_NAME}_obstacles ${PROJECT_NAME}_tags)
 target_compile_options(perception_fuzz_target PRIVATE -Wall -Wextra)
+install(TARGETS perception_fuzz_target RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The benchmark's chart (matplotlib), run with the workspace's Python.
 catkin_install_python(PROGRAMS scripts/plot_tag_bench DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
