@@ -205,16 +205,23 @@ struct ObstacleDetector::Impl
     highest_threshold = *std::max_element(threshold.begin(), threshold.end());
   }
 
-  // Rays of the pixels (every second one, counted four times) that meet z = 0 within the fit
-  // area: what the bare floor in view gives the fit.
-  double floorInView(const RigidTransform& to_workspace, std::uint32_t width_px, std::uint32_t height_px) const
+  // The depth camera's model scaled to a cloud of width x height pixels (pixel centres kept).
+  PinholeIntrinsics cameraAt(std::uint32_t width, std::uint32_t height) const
   {
     PinholeIntrinsics cam = s.camera;
-    const double scale_x = double(width_px) / cam.width, scale_y = double(height_px) / cam.height;
+    const double scale_x = double(width) / cam.width, scale_y = double(height) / cam.height;
     cam.fx *= scale_x;
     cam.cx = (cam.cx + 0.5) * scale_x - 0.5;
     cam.fy *= scale_y;
     cam.cy = (cam.cy + 0.5) * scale_y - 0.5;
+    return cam;
+  }
+
+  // Rays of the pixels (every second one, counted four times) that meet z = 0 within the fit
+  // area: what the bare floor in view gives the fit.
+  double floorInView(const RigidTransform& to_workspace, std::uint32_t width_px, std::uint32_t height_px) const
+  {
+    const PinholeIntrinsics cam = cameraAt(width_px, height_px);
     const auto& r = to_workspace.r;
     const double ox = to_workspace.t[0], oy = to_workspace.t[1], oz = to_workspace.t[2];
     const double m = s.floor_fit_margin;
@@ -239,12 +246,7 @@ struct ObstacleDetector::Impl
   {
     const int per_cell = k * k;
     expected.assign(width_cells() * per_cell, 0.f);
-    PinholeIntrinsics cam = s.camera;
-    const double scale_x = double(width) / cam.width, scale_y = double(height) / cam.height;
-    cam.fx *= scale_x;
-    cam.cx = (cam.cx + 0.5) * scale_x - 0.5;
-    cam.fy *= scale_y;
-    cam.cy = (cam.cy + 0.5) * scale_y - 0.5;
+    const PinholeIntrinsics cam = cameraAt(width, height);
     const auto& r = to_workspace.r;
     const double ox = to_workspace.t[0], oy = to_workspace.t[1], oz = to_workspace.t[2];
     for (std::uint32_t v = 0; v < height; ++v)
