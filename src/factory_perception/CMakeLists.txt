@@ -168,9 +168,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_tag_config ${PROJECT_NAME}_tags)
   catkin_add_gtest(test_ar_view test/test_ar_view.cpp)
   target_link_libraries(test_ar_view ${PROJECT_NAME}_synthetic_camera)
-  # detect_tags as an operator runs it, on tags drawn by OpenCV's aruco (not libapriltag).
+  # detect_tags as an operator runs it, on tags drawn by OpenCV's aruco (not libapriltag) and
+  # on real photos (test/data/real) checked against OpenCV's aruco.
   catkin_run_tests_target(pytest detect_tags pytest-detect_tags.xml
-    COMMAND "env PYTHONDONTWRITEBYTECODE=1 DETECT_TAGS=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/detect_tags ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_detect_tags.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-detect_tags.xml"
+    COMMAND "env PYTHONDONTWRITEBYTECODE=1 DETECT_TAGS=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/detect_tags ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_detect_tags.py ${CMAKE_CURRENT_SOURCE_DIR}/test/test_real_tags.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-detect_tags.xml"
     DEPENDENCIES detect_tags
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
