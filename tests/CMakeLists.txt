@@ -69,10 +69,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/recoordination.test)
   add_rostest(test/recoordination_fails.test)
   add_rostest(test/recoordination_limit.test)
-  # test/soak.test (generated factories live with Kinects and cameras) is not in make test:
-  # its seeds pass or fail with the mock Kinect's phantom obstacles on the first frames (seed
-  # 16 passed twice and failed once on 2026-12-22). Run it with
-  # `rostest factory_tests soak.test`, or `make soak`; put it back when issue 21's phantoms are fixed.
+  add_rostest(test/soak.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/transport_loss.test)
   add_rostest(test/workspace_publisher.test)

@@ -8,6 +8,7 @@ tf_timeout:              0.1      # [s] wait for tf workspace <- camera at the c
 # Height band (workspace frame, floor z = 0)
 min_height:              0.015    # [m] at or above: obstacle; catches 3 cm objects; default 0.015
 depth_noise:             2.85e-3  # [1/m] depth sigma = depth_noise * z^2 (Kinect v1); default 2.85e-3
+depth_quantisation:      2.87e-3  # [1/m] depth terraces depth_quantisation * z^2 apart (Kinect v1: 1/8 px disparity); 0 = none; default 2.87e-3
 noise_sigmas:            3.0      # column threshold: this many sigma of its median height; default 3.0
 max_height:              1.0      # [m] above: ignored (people, ceiling); default 1.0
 floor_band:              0.05     # [m] points below -floor_band are dropped; default 0.05

@@ -1,6 +1,7 @@
 // bench_obstacles: milliseconds per 640x480 cloud through the obstacle library with the node's
 // defaults, on synthetic Kinect v1 frames of team1 of the toy factory (floor, the scenario's
-// box, three obstacles, two robots, depth noise 2.85e-3 z^2, 1 % dropouts; fixed seeds).
+// box, three obstacles, two robots, depth noise 2.85e-3 z^2, 1/8 px disparity terraces,
+// 1 % dropouts; fixed seeds).
 // Single-threaded (PCL's filters are); pin it to one core: taskset -c 0 rosrun ...
 //   rosrun factory_perception bench_obstacles [--frames N] [--json FILE]
 // `rosrun factory_perception plot_bench_obstacles FILE.json OUT.png` draws the JSON.

@@ -44,6 +44,8 @@ std::string checkSettings(const ObstacleDetectorSettings& s)
     return bad("depth_noise", s.depth_noise, "must be in [0, 0.1) 1/m (Kinect v1: 2.85e-3)");
   if (!(s.noise_sigmas >= 0.0 && s.noise_sigmas <= 10.0))
     return bad("noise_sigmas", s.noise_sigmas, "must be in [0, 10]");
+  if (!(s.depth_quantisation >= 0.0 && s.depth_quantisation < 0.1))
+    return bad("depth_quantisation", s.depth_quantisation, "must be in [0, 0.1) 1/m (Kinect v1: 2.87e-3)");
   if (!(s.min_column_fill > 0.0 && s.min_column_fill <= 1.0))
     return bad("min_column_fill", s.min_column_fill, "must be in (0, 1]");
   {
@@ -195,14 +197,43 @@ struct ObstacleDetector::Impl
             // depth of the column's floor point: the optical axis is the rotation's third column
             const double depth = r[2] * (px - ox) + r[5] * (py - oy) + r[8] * (0.0 - oz);
             const double sigma = std::fabs(oz) * s.depth_noise * std::max(0.0, depth);
+            const double terrace = std::fabs(oz) * s.depth_quantisation * std::max(0.0, depth);
             const int j = index(Cell{ x, y }) * k * k + sy * k + sx;
             const double points = with_expected ? std::max(1.0, double(expected[j])) : 1.0;
-            threshold[j] = float(std::max(s.min_height, s.noise_sigmas * 1.25 * sigma / std::sqrt(points)));
-            band_below[j] = float(std::max(s.floor_band, 3.0 * sigma));  // a point's own noise
+            threshold[j] =
+                float(std::max(s.min_height, s.noise_sigmas * 1.25 * sigma / std::sqrt(points) + terrace / 2));
+            // a point's own noise, and the terrace it was rounded to
+            band_below[j] = float(std::max(s.floor_band, 3.0 * pointSigma(sigma, terrace) + terrace / 2));
           }
       }
     deepest_band = *std::max_element(band_below.begin(), band_below.end());
     highest_threshold = *std::max_element(threshold.begin(), threshold.end());
+  }
+
+  // A floor point's height sigma from the depth noise and the depth terraces (a uniform step).
+  static double pointSigma(double noise_sigma, double terrace)
+  {
+    return std::sqrt(noise_sigma * noise_sigma + terrace * terrace / 12.0);
+  }
+
+  // The band's points within a range-aware distance of the plane `model`: the larger of
+  // floor_distance and 2.5 sigma of noise and terraces at the point's depth from `camera`.
+  void selectFloorInliers(const Eigen::VectorXf& model, const RigidTransform& camera, std::vector<int>& inliers) const
+  {
+    const auto& r = camera.r;
+    const double ox = camera.t[0], oy = camera.t[1], oz = camera.t[2];
+    const double n = Eigen::Vector3d(model[0], model[1], model[2]).norm();
+    inliers.clear();
+    for (std::size_t i = 0; i < band->size(); ++i)
+    {
+      const pcl::PointXYZ& p = (*band)[i];
+      const double depth = std::max(0.0, r[2] * (p.x - ox) + r[5] * (p.y - oy) + r[8] * (p.z - oz));
+      const double sigma = pointSigma(std::fabs(oz) * s.depth_noise * depth,
+                                      std::fabs(oz) * s.depth_quantisation * depth);
+      const double limit = std::min(s.floor_fit_band, std::max(s.floor_distance, 2.5 * sigma));
+      if (std::fabs(model[0] * p.x + model[1] * p.y + model[2] * p.z + model[3]) / n <= limit)
+        inliers.push_back(int(i));
+    }
   }
 
   // The depth camera's model scaled to a cloud of width x height pixels (pixel centres kept).
@@ -297,7 +328,8 @@ struct ObstacleDetector::Impl
   int index(const Cell& c) const { return (c.y - 1) * width + (c.x - 1); }
 
   // floor_in_view: what the bare floor would give the fit (0: unknown, unorganised cloud)
-  bool fitFloor(const Cloud::ConstPtr& cloud, double floor_in_view)
+  // camera: the calibrated pose of the cloud's frame, for each point's depth
+  bool fitFloor(const Cloud::ConstPtr& cloud, const RigidTransform& camera, double floor_in_view)
   {
     floor.fits++;
     pcl::CropBox<pcl::PointXYZ> crop;
@@ -349,14 +381,14 @@ struct ObstacleDetector::Impl
       model[i] = coefficients.values[i];
     for (int round = 0; round < 5; ++round)
     {
-      plane.selectWithinDistance(model, s.floor_distance, inliers.indices);
+      selectFloorInliers(model, camera, inliers.indices);
       plane.optimizeModelCoefficients(inliers.indices, model, refined);
       const bool settled = (refined - model).norm() < 1e-5;
       model = refined;
       if (settled)
         break;
     }
-    plane.selectWithinDistance(model, s.floor_distance, inliers.indices);
+    selectFloorInliers(model, camera, inliers.indices);
     double a = model[0], b = model[1], c = model[2], d = model[3];
     const double n = std::sqrt(a * a + b * b + c * c);
     a /= n, b /= n, c /= n, d /= n;
@@ -521,7 +553,7 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
       m.drift_frames = 0;
       result.refitted = true;
       const double in_view = view.height > 1 ? m.floorInView(toTransform(pose), view.width, view.height) : 0.0;
-      if (!m.fitFloor(m.in_workspace, in_view))
+      if (!m.fitFloor(m.in_workspace, toTransform(pose), in_view))
       {
         m.floor.valid = false;
         m.floor.correction = RigidTransform();

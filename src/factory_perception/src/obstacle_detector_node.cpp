@@ -87,6 +87,7 @@ public:
     number("column_size", s.column_size);
     number("min_obstacle_area", s.min_obstacle_area);
     number("depth_noise", s.depth_noise);
+    number("depth_quantisation", s.depth_quantisation);
     number("noise_sigmas", s.noise_sigmas);
     whole("min_column_points", s.min_column_points);
     number("min_column_fill", s.min_column_fill);

@@ -95,7 +95,13 @@ XyzCloud renderScene(const SyntheticScene& scene, const CameraPose& optical_pose
       const double noise = gauss(rng), drop = uniform(rng);
       if (!(t >= sensor.min_range && t <= sensor.max_range) || drop < sensor.dropout)
         continue;
-      const double z = t + sensor.depth_noise * t * t * noise;
+      double z = t + sensor.depth_noise * t * t * noise;
+      if (sensor.disparity_step > 0.0)
+      {
+        const double fb = k.fx * sensor.baseline;
+        const double disparity = std::round(fb / std::max(z, 1e-3) / sensor.disparity_step) * sensor.disparity_step;
+        z = fb / std::max(disparity, sensor.disparity_step);
+      }
       float* p = &cloud.xyz[(std::size_t(v) * k.width + u) * 3];
       p[0] = static_cast<float>(ray[0] * z);
       p[1] = static_cast<float>(ray[1] * z);

@@ -52,6 +52,7 @@ inline SensorModel kinectNoise(std::uint32_t seed)
   SensorModel s;
   s.depth_noise = 2.85e-3;
   s.dropout = 0.01;
+  s.disparity_step = 0.125;
   s.seed = seed;
   return s;
 }

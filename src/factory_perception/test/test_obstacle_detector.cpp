@@ -358,6 +358,39 @@ TEST(ObstacleDetector, BareFloorFarAwayIsNeverAnObstacle)
   EXPECT_GT(free_cells, 0);
 }
 
+TEST(ObstacleDetector, BareFloorUnderAnOverheadKinectIsFreeThroughItsDepthTerraces)
+{
+  // The mock mounts the Kinect straight above floors it cannot see from the side, 3.2..4 m up
+  // (generated soak factories). Its depth comes in disparity terraces as tall as the noise;
+  // a floor fit on a 4 cm slice of them sat 2 cm off, and a column's median sits on a
+  // terrace: 22 of 30 bare cells of `cogfactory generate --seed 2 --perception` occupied.
+  struct Case
+  {
+    double width, height, cell, camera_height;
+  };
+  for (const Case& c : { Case{ 3.6, 3.0, 0.6, 3.4 }, Case{ 2.25, 3.0, 0.75, 3.4 }, Case{ 3.0, 3.0, 0.5, 3.2 },
+                         Case{ 4.0, 3.0, 0.5, 3.6 }, Case{ 4.0, 4.0, 1.0, 4.0 } })
+    for (double area : { ObstacleDetectorSettings().min_obstacle_area, 0.01 })  // default, the node's
+    {
+      TeamWorkspace ws;
+      ws.team = "team1";
+      ws.geometry.width = int(std::lround(c.width / c.cell));
+      ws.geometry.height = int(std::lround(c.height / c.cell));
+      ws.geometry.cell_size = c.cell;
+      ObstacleDetectorSettings s;
+      s.min_obstacle_area = area;
+      ObstacleDetector d(ws, s);
+      const CameraPose pose = straightDown(c.width / 2, c.height / 2, c.camera_height);
+      for (int i = 0; i < 6; ++i)
+        ASSERT_TRUE(d.process(render(sceneWith(ws, {}), 1500 + i, pose).view(), pose, {}, kFrame).ok);
+      EXPECT_EQ(d.perceivedCells(), std::vector<Cell>())
+          << c.width << " x " << c.height << " m, " << c.camera_height << " m up, area " << area << ": "
+          << d.perceivedCells().size() << " cells";
+      EXPECT_TRUE(d.floor().valid) << d.floor().error;
+      EXPECT_LT(std::fabs(d.floor().offset), 0.01) << c.width << " x " << c.height << " m";
+    }
+}
+
 TEST(ObstacleDetector, AFloorPlaneAtTheEdgeOfItsBandIsRefused)
 {
   // The calibrated height 12 cm off: the real floor is outside the +-10 cm fit band, and

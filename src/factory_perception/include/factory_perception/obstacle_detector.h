@@ -55,8 +55,14 @@ struct ObstacleDetectorSettings
   // expected points), its floor band at least 3 sigma: both grow with depth^2.
   double depth_noise = 2.85e-3;  // [1/m]
   double noise_sigmas = 3.0;
-  double max_height = 1.0;   // [m] points above are ignored (people, the ceiling)
-  double floor_band = 0.05;  // [m] points below -floor_band are dropped (holes, outliers)
+  // The depth terraces: a structured-light sensor reports disparity in steps, so depth comes
+  // in levels depth_quantisation * z^2 apart (Kinect v1: 1/8 px over fx 580 px and a 7.5 cm
+  // baseline, 2.87e-3 1/m: 3.3 cm at 3.4 m, as tall as the noise). A column's median sits on
+  // a level, up to half a step from the floor: the threshold adds that half step, and the
+  // floor fit takes every point within 2.5 sigma of noise and terraces. 0: continuous depth.
+  double depth_quantisation = 2.87e-3;  // [1/m]
+  double max_height = 1.0;              // [m] points above are ignored (people, the ceiling)
+  double floor_band = 0.05;             // [m] points below -floor_band are dropped (holes, outliers)
   // --- evidence
   // The depth camera's model: it says how many points the bare floor gives each column from the
   // current pose (the "expected" count), so evidence is normalised by what the camera could see.
@@ -88,8 +94,9 @@ struct ObstacleDetectorSettings
   double floor_fit_band = 0.10;   // [m] points within this of z = 0 take part in the fit
   double floor_fit_margin = 1.0;  // [m] ... from the grid and this far around it
   double floor_voxel = 0.03;      // [m] VoxelGrid leaf of the fit's input
-  // [m] RANSAC inlier distance: wider than the depth noise at 3 m (sigma ~2.5 cm), so the least
-  // squares refit on the inliers sees the whole noisy floor, not a slice biased to one tilt
+  // [m] RANSAC inlier distance; the least squares refit takes points within the larger of this
+  // and 2.5 sigma of the depth noise and terraces at the point's depth (at most floor_fit_band),
+  // so it sees the whole noisy floor, not a slice biased to one tilt or one terrace
   double floor_distance = 0.04;
   int floor_iterations = 200;   // RANSAC iterations
   int min_floor_inliers = 300;  // fewer: no floor found

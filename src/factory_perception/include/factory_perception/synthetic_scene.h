@@ -35,6 +35,10 @@ struct SensorModel
   double dropout = 0.0;      // share of pixels with no return
   double min_range = 0.5;    // [m] Kinect v1 returns from 0.5 m ...
   double max_range = 4.5;    // [m] ... to about 4.5 m
+  // The Kinect v1 measures disparity, in steps of 1/8 px over a 7.5 cm baseline: depth comes
+  // in terraces of disparity_step / (fx * baseline) * z^2 (3.3 cm at 3.4 m). 0 = continuous.
+  double disparity_step = 0.0;  // [px]; Kinect v1: 0.125
+  double baseline = 0.075;      // [m] projector to IR camera
   std::uint32_t seed = 1;
 };
 
