@@ -157,6 +157,45 @@ def test_execution_section_gives_steps_state_and_wall_time(tmp_path):
                              "step 3: w2: STALLED: no progress")
 
 
+def stamped(dt, **fields):
+    """An ExecutionStatus made at T0 + dt (header stamp); dt None leaves the stamp unset."""
+    status = ExecutionStatus(**fields)
+    if dt is not None:
+        status.header.stamp = genpy.Time.from_sec(T0 + dt)
+    return status
+
+
+def test_the_timeline_is_by_stamp_so_a_burst_after_a_network_cut_keeps_its_times(tmp_path):
+    # team2's steps 5..7 were made during a 10 s cut and reached the recorder together at 15 s
+    bag = factory_bag(str(tmp_path / "f.bag"), extra=[
+        (4.0, "/team1/execution/status",
+         stamped(4.0, team="team1", state="running", step=4, makespan=11)),
+        (15.0, "/team2/execution/status",
+         stamped(5.0, team="team2", state="running", step=5, makespan=12)),
+        (15.0, "/team2/execution/status",
+         stamped(6.0, team="team2", state="running", step=6, makespan=12)),
+        (15.0, "/team2/execution/status",
+         stamped(7.0, team="team2", state="running", step=7, makespan=12)),
+        (15.5, "/team1/execution/status",       # unset stamp: when it was received
+         stamped(None, team="team1", state="running", step=9, makespan=11)),
+        (16.0, "/team1/execution/status",       # a clock ahead: never after its arrival
+         stamped(30.0, team="team1", state="done", step=11, makespan=11))])
+    report = read_bag(bag)
+    timeline = [(e.time_s, e.source, e.text.split(",")[1].strip()) for e in report.events
+                if e.text.startswith("execution")]
+    assert timeline == [(4.0, "team1", "step 4/11"), (5.0, "team2", "step 5/12"),
+                        (6.0, "team2", "step 6/12"), (7.0, "team2", "step 7/12"),
+                        (15.5, "team1", "step 9/11"), (16.0, "team1", "step 11/11")]
+    assert [s.time_s for s in report.statuses["team2"]] == [5.0, 6.0, 7.0]
+
+
+def test_a_status_stamped_before_the_recording_began_is_at_its_start(tmp_path):
+    bag = write_bag(str(tmp_path / "f.bag"), [
+        (0.5, "/team1/execution/status",        # latched, made 3 s before the recorder
+         stamped(-3.0, team="team1", state="waiting", step=0, makespan=11))])
+    assert [e.time_s for e in read_bag(bag).events] == [0.0]
+
+
 def test_team_without_recorded_plan_is_named(tmp_path):
     bag = write_bag(str(tmp_path / "f.bag"),
                     [(0.0, "/mediator/plan", String(data=json.dumps(TWO_TEAMS_PLAN)))])

@@ -283,7 +283,8 @@ def read_bag(path: str, progress: Optional[Progress] = None,
         reader = _Reader(report)
         read = 0
         for topic, msg, stamp in bag.read_messages(topics=wanted):
-            reader.take(topic, msg, round(stamp.to_sec() - start, 3))   # [s], ms is plenty
+            received_s = stamp.to_sec() - start
+            reader.take(topic, msg, round(_message_time(msg, received_s, start), 3))  # ms: plenty
             read += 1
             if progress:
                 progress(read, total)
@@ -294,7 +295,28 @@ def read_bag(path: str, progress: Optional[Progress] = None,
                           f"{_one_line(err)})") from None
     finally:
         bag.close()
+    # by when each thing happened: a burst delivered late keeps its own order
+    report.events.sort(key=lambda e: e.time_s)
     return report
+
+
+# The timeline's messages carry the time they were made in their header: a status sent during
+# a network cut reaches the recorder with the others when the link is back, and the receive
+# time would put them all at that second.
+STAMPED_TYPES = frozenset((EXECUTION_TYPE, TRANSFER_TYPE, OBSTACLES_TYPE, PROGRESS_TYPE,
+                           COORDINATION_STATUS_TYPE, RUN_VERDICT_TYPE, LOG_TYPE))
+
+
+def _message_time(msg: Any, received_s: float, start: float) -> float:
+    """[s] since the bag's start: the header stamp of a timeline message, never after its
+    receive time (a clock ahead) nor before the bag (latched before the recorder started); the
+    receive time for other messages and for unset stamps."""
+    if msg._type not in STAMPED_TYPES:
+        return received_s
+    made = msg.header.stamp.to_sec()
+    if made <= 0.0:
+        return received_s
+    return max(0.0, min(made - start, received_s))
 
 
 def _yaw(q: Any) -> float:
