@@ -296,6 +296,27 @@ def test_plan_respects_borrow_commitment():
     assert borrowed and min(a["t"] for a in borrowed) >= step
 
 
+def test_a_borrowed_robot_that_arrived_early_fulfils_its_borrow_in_a_replan():
+    # The transport brought the borrowed robot during step 0 for a borrow at step `step`; an
+    # obstacle makes the team replan at step 1. Before, the replan expected one more robot
+    # from the commitment and named borrowed:wet_worker:2, which nobody sends.
+    sc = scenario(**LENDER)
+    planner = TeamPlanner(sc, "team1")
+    opt = planner.min_makespan()
+    step = planner.latest_borrow(opt - 1, 1, WET)
+    assert step >= 2
+    commitments = [Commitment("borrow", WET, 1, step)]
+    first = planner.plan(commitments, optimize="makespan")
+    robots = {r.name: RobotState(tuple(r.start), r.tool) for r in sc.team("team1").robots}
+    pit_stop = tuple(sc.team("team1").workspace.pit_stop)
+    robots["borrowed:wet_worker:1"] = RobotState(pit_stop, "none")
+    plan = planner.replan(1, TeamState(robots=robots), commitments, optimize="makespan")
+    names = {a["robot"] for a in plan.actions}
+    assert "borrowed:wet_worker:2" not in names
+    assert plan.makespan <= first.makespan + 1      # its step 0 shifted by one
+    check_valid(sc, plan, [Commitment("borrow", WET, 1, 1)])    # the robot is here from step 1
+
+
 @pytest.mark.parametrize("query, message", [
     (Query("Q2", 8, "robot_x", 1, 2), "unknown or non-exchangeable robot type 'robot_x'"),
     (Query("Q2", 8, "charger", 1, 2), "unknown or non-exchangeable robot type 'charger'"),

@@ -244,6 +244,7 @@ class TeamPlanner:
                 raise PlanningError(f"{self.team.name}: state names unknown robot {name!r}")
         future = [c for c in commitments
                   if c.step > from_step or (c.step == from_step and c.kind == "lend")]
+        future = _early_arrivals_fulfil(future, commitments, from_step, state)
         self.check_commitments(future, self.k, from_step)
         shifted = [Commitment(c.kind, c.robot_type, c.count, c.step - from_step) for c in future]
         return self._plan(shifted, self.k - from_step, optimize, timeout_s, state=state,
@@ -540,3 +541,31 @@ def _work_fits(horizon: int, ready: Sequence[int], processes: int, pairs: int, t
         if steps >= need:
             return True
     return False
+
+
+def _early_arrivals_fulfil(future: List[Commitment], commitments: Sequence[Commitment],
+                           from_step: int, state: TeamState) -> List[Commitment]:
+    """`future` without the borrows that robots already in `state` fulfil: a borrowed robot
+    the transport brought before its planned step is here, and the same commitment must not
+    bring another one (the plan would name a borrowed:<type>:<k+1> nobody sends). Borrowed
+    robots beyond what the past borrows brought take the earliest future borrows of their
+    type."""
+    arrived: Dict[str, int] = {}
+    for name in state.robots:
+        parsed = parse_borrowed(name)
+        if parsed:
+            arrived[parsed[0]] = arrived.get(parsed[0], 0) + 1
+    for c in commitments:
+        if c.kind == "borrow" and c.step <= from_step and c.robot_type in arrived:
+            arrived[c.robot_type] -= c.count
+    out: List[Commitment] = []
+    for c in sorted(future, key=lambda c: c.step):
+        early = arrived.get(c.robot_type, 0) if c.kind == "borrow" else 0
+        if early > 0:
+            taken = min(early, c.count)
+            arrived[c.robot_type] -= taken
+            if c.count > taken:
+                out.append(Commitment(c.kind, c.robot_type, c.count - taken, c.step))
+        else:
+            out.append(c)
+    return out
