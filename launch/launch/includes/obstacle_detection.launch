@@ -57,6 +57,7 @@
       <param unless="$(eval share == '')" name="scenario_yaml" textfile="$(arg share)"/>
       <param name="robot_pose_source" value="$(arg robot_pose_source)"/>
       <remap from="diagnostics" to="/diagnostics"/>
+      <remap from="transfer_events" to="/transfer_events"/>
     </node>
   </group>
 </launch>

@@ -13,6 +13,7 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <factory_msgs/ObstacleGrid.h>
 #include <factory_msgs/RobotPoseArray.h>
+#include <factory_msgs/TransferEvent.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -160,6 +161,7 @@ public:
               onGroundTruth(r.name, *m);
             }));
       }
+    transfer_sub_ = nh_.subscribe("transfer_events", 20, &ObstacleDetectorNode::onTransfer, this);
     cloud_sub_ = nh_.subscribe("kinect/depth/points", 1, &ObstacleDetectorNode::onCloud, this);
     diagnostics_timer_ = nh_.createTimer(ros::Duration(1.0), &ObstacleDetectorNode::onDiagnostics, this);
     started_ = ros::Time::now();
@@ -210,6 +212,16 @@ private:
         workspace_.geometry.toLocal(factory_geometry::Point2D{ m.pose.pose.position.x, m.pose.pose.position.y });
     std::lock_guard<std::mutex> lock(poses_mutex_);
     poses_[robot] = TrackedPose{ local.x, local.y, m.header.stamp };
+  }
+
+  // A robot brought to our pit stop: until a pose of it comes (the camera must find its tag
+  // first), the Kinect sees a body no pose masks, beside the pit stop where it parks.
+  void onTransfer(const factory_msgs::TransferEvent::ConstPtr& e)
+  {
+    if (e->event != factory_msgs::TransferEvent::ROBOT_ARRIVED || e->to_team != team_)
+      return;
+    std::lock_guard<std::mutex> lock(poses_mutex_);
+    arriving_[e->robot] = ros::Time::now();
   }
 
   // Every `<robot>/base_link` tf knows, in the workspace frame: the team's robots and any robot
@@ -272,6 +284,28 @@ private:
     for (const TeamRobot& r : workspace_.robots)
       if (!poses_.count(r.name))
         missing->push_back(r.name);
+    // an arrived robot without a pose since its arrival masks the whole pit stop (it parks off
+    // the centre) and freezes its neighbours, for up to robot_wait
+    for (auto it = arriving_.begin(); it != arriving_.end();)
+    {
+      const auto pose = poses_.find(it->first);
+      if (pose != poses_.end() && pose->second.stamp >= it->second)
+        it = arriving_.erase(it);
+      else if ((now - it->second).toSec() > robot_wait_s_)
+      {
+        ROS_WARN("%s: %s arrived at the pit stop %.0f s ago and has no pose yet (from %s): no longer masking "
+                 "the pit stop for it",
+                 team_.c_str(), it->first.c_str(), robot_wait_s_, pose_source_.c_str());
+        it = arriving_.erase(it);
+      }
+      else
+      {
+        const factory_geometry::Point2D c = workspace_.geometry.cellCentreLocal(workspace_.pit_stop);
+        out.push_back(RobotFootprint{ it->first, c.x, c.y,
+                                      workspace_.max_robot_radius + workspace_.geometry.cell_size / 2 });
+        ++it;
+      }
+    }
     return out;
   }
 
@@ -595,11 +629,12 @@ private:
   double tf_timeout_s_ = 0.1, robot_wait_s_ = 10.0, robot_pose_timeout_s_ = 2.0, cloud_timeout_s_ = 2.0;
   bool have_camera_info_ = false, first_map_ = true, resolution_said_ = false;
   ros::Publisher obstacles_pub_, grid_pub_, markers_pub_, diagnostics_pub_;
-  ros::Subscriber cloud_sub_, info_sub_, poses_sub_;
+  ros::Subscriber cloud_sub_, info_sub_, poses_sub_, transfer_sub_;
   std::vector<ros::Subscriber> truth_subs_;
   ros::Timer diagnostics_timer_;
   std::mutex poses_mutex_;
   std::map<std::string, TrackedPose> poses_;
+  std::map<std::string, ros::Time> arriving_;  // robot -> when it arrived, until a pose of it comes
   std::vector<CellState> last_states_;
   ros::Time started_, last_cloud_, last_diagnostics_;
   long clouds_ = 0, processed_ = 0, rejected_ = 0, processed_at_last_ = 0;
