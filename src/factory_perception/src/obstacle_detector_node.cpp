@@ -301,8 +301,8 @@ private:
       else
       {
         const factory_geometry::Point2D c = workspace_.geometry.cellCentreLocal(workspace_.pit_stop);
-        out.push_back(RobotFootprint{ it->first, c.x, c.y,
-                                      workspace_.max_robot_radius + workspace_.geometry.cell_size / 2 });
+        out.push_back(
+            RobotFootprint{ it->first, c.x, c.y, workspace_.max_robot_radius + workspace_.geometry.cell_size / 2 });
         ++it;
       }
     }
