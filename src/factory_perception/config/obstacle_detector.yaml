@@ -16,6 +16,7 @@ floor_band:              0.05     # [m] points below -floor_band are dropped; de
 column_size:             0.05     # [m] largest column edge; default 0.05
 min_obstacle_area:       0.01     # [m^2] a solid part of min(this, cell^2/4) marks its cell; 0.0009 gives a false cell on the mock; default 0.0009
 min_column_points:       3        # a column the floor would give fewer points is out of view; default 3
+min_obstacle_height:     0.05     # [m] lowest object never reported free: where columns cannot see it, a cell without evidence stays unknown; 0 = off; default 0.05
 min_column_fill:         0.3      # a column with less of its expected points is hidden; default 0.3
 column_obstacle_ratio:   0.5      # band points / expected floor points of an obstacle column; default 0.5
 min_visible_fraction:    0.25     # a cell seen less than this is unknown; default 0.25

@@ -53,6 +53,8 @@ std::string checkSettings(const ObstacleDetectorSettings& s)
     if (!camera.empty())
       return "camera: " + camera;
   }
+  if (!(s.min_obstacle_height >= 0.0 && s.min_obstacle_height <= s.max_height))
+    return bad("min_obstacle_height", s.min_obstacle_height, "must be in [0, max_height] m");
   if (s.min_column_points < 1)
     return bad("min_column_points", s.min_column_points, "must be >= 1");
   if (!(s.column_obstacle_ratio > 0.0 && s.column_obstacle_ratio <= 1.0))
@@ -208,6 +210,13 @@ struct ObstacleDetector::Impl
       }
     deepest_band = *std::max_element(band_below.begin(), band_below.end());
     highest_threshold = *std::max_element(threshold.begin(), threshold.end());
+  }
+
+  // Column j's threshold lets it see an object of min_obstacle_height (thresholds not yet
+  // computed: assumed so).
+  bool lowEnough(int j) const
+  {
+    return s.min_obstacle_height <= 0.0 || !have_thresholds || threshold[j] <= s.min_obstacle_height;
   }
 
   // A floor point's height sigma from the depth noise and the depth terraces (a uniform step).
@@ -644,7 +653,7 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
       const int ci = m.index(Cell{ x, y });
       CellEvidence& e = result.cells[ci];
       e.cell = Cell{ x, y };
-      int seen = 0, obstacle = 0, floor_n = 0;
+      int seen = 0, low_seen = 0, obstacle = 0, floor_n = 0;
       double floor_sum = 0.0;
       for (int j = ci * per_cell; j < (ci + 1) * per_cell; ++j)
       {
@@ -655,6 +664,7 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
         if (base < s.min_column_points || m.total[j] < s.min_column_fill * base)
           continue;
         ++seen;
+        low_seen += m.lowEnough(j);
         if (m.above[j] >= s.column_obstacle_ratio * base)
           ++obstacle;
         else
@@ -668,6 +678,10 @@ FrameResult ObstacleDetector::process(const CloudView& view, const CameraPose& p
       e.obstacle_columns = obstacle;
       e.visible = e.visible_fraction >= s.min_visible_fraction;
       e.hit = e.visible && obstacle >= s.min_obstacle_columns && e.evidence >= s.min_evidence;
+      // without a hit, a cell is free only if enough of it could show an object of
+      // min_obstacle_height; else it is not seen this frame (unknown, or occupied as it was)
+      if (!e.hit && double(low_seen) / m.usable[ci] < s.min_visible_fraction)
+        e.visible = false;
       e.robot = m.under_robot[ci];
       m.visible[ci] = e.visible;
       Impl::Track& track = m.tracks[ci];
@@ -781,7 +795,7 @@ std::vector<Cell> ObstacleDetector::unresolvedCells() const
       const int ci = m.index(Cell{ x, y });
       int resolved = 0;
       for (int j = ci * per_cell; j < (ci + 1) * per_cell; ++j)
-        resolved += !m.in_edge[j] && m.expected[j] >= m.s.min_column_points;
+        resolved += !m.in_edge[j] && m.expected[j] >= m.s.min_column_points && m.lowEnough(j);
       if (double(resolved) / m.usable[ci] < m.s.min_visible_fraction)
         out.push_back(Cell{ x, y });
     }

@@ -91,6 +91,7 @@ public:
     number("depth_quantisation", s.depth_quantisation);
     number("noise_sigmas", s.noise_sigmas);
     whole("min_column_points", s.min_column_points);
+    number("min_obstacle_height", s.min_obstacle_height);
     number("min_column_fill", s.min_column_fill);
     number("column_obstacle_ratio", s.column_obstacle_ratio);
     number("min_visible_fraction", s.min_visible_fraction);
@@ -400,8 +401,8 @@ private:
                detector_->columnSize() * 100, settings_.min_height * 100, detector_->maxHeightThreshold() * 100);
       if (!unresolved.empty())
         ROS_WARN("%s: %zu cell(s) %s cannot be resolved from this camera pose (too few pixels a column at their "
-                 "range, or out of view): reported unknown, never free",
-                 team_.c_str(), unresolved.size(), cellList(unresolved).c_str());
+                 "range, out of view, or a threshold above min_obstacle_height %.1f cm): reported unknown, never free",
+                 team_.c_str(), unresolved.size(), cellList(unresolved).c_str(), settings_.min_obstacle_height * 100);
     }
     const std::vector<CellState> states = detector_->states();
     if (r.changed)

@@ -345,17 +345,28 @@ TEST(ObstacleDetector, BareFloorFarAwayIsNeverAnObstacle)
 {
   // The mock mounts the Kinect straight above a large floor, 4 m up: the corners are 4.6 m
   // away, where the depth noise (sigma 6 cm along the ray) is four times the fixed 1.5 cm.
+  // Library defaults (1.5 cm columns, ~5 pixels each there) cannot see min_obstacle_height:
+  // unknown, never free; the node's 5 cm columns (min_obstacle_area 0.01) can: free.
   const TeamWorkspace ws = squareFloor(4.0, 0.5);
-  ObstacleDetector d(ws, ObstacleDetectorSettings());
-  const CameraPose pose = straightDown(2.0, 2.0, 4.0);
-  for (int i = 0; i < 8; ++i)
-    ASSERT_TRUE(d.process(render(sceneWith(ws, {}), 900 + i, pose).view(), pose, {}, kFrame).ok);
-  EXPECT_EQ(d.perceivedCells(), std::vector<Cell>());
-  EXPECT_GT(d.maxHeightThreshold(), d.settings().min_height);
-  int free_cells = 0;
-  for (CellState st : d.states())
-    free_cells += st == CellState::Free;
-  EXPECT_GT(free_cells, 0);
+  for (double area : { ObstacleDetectorSettings().min_obstacle_area, 0.01 })
+  {
+    ObstacleDetectorSettings s;
+    s.min_obstacle_area = area;
+    ObstacleDetector d(ws, s);
+    const CameraPose pose = straightDown(2.0, 2.0, 4.0);
+    for (int i = 0; i < 8; ++i)
+      ASSERT_TRUE(d.process(render(sceneWith(ws, {}), 900 + i, pose).view(), pose, {}, kFrame).ok);
+    EXPECT_EQ(d.perceivedCells(), std::vector<Cell>()) << area;
+    EXPECT_GT(d.maxHeightThreshold(), d.settings().min_height);
+    int free_cells = 0, unknown_cells = 0;
+    for (CellState st : d.states())
+      (st == CellState::Free ? free_cells : unknown_cells) += 1;
+    EXPECT_EQ(std::size_t(unknown_cells), d.unresolvedCells().size()) << area;
+    if (area >= 0.01)
+      EXPECT_EQ(free_cells, 8 * 8);
+    else
+      EXPECT_EQ(free_cells, 0);
+  }
 }
 
 TEST(ObstacleDetector, BareFloorUnderAnOverheadKinectIsFreeThroughItsDepthTerraces)
@@ -444,6 +455,10 @@ TEST(ObstacleDetector, ResolutionTable)
           EXPECT_EQ(st, CellState::Occupied) << cell << " " << size << " " << height;
         if (cell <= 0.10 && height <= 1.5)  // the 3 cm at 1.5 m, in small cells
           EXPECT_EQ(st, CellState::Occupied) << cell << " " << size << " " << height;
+        // an object of min_obstacle_height or more is never reported free: occupied, or unknown
+        // where the camera cannot see it; in 50 cm cells min_evidence may hide a 3 cm one
+        if (size >= ObstacleDetectorSettings().min_obstacle_height && (cell <= 0.10 || size >= 0.08))
+          EXPECT_NE(st, CellState::Free) << cell << " " << size << " " << height;
       }
       std::printf("resolution: cell %.2f m, cube %.2f m, at 1 2 3 4 m:%s\n", cell, size, line.c_str());
     }

@@ -72,8 +72,13 @@ struct ObstacleDetectorSettings
   // column wherever it stands; the camera's footprint at a column's range decides whether the
   // column is resolved (min_column_points) or unknown.
   double column_size = 0.05;
-  double min_obstacle_area = 0.0009;   // [m^2] a solid part of min(this, cell^2 / 4) above the threshold marks its cell
-  int min_column_points = 3;           // a column the floor would give fewer points is out of view
+  double min_obstacle_area = 0.0009;  // [m^2] a solid part of min(this, cell^2 / 4) above the threshold marks its cell
+  int min_column_points = 3;          // a column the floor would give fewer points is out of view
+  // [m] the lowest object never reported free: a column whose threshold (noise and terraces at
+  // its range) is above it cannot see such an object, and a cell with too few other columns is
+  // not free on a frame without evidence (it stays unknown, or occupied; said at start). An
+  // object that does show there still counts. 0: any threshold will do
+  double min_obstacle_height = 0.05;
   double min_column_fill = 0.3;        // a column holding less of its expected points is hidden (unknown)
   double column_obstacle_ratio = 0.5;  // points in the band, over the expected, that make an obstacle column
   double min_visible_fraction = 0.25;  // a cell seen less than this is unknown this frame
