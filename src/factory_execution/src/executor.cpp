@@ -1014,6 +1014,10 @@ Executor::Next Executor::checkPoses(int t)
     if (d <= tolerance_m)
       continue;
     const Cell at = geometry_.cellAt(pose.x, pose.y);
+    // robots sharing the pit stop park on spots off its centre (up to its corners): anywhere in
+    // it is where the plan has them
+    if (have_pit_stop_ && snap.cell == pit_stop_ && at == pit_stop_)
+      continue;
     char buf[240];
     std::snprintf(buf, sizeof(buf), "deviation: %s is %.2f m from %s %s (tolerance %.2f m = %g cell), in %s",
                   realName(p).c_str(), d, r != reference_.end() ? "where it stood on" : "the centre of",

@@ -710,6 +710,26 @@ TEST_F(ExecutorTest, WithinHalfACellIsNoDeviation)
   EXPECT_TRUE(io->replans.empty());
 }
 
+TEST_F(ExecutorTest, ARobotOnItsParkingSpotInThePitStopIsNoDeviation)
+{
+  // Robots sharing the pit stop park off its centre, up to its corners: 0.33 m from the centre
+  // of a 0.5 m cell is still in it (soak seeds 9 and 15 stopped on this after two replans).
+  // The same offset in any other cell is a deviation (ADeviationReplansFromWhereTheRobotIs).
+  io->addRobot("w1", 2, 1);
+  Behaviour parked = succeeds(0.5);
+  parked.end_dx = -0.23;
+  parked.end_dy = 0.23;
+  io->robot("w1").script = { parked };
+  io->offerPlan(plan(3, { mv(0, "w1", 1, 1), tool(1, "w1", "cut"), mv(2, "w1", 2, 1) }));
+  io->on_replan = [](const ReplanRequest& r) { return answer(plan(3, { tool(r.from_step, "w1", "cut") })); };
+  Executor e(s, *io);
+  e.setGeometry(ws);
+  e.setPitStop(makeCell(1, 1));
+  const RunOutcome out = e.run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty());
+}
+
 TEST_F(ExecutorTest, AnIdleRobotPushedOffItsCellIsADeviation)
 {
   io->addRobot("w1", 1, 1);
