@@ -185,8 +185,6 @@ struct ObstacleDetector::Impl
     const int columns = width_cells() * k * k;
     threshold.assign(columns, float(s.min_height));
     band_below.assign(columns, float(s.floor_band));
-    const auto& r = to_workspace.r;
-    const double ox = to_workspace.t[0], oy = to_workspace.t[1], oz = to_workspace.t[2];
     const factory_geometry::WorkspaceGeometry& g = ws.geometry;
     for (int y = 1; y <= height; ++y)
       for (int x = 1; x <= width; ++x)
@@ -196,16 +194,13 @@ struct ObstacleDetector::Impl
           for (int sx = 0; sx < k; ++sx)
           {
             const double px = c.x - cell / 2 + (sx + 0.5) * column, py = c.y - cell / 2 + (sy + 0.5) * column;
-            // depth of the column's floor point: the optical axis is the rotation's third column
-            const double depth = r[2] * (px - ox) + r[5] * (py - oy) + r[8] * (0.0 - oz);
-            const double sigma = std::fabs(oz) * s.depth_noise * std::max(0.0, depth);
-            const double terrace = std::fabs(oz) * s.depth_quantisation * std::max(0.0, depth);
+            const HeightNoise noise = heightNoiseAt(to_workspace, px, py, 0.0);  // the column's floor point
             const int j = index(Cell{ x, y }) * k * k + sy * k + sx;
             const double points = with_expected ? std::max(1.0, double(expected[j])) : 1.0;
-            threshold[j] =
-                float(std::max(s.min_height, s.noise_sigmas * 1.25 * sigma / std::sqrt(points) + terrace / 2));
+            threshold[j] = float(
+                std::max(s.min_height, s.noise_sigmas * 1.25 * noise.sigma / std::sqrt(points) + noise.terrace / 2));
             // a point's own noise, and the terrace it was rounded to
-            band_below[j] = float(std::max(s.floor_band, 3.0 * pointSigma(sigma, terrace) + terrace / 2));
+            band_below[j] = float(std::max(s.floor_band, 3.0 * noise.pointSigma() + noise.terrace / 2));
           }
       }
     deepest_band = *std::max_element(band_below.begin(), band_below.end());
@@ -219,26 +214,33 @@ struct ObstacleDetector::Impl
     return s.min_obstacle_height <= 0.0 || !have_thresholds || threshold[j] <= s.min_obstacle_height;
   }
 
-  // A floor point's height sigma from the depth noise and the depth terraces (a uniform step).
-  static double pointSigma(double noise_sigma, double terrace)
+  // The noise model at a point seen from `camera` (the cloud frame in the workspace): height
+  // sigma of the depth noise and height of a depth terrace, each camera height x its
+  // coefficient x the point's depth along the optical axis (the rotation's third column).
+  struct HeightNoise
   {
-    return std::sqrt(noise_sigma * noise_sigma + terrace * terrace / 12.0);
+    double sigma, terrace;
+    // a point's own height sigma, with the terrace as a uniform step
+    double pointSigma() const { return std::sqrt(sigma * sigma + terrace * terrace / 12.0); }
+  };
+  HeightNoise heightNoiseAt(const RigidTransform& camera, double x, double y, double z) const
+  {
+    const auto& r = camera.r;
+    const double depth = std::max(0.0, r[2] * (x - camera.t[0]) + r[5] * (y - camera.t[1]) + r[8] * (z - camera.t[2]));
+    const double height_per_depth = std::fabs(camera.t[2]) * depth;
+    return HeightNoise{ height_per_depth * s.depth_noise, height_per_depth * s.depth_quantisation };
   }
 
   // The band's points within a range-aware distance of the plane `model`: the larger of
   // floor_distance and 2.5 sigma of noise and terraces at the point's depth from `camera`.
   void selectFloorInliers(const Eigen::VectorXf& model, const RigidTransform& camera, std::vector<int>& inliers) const
   {
-    const auto& r = camera.r;
-    const double ox = camera.t[0], oy = camera.t[1], oz = camera.t[2];
     const double n = Eigen::Vector3d(model[0], model[1], model[2]).norm();
     inliers.clear();
     for (std::size_t i = 0; i < band->size(); ++i)
     {
       const pcl::PointXYZ& p = (*band)[i];
-      const double depth = std::max(0.0, r[2] * (p.x - ox) + r[5] * (p.y - oy) + r[8] * (p.z - oz));
-      const double sigma = pointSigma(std::fabs(oz) * s.depth_noise * depth,
-                                      std::fabs(oz) * s.depth_quantisation * depth);
+      const double sigma = heightNoiseAt(camera, p.x, p.y, p.z).pointSigma();
       const double limit = std::min(s.floor_fit_band, std::max(s.floor_distance, 2.5 * sigma));
       if (std::fabs(model[0] * p.x + model[1] * p.y + model[2] * p.z + model[3]) / n <= limit)
         inliers.push_back(int(i));
@@ -462,8 +464,8 @@ ObstacleDetector::ObstacleDetector(const TeamWorkspace& workspace, const Obstacl
   m.width = workspace.geometry.width;
   m.height = workspace.geometry.height;
   m.cell = workspace.geometry.cell_size;
-  // at most half the side of the smallest solid part: it then covers a whole column anywhere
-  // A solid part of min(min_obstacle_area, a quarter of the cell) covers a whole column.
+  // Columns at most half the side of a solid part of min(min_obstacle_area, a quarter of the
+  // cell), so such a part covers a whole column wherever it stands.
   const double column_edge =
       std::min({ settings.column_size, std::sqrt(settings.min_obstacle_area) / 2, workspace.geometry.cell_size / 4 });
   m.k = std::max(1, int(std::ceil(m.cell / column_edge - 1e-9)));
