@@ -20,7 +20,7 @@ motion:
   control_rate:       20.0   # [Hz] default 20
   stall_timeout:      2.0    # [s] no progress for this long = STALLED; default 2.0
   stall_min_progress: 0.01   # [m] default 0.01
-  pose_timeout:       0.5    # [s] older localisation: odometry fallback; default 0.5
+  pose_timeout:       2.0    # [s] a fix older than this (by its stamp) is dropped; default 2.0
 timeouts:                    # [s] per task when the goal's timeout is 0
   move:         30.0         # default 30
   change_tool:  20.0         # default 20

@@ -51,16 +51,17 @@ void RobotDriver::initialize(const DriverSettings& settings, const DriverIo& io,
     estimator_.setInitialPose(settings_.initial_pose);
   const MotionSettings& m = settings_.motion;
   if (!(m.max_speed > 0) || !(m.max_accel > 0) || !(m.control_period > 0) || !(m.xy_tolerance > 0) ||
-      !(m.yaw_tolerance > 0))
-    throw DriverConfigError("motion: max_speed, max_accel, control_period, xy_tolerance and yaw_tolerance must be > 0");
+      !(m.yaw_tolerance > 0) || !(m.pose_timeout > 0))
+    throw DriverConfigError(
+        "motion: max_speed, max_accel, control_period, xy_tolerance, yaw_tolerance and pose_timeout must be > 0");
+  estimator_.setHistory(m.pose_timeout);
   onInitialize(params.scoped(backendName()));
 }
 
 bool RobotDriver::pose(Pose2D& out) const
 {
   std::lock_guard<std::mutex> lock(estimator_mutex_);
-  bool from_loc = false;
-  return estimator_.estimate(io_.now(), settings_.motion.pose_timeout, out, from_loc);
+  return estimator_.estimate(out);
 }
 
 void RobotDriver::updateLocalisation()

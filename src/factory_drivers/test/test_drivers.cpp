@@ -530,6 +530,43 @@ TEST(MockDriver, ParksOnItsOwnSpotOfThePitStop)
   EXPECT_NE(r.reason.find("~pit_stop_slot"), std::string::npos) << r.reason;
 }
 
+TEST(MockDriver, ALateCameraFixDoesNotCarryTheRobotPastItsCell)
+{
+  // The robot truly starts 0.1 m left of its initial pose; the camera sees where it truly is,
+  // 0.8 s late (a loaded 2-core box: render, detection, tf). Within 2 s of odometry kept.
+  SimClock clock;
+  BackendSettings b;
+  DriverSettings s = driverSettings();
+  DriverIo io = simIo(clock);
+  std::shared_ptr<RobotDriver> d;
+  std::deque<StampedPose> seen;  // the truth as the camera took it, oldest first
+  const double latency = 0.8;    // [s]
+  auto truth = [&d] {
+    Pose2D odom;
+    Twist2D twist;
+    d->odometry(odom, twist);
+    return factory_geometry::compose({ 0.15, 0.25, 0.0 }, odom);
+  };
+  io.localisation = [&](StampedPose& out) {
+    seen.push_back({ truth(), clock.t });
+    while (seen.size() > 1 && seen[1].stamp <= clock.t - latency)
+      seen.pop_front();
+    if (seen.front().stamp > clock.t - latency)
+      return false;  // nothing old enough yet: the first frame is still on its way
+    out = seen.front();
+    return true;
+  };
+  d = makeDriver("mock", b);
+  d->initialize(s, io);
+  for (const auto& cell : { std::make_pair(3, 1), std::make_pair(3, 3), std::make_pair(1, 2) })
+  {
+    ASSERT_TRUE(d->execute(moveTask(cell.first, cell.second), nullptr, nullptr).success());
+    const Pose2D t = truth();
+    EXPECT_NEAR(t.x, 0.5 * (cell.first - 0.5), 0.04) << "cell (" << cell.first << "," << cell.second << ")";
+    EXPECT_NEAR(t.y, 0.5 * (cell.second - 0.5), 0.04) << "cell (" << cell.first << "," << cell.second << ")";
+  }
+}
+
 TEST(DriverSettings, PitStopSlotIsRead)
 {
   Params p(YAML::Load("{pit_stop_slot: [0.11, 0.0]}"));
@@ -655,26 +692,33 @@ TEST(BackendParams, YoubotRejectsABadPrimitiveByName)
   }
 }
 
-TEST(PoseEstimator, FallsBackToOdometry)
+TEST(PoseEstimator, ChainsOdometryToTheInitialPoseAndThenToAFix)
 {
   PoseEstimator e;
+  Pose2D p;
+  EXPECT_FALSE(e.estimate(p));
   e.setInitialPose({ 1.0, 2.0, 0.0 });
   e.updateOdom({ 0.0, 0.0, 0.0 }, 0.0);
   e.updateOdom({ 0.5, 0.0, 0.0 }, 1.0);
-  Pose2D p;
-  bool loc = true;
-  ASSERT_TRUE(e.estimate(1.0, 0.5, p, loc));
-  EXPECT_FALSE(loc);
+  ASSERT_TRUE(e.estimate(p));
   EXPECT_NEAR(p.x, 1.5, 1e-9);
-  e.updateLocalisation({ 3.0, 3.0, 0.0 }, 1.0);
-  ASSERT_TRUE(e.estimate(1.1, 0.5, p, loc));
-  EXPECT_TRUE(loc);
+  EXPECT_TRUE(e.updateLocalisation({ 3.0, 3.0, 0.0 }, 1.0));
+  ASSERT_TRUE(e.estimate(p));
   EXPECT_NEAR(p.x, 3.0, 1e-9);
-  e.updateOdom({ 1.0, 0.0, 0.0 }, 2.0);  // localisation now stale: chained odometry
-  ASSERT_TRUE(e.estimate(2.0, 0.5, p, loc));
-  EXPECT_FALSE(loc);
+  e.updateOdom({ 1.0, 0.0, 0.0 }, 2.0);
+  ASSERT_TRUE(e.estimate(p));
   EXPECT_NEAR(p.x, 3.5, 1e-9);
   EXPECT_NEAR(p.y, 3.0, 1e-9);
+}
+
+TEST(PoseEstimator, WithoutOdometryTheLastFixIsThePose)
+{
+  PoseEstimator e;
+  EXPECT_TRUE(e.updateLocalisation({ 2.0, 1.0, 0.5 }, 3.0));
+  Pose2D p;
+  ASSERT_TRUE(e.estimate(p));
+  EXPECT_NEAR(p.x, 2.0, 1e-9);
+  EXPECT_NEAR(p.yaw, 0.5, 1e-9);
 }
 
 TEST(PoseEstimator, ARepeatedOldFixDoesNotPullTheRobotBack)
@@ -686,13 +730,63 @@ TEST(PoseEstimator, ARepeatedOldFixDoesNotPullTheRobotBack)
   for (int i = 1; i <= 10; ++i)
   {
     e.updateOdom({ 0.05 * i, 0.0, 0.0 }, 0.1 * i);
-    e.updateLocalisation({ 2.0, 1.0, 0.0 }, 0.0);
+    EXPECT_FALSE(e.updateLocalisation({ 2.0, 1.0, 0.0 }, 0.0));
   }
   Pose2D p;
-  bool loc = true;
-  ASSERT_TRUE(e.estimate(1.0, 0.5, p, loc));
-  EXPECT_FALSE(loc);
+  ASSERT_TRUE(e.estimate(p));
   EXPECT_NEAR(p.x, 2.5, 1e-9);  // odometry chained to the last fix, not stuck at it
+}
+
+TEST(PoseEstimator, ALateFixIsMatchedWithTheOdometryOfItsStamp)
+{
+  // Driving along x at 0.2 m/s; odometry reads 10 % short (wheel slip). A camera frame taken
+  // at t = 1.0 s, when the robot was at x = 1.2 in the map, arrives 0.8 s late.
+  PoseEstimator e;
+  e.setInitialPose({ 1.0, 0.0, 0.0 });
+  for (int i = 0; i <= 18; ++i)
+    e.updateOdom({ 0.9 * 0.2 * 0.1 * i, 0.0, 0.0 }, 0.1 * i);
+  EXPECT_TRUE(e.updateLocalisation({ 1.2, 0.0, 0.0 }, 1.0));
+  Pose2D p;
+  ASSERT_TRUE(e.estimate(p));
+  // At t = 1.8 s: the fix plus the odometry driven since (0.8 s at 0.18 m/s), not the fix
+  // itself (1.2, 0.16 m behind) and not the odometry of arrival (what anchoring at t = 1.8 gave).
+  EXPECT_NEAR(p.x, 1.2 + 0.8 * 0.18, 1e-9);
+  // Between two odometry readings: interpolated (t = 1.05 s: odometry 0.189).
+  EXPECT_TRUE(e.updateLocalisation({ 1.25, 0.1, 0.0 }, 1.05));
+  ASSERT_TRUE(e.estimate(p));
+  EXPECT_NEAR(p.x, 1.25 + (0.324 - 0.189), 1e-9);
+  EXPECT_NEAR(p.y, 0.1, 1e-9);
+}
+
+TEST(PoseEstimator, AFixOlderThanTheOdometryKeptIsDropped)
+{
+  PoseEstimator e(0.5);
+  e.updateOdom({ 0.0, 0.0, 0.0 }, 0.0);
+  EXPECT_TRUE(e.updateLocalisation({ 1.0, 0.0, 0.0 }, 0.0));
+  for (int i = 1; i <= 20; ++i)
+    e.updateOdom({ 0.02 * i, 0.0, 0.0 }, 0.1 * i);
+  // Stamped t = 1.0 s, 1 s before the newest odometry, with 0.5 s kept: where was the robot then?
+  EXPECT_FALSE(e.updateLocalisation({ 5.0, 0.0, 0.0 }, 1.0));
+  Pose2D p;
+  ASSERT_TRUE(e.estimate(p));
+  EXPECT_NEAR(p.x, 1.4, 1e-9);
+  EXPECT_TRUE(e.updateLocalisation({ 1.38, 0.0, 0.0 }, 1.9));  // inside the window
+  ASSERT_TRUE(e.estimate(p));
+  EXPECT_NEAR(p.x, 1.38 + 0.02, 1e-9);
+}
+
+TEST(PoseEstimator, TheYawOfAFixRotatesTheOdometryDrivenSince)
+{
+  PoseEstimator e;
+  e.updateOdom({ 0.0, 0.0, 0.0 }, 0.0);
+  e.updateOdom({ 0.1, 0.0, 0.0 }, 1.0);
+  // At t = 0 the robot stood at (2, 2) facing +y: its 0.1 m forward since went along +y.
+  EXPECT_TRUE(e.updateLocalisation({ 2.0, 2.0, M_PI / 2 }, 0.0));
+  Pose2D p;
+  ASSERT_TRUE(e.estimate(p));
+  EXPECT_NEAR(p.x, 2.0, 1e-9);
+  EXPECT_NEAR(p.y, 2.1, 1e-9);
+  EXPECT_NEAR(p.yaw, M_PI / 2, 1e-9);
 }
 
 int main(int argc, char** argv)

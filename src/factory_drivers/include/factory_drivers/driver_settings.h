@@ -24,7 +24,7 @@ struct MotionSettings
   double control_period = 0.05;      // [s]
   double stall_timeout = 2.0;        // [s] no progress for this long = stalled
   double stall_min_progress = 0.01;  // [m] what counts as progress
-  double pose_timeout = 0.5;         // [s] localisation older than this: odometry fallback
+  double pose_timeout = 2.0;         // [s] a localisation fix older than this is dropped
 };
 
 struct TaskTimeouts
