@@ -5,8 +5,8 @@ set(CMAKE_CXX_STANDARD 14)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
-  actionlib brics_actuator factory_geometry factory_msgs geometry_msgs nav_msgs roscpp sensor_msgs std_msgs tf2
-  tf2_ros)
+  actionlib brics_actuator diagnostic_msgs factory_geometry factory_msgs geometry_msgs nav_msgs roscpp sensor_msgs
+  std_msgs tf2 tf2_ros)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED libusb-1.0)
 find_package(yaml-cpp REQUIRED)
@@ -14,8 +14,8 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS actionlib brics_actuator factory_geometry factory_msgs geometry_msgs nav_msgs roscpp sensor_msgs
-                 std_msgs tf2 tf2_ros
+  CATKIN_DEPENDS actionlib brics_actuator diagnostic_msgs factory_geometry factory_msgs geometry_msgs nav_msgs
+                 roscpp sensor_msgs std_msgs tf2 tf2_ros
   DEPENDS YAML_CPP
 )
 # libusb stays private to ${PROJECT_NAME}_core (transport.h hides it).

@@ -15,6 +15,7 @@
 
   <depend>roscpp</depend>
   <depend>actionlib</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>factory_geometry</depend>
   <depend>factory_msgs</depend>
   <depend>brics_actuator</depend>

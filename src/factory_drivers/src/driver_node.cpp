@@ -17,7 +17,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/JointState.h>
-#include <std_msgs/String.h>
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <tf2/utils.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -277,7 +277,7 @@ public:
 
     if (youbot_io_)
       youbot_io_->connect(nh_);
-    status_pub_ = pnh_.advertise<std_msgs::String>("status", 1, true);
+    status_pub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 1, true);
     server_.reset(new actionlib::SimpleActionServer<factory_msgs::RobotTaskAction>(
         nh_, "execute", [this](const factory_msgs::RobotTaskGoalConstPtr& g) { onGoal(g); }, false));
     server_->start();
@@ -423,19 +423,30 @@ private:
   void publishHealth()
   {
     std::lock_guard<std::mutex> lock(health_mutex_);
-    std::string h = driver_->health();
+    Health h = driver_->health();
     Pose2D p;
-    if (h.empty() && !driver_->pose(p))
-      h = "no pose yet: no tf " + map_frame_ + " -> " + base_frame_ + " and no odometry anchor (~initial_pose)";
-    if (h != last_health_)
+    if (h.ok() && !driver_->pose(p))
+      h = { ResultCode::HARDWARE_ERROR,
+            "no pose yet: no tf " + map_frame_ + " -> " + base_frame_ + " and no odometry anchor (~initial_pose)" };
+    const std::string summary = h.ok() ? std::string("ok") : h.reason;
+    if (summary != last_health_)
     {
-      if (h.empty())
+      if (h.ok())
         ROS_INFO("%s: healthy (%s backend)", prefix_.c_str(), driver_->backendName().c_str());
       else
-        ROS_WARN("%s: %s", prefix_.c_str(), h.c_str());
-      last_health_ = h;
-      std_msgs::String s;
-      s.data = h.empty() ? "ok" : h;
+        ROS_WARN("%s: %s", prefix_.c_str(), h.reason.c_str());
+      last_health_ = summary;
+      // diagnostic_msgs/DiagnosticStatus: the level for tools (rqt_robot_monitor), the result
+      // code a task would fail with now as a value for programs, the reason for people.
+      diagnostic_msgs::DiagnosticStatus s;
+      s.level = h.ok() ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::ERROR;
+      s.name = prefix_;
+      s.message = summary;
+      s.hardware_id = robot_ + " (" + driver_->backendName() + ")";
+      diagnostic_msgs::KeyValue code;
+      code.key = "code";
+      code.value = resultCodeName(h.code);
+      s.values.push_back(code);
       status_pub_.publish(s);
     }
   }

@@ -22,13 +22,13 @@ void MockDriver::onInitialize(const Params& own)
   estimator_.updateOdom(odom_, last_);
 }
 
-std::string MockDriver::health() const
+Health MockDriver::health() const
 {
   if (mock_.link_down)
-    return "mock link down (fault injected)";
+    return { ResultCode::LINK_LOST, "mock link down (fault injected)" };
   if (mock_.low_battery)
-    return "mock battery low (fault injected)";
-  return "";
+    return { ResultCode::LOW_BATTERY, "mock battery low (fault injected)" };
+  return {};
 }
 
 bool MockDriver::odometry(Pose2D& pose, Twist2D& twist) const

@@ -151,23 +151,23 @@ bool NxtDriver::odometry(Pose2D& pose, Twist2D& twist) const
   return last_odom_ > -1e8;
 }
 
-std::string NxtDriver::health() const
+Health NxtDriver::health() const
 {
   std::lock_guard<std::mutex> lock(io_mutex_);
   if (!connected_)
-    return "NXT link lost: " + link_error_;
+    return { ResultCode::LINK_LOST, "NXT link lost: " + link_error_ };
   {
     std::lock_guard<std::mutex> dlock(data_mutex_);
     if (have_battery_ && battery_v_ < nxt_.min_battery_v)
     {
       char buf[96];
       std::snprintf(buf, sizeof(buf), "NXT battery low: %.2f V < %.2f V", battery_v_, nxt_.min_battery_v);
-      return buf;
+      return { ResultCode::LOW_BATTERY, buf };
     }
   }
   if (protocol_errors_ > 0)
-    return "NXT replies malformed: " + protocol_error_;
-  return "";
+    return { ResultCode::HARDWARE_ERROR, "NXT replies malformed: " + protocol_error_ };
+  return {};
 }
 
 void NxtDriver::markLost(const std::string& why)

@@ -117,26 +117,26 @@ void YoubotDriver::onInitialize(const Params& own)
   checkSettings();
 }
 
-std::string YoubotDriver::health() const
+Health YoubotDriver::health() const
 {
   StampedPose odom;
   if (!yio_.latestOdom(odom))
-    return "no odom received yet";
+    return { ResultCode::LINK_LOST, "no odom received yet" };
   const double age = io_.now() - odom.stamp;
   if (age > yb_.odom_timeout)
   {
     char buf[96];
     std::snprintf(buf, sizeof(buf), "no odom for %.1f s", age);
-    return buf;
+    return { ResultCode::LINK_LOST, buf };
   }
   std::string reason;
   double stamp = 0;
   if (yio_.lastMalformed(reason, stamp) && io_.now() - stamp <= yb_.odom_timeout)
-    return "malformed data: " + reason;
+    return { ResultCode::HARDWARE_ERROR, "malformed data: " + reason };
   double v = 0;
   if (yb_.min_battery_v > 0 && yio_.latestBattery(v) && v < yb_.min_battery_v)
-    return "battery low";
-  return "";
+    return { ResultCode::LOW_BATTERY, "battery low" };
+  return {};
 }
 
 void YoubotDriver::checkHardware()

@@ -8,7 +8,8 @@ yaw]} to check arrival against. cases: a list of
   {action, to: [x, y], team, target, tool, stage, timeout,
    code: expected result code, reason: substring of the reason,
    tolerance: [m] max ground-truth distance to the cell centre after success,
-   wait_healthy: wait for <robot>/driver/status == ok first}
+   wait_healthy: wait for <robot>/driver/status (diagnostic_msgs/DiagnosticStatus) to be OK first,
+   health: the status's code named during or after the case}
 ~expect_battery: wait for a sensor_msgs/BatteryState on <robot>/battery.
 """
 import math
@@ -21,11 +22,11 @@ import actionlib
 import rosnode
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticStatus
 from factory_msgs.msg import Cell, RobotTaskAction, RobotTaskGoal
 from factory_planning.scenario import Workspace
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import BatteryState
-from std_msgs.msg import String
 
 CODES = ['OK', 'TIMEOUT', 'STALLED', 'LINK_LOST', 'LOW_BATTERY', 'PREEMPTED', 'INVALID_GOAL', 'HARDWARE_ERROR']
 
@@ -40,11 +41,12 @@ class DriverTaskTest(unittest.TestCase):
             sub.unregister()
         with self.lock:
             self.robot = robot
-            self.status = None
+            self.status = None       # the result code of the driver's status ('OK', 'LINK_LOST', …)
+            self.codes_seen = []     # every status code since the case began
             self.truth = None
             self.battery = None
         self.subscribers = [
-            rospy.Subscriber(f'/{robot}/driver/status', String, self._on_status, robot),
+            rospy.Subscriber(f'/{robot}/driver/status', DiagnosticStatus, self._on_status, robot),
             rospy.Subscriber(f'/{robot}/ground_truth', Odometry, self._on_truth, robot),
             rospy.Subscriber(f'/{robot}/battery', BatteryState, self._on_battery, robot),
         ]
@@ -52,10 +54,15 @@ class DriverTaskTest(unittest.TestCase):
         self.assertTrue(self.client.wait_for_server(rospy.Duration(30.0)),
                         f'/{self.robot}/execute never came up')
 
-    def _on_status(self, msg: String, robot: str) -> None:
+    def _on_status(self, msg: DiagnosticStatus, robot: str) -> None:
+        codes = [kv.value for kv in msg.values if kv.key == 'code']
+        code = codes[0] if codes else '(no code)'
+        # the level agrees with the code: OK exactly when the driver is healthy
+        level_ok = (msg.level == DiagnosticStatus.OK) == (code == 'OK')
         with self.lock:
             if robot == self.robot:
-                self.status = msg.data
+                self.status = code if level_ok else f'level {msg.level} with code {code}'
+                self.codes_seen.append(self.status)
 
     def _on_truth(self, msg: Odometry, robot: str) -> None:
         with self.lock:
@@ -93,7 +100,7 @@ class DriverTaskTest(unittest.TestCase):
 
     def run_robot(self, robot: str, cases) -> None:
         self.connect(robot)
-        self.wait_for(lambda: self.status == 'ok', 30.0, 'a healthy driver')
+        self.wait_for(lambda: self.status == 'OK', 30.0, 'a healthy driver')
         for i, case in enumerate(cases):
             self.run_case(i, case)
         if rospy.get_param('~expect_battery', False):
@@ -108,9 +115,9 @@ class DriverTaskTest(unittest.TestCase):
             # The failure before may not have reached the status topic yet:
             # give it a moment to turn bad, then wait until it is ok again.
             end = time.monotonic() + 1.0
-            while time.monotonic() < end and self.status == 'ok':
+            while time.monotonic() < end and self.status == 'OK':
                 time.sleep(0.02)
-            self.wait_for(lambda: self.status == 'ok', 20.0, 'the driver to recover')
+            self.wait_for(lambda: self.status == 'OK', 20.0, 'the driver to recover')
         goal = RobotTaskGoal()
         goal.action = case['action']
         to = case.get('to', [0, 0])
@@ -122,6 +129,8 @@ class DriverTaskTest(unittest.TestCase):
         goal.toy = case.get('toy', '')
         goal.step = i
         goal.timeout = float(case.get('timeout', 20.0))
+        with self.lock:
+            self.codes_seen = []
         t0 = time.monotonic()
         self.client.send_goal(goal)
         self.assertTrue(self.client.wait_for_result(rospy.Duration(goal.timeout + 10.0)),
@@ -136,6 +145,9 @@ class DriverTaskTest(unittest.TestCase):
             self.assertIn(case['reason'], result.reason, f'{self.robot} case {i}')
         if expected != 0:
             self.assertLess(elapsed, goal.timeout + 2.0, f'case {i}: aborted only after {elapsed:.1f} s')
+        if 'health' in case:
+            # the driver's status named the fault, as a code
+            self.wait_for(lambda: case['health'] in self.codes_seen, 3.0, f'status code {case["health"]}')
         rospy.loginfo(f'{self.robot}: case {i} {goal.action}: {CODES[result.code]} after {elapsed:.1f} s: '
                       f'{result.reason}')
         if expected == 0 and 'tolerance' in case:

@@ -192,7 +192,7 @@ TEST_F(NxtFixture, MovesToCellCentre)
   EXPECT_NEAR(battery.voltage, 8.2, 1e-9);
   EXPECT_FALSE(battery.low);  // above the default nxt/min_battery_v 6.5 V
   EXPECT_TRUE(battery.present);
-  EXPECT_TRUE(driver->health().empty()) << driver->health();
+  EXPECT_TRUE(driver->health().ok()) << driver->health().reason;
 }
 
 // A restarted executor re-issues the move in flight (docs/reliability.md): when the robot got there
@@ -253,7 +253,8 @@ TEST_F(NxtFixture, LinkDropAbortsThenReconnects)
   TaskResult r = run(moveTask(2, 1));
   EXPECT_EQ(r.code, ResultCode::LINK_LOST) << r.reason;
   EXPECT_FALSE(driver->connected());
-  EXPECT_NE(driver->health().find("link lost"), std::string::npos);
+  EXPECT_EQ(driver->health().code, ResultCode::LINK_LOST);
+  EXPECT_NE(driver->health().reason.find("link lost"), std::string::npos);
   brick->hang_up = false;
   clock.t += 2.0;
   driver->update();

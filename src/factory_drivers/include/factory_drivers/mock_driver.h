@@ -27,7 +27,7 @@ class MockDriver : public RobotDriver
 public:
   explicit MockDriver(const MockSettings& settings = MockSettings()) : mock_(settings) {}
 
-  std::string health() const override;
+  Health health() const override;
   std::string backendName() const override { return "mock"; }
   bool odometry(factory_geometry::Pose2D& pose, factory_geometry::Twist2D& twist) const override;
 

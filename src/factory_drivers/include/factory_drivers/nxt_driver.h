@@ -49,7 +49,7 @@ public:
   explicit NxtDriver(const NxtSettings& settings = NxtSettings(), TransportFactory factory = nxt::makeTransport);
   ~NxtDriver() override;
 
-  std::string health() const override;
+  Health health() const override;
   void update() override;
   std::string backendName() const override { return "nxt"; }
   bool odometry(factory_geometry::Pose2D& pose, factory_geometry::Twist2D& twist) const override;

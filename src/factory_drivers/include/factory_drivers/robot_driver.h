@@ -45,8 +45,8 @@ public:
   // Asks the running execute() to stop (also used on shutdown).
   void cancel() { cancel_requested_ = true; }
 
-  // Empty if healthy, else why not ("NXT link lost: …").
-  virtual std::string health() const = 0;
+  // OK, or the fault and why ({LINK_LOST, "NXT link lost: …"}).
+  virtual Health health() const = 0;
   // Idle-time housekeeping (battery, keep-alive, reconnect); call it
   // periodically. Must not block long.
   virtual void update() {}

@@ -57,6 +57,15 @@ struct TaskResult
   bool success() const { return code == ResultCode::OK; }
 };
 
+// A driver's health: OK, or the code a task would fail with now (LINK_LOST, LOW_BATTERY,
+// HARDWARE_ERROR) and why, in one line.
+struct Health
+{
+  ResultCode code = ResultCode::OK;
+  std::string reason;
+  bool ok() const { return code == ResultCode::OK; }
+};
+
 struct TaskFeedback
 {
   double progress = 0.0;          // 0..1

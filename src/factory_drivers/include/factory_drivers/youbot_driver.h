@@ -64,7 +64,7 @@ public:
   // DriverConfigError for a primitive with the wrong number of joints.
   YoubotDriver(const YoubotSettings& settings, YoubotIo& io);
 
-  std::string health() const override;
+  Health health() const override;
   std::string backendName() const override { return "youbot"; }
 
 protected:
