@@ -32,6 +32,7 @@ if(CATKIN_ENABLE_TESTING)
     test/mediator_check
     test/mediator_unreachable_check
     test/obstacle_detection_check
+    test/operator_pause_check
     test/obstacle_detector_tf_check
     test/obstacle_detector_restart_check
     test/ar_localization_restart_check
@@ -65,6 +66,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/obstacle_detection.test)
   add_rostest(test/obstacle_detector_restart.test)
   add_rostest(test/obstacle_detector_tf.test)
+  add_rostest(test/operator_pause.test)
   add_rostest(test/privacy.test)
   add_rostest(test/recoordination.test)
   add_rostest(test/recoordination_fails.test)

@@ -11,6 +11,7 @@ add_message_files(FILES
   ExecutionStatus.msg
   GlobalPlan.msg
   ObstacleGrid.msg
+  OperatorState.msg
   Plan.msg
   Query.msg
   RobotPose.msg
@@ -27,6 +28,7 @@ add_message_files(FILES
 add_service_files(FILES
   AddObstacle.srv
   Assign.srv
+  OperatorCommand.srv
   RemoveObstacle.srv
   Replan.srv
   ReportBroken.srv

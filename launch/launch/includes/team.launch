@@ -94,6 +94,7 @@
       <param if="$(eval localization == 'camera')" name="pose_source" value="robot_poses"/>
       <remap from="transfer_events" to="/transfer_events"/>
       <remap from="mediator_status" to="/mediator/status"/>
+      <remap from="operator" to="/factory/operator"/>
       <remap from="report_broken" to="/mediator/report_broken"/>
     </node>
   </group>

@@ -37,6 +37,7 @@ const char* const HOLD = "hold";
 const char* const RECOORDINATION_FAILED = "recoordination_failed";
 const char* const NOT_STARTED = "not_started";
 const char* const RUN_STORE = "run_store";
+const char* const PAUSED = "paused";
 }  // namespace cause
 
 namespace mediator
@@ -806,8 +807,33 @@ std::string Executor::describeMissing(const std::string& borrowed) const
 
 // ---------------------------------------------------------------- step boundary
 
+bool Executor::holdForOperator(int t)
+{
+  std::string reason;
+  if (!io_.operatorPaused(reason))
+    return true;
+  const double since = io_.now();
+  const std::string detail = "step " + std::to_string(t) + ": paused by the operator" +
+                             (reason.empty() ? std::string() : " (" + reason + ")") + "; holding the robots";
+  io_.log(LogLevel::WARN, settings_.team + ": " + detail);
+  publish(state::WAITING, t, {}, detail, because(cause::PAUSED));
+  while (io_.operatorPaused(reason))
+  {
+    if (io_.shuttingDown())
+      return false;
+    io_.sleep(0.1);
+  }
+  io_.log(LogLevel::INFO, settings_.team + ": step " + std::to_string(t) + ": resumed by the operator after " +
+                              secs(io_.now() - since));
+  return true;
+}
+
 Executor::Next Executor::boundary(int t)
 {
+  // The operator's pause comes first: nothing of the boundary (poses, obstacles, plans) is
+  // judged while the factory stands; it is all looked at when it resumes.
+  if (!holdForOperator(t))
+    return Next::STOPPED;
   if (!processArrivals(t))
     return Next::FAILED;
   // Another team reported broken commitments: the mediator re-coordinates from step s and every
@@ -834,6 +860,8 @@ Executor::Next Executor::boundary(int t)
     return next;
   why_.clear();
   why_cause_ = Cause();
+  if (steps_done_ > 0)
+    waitForPosesAfterMoves();
   if (steps_done_ > 0 && !waitForPoseSource(t))
     return Next::STOPPED;
   const Next poses = steps_done_ > 0 ? checkPoses(t) : Next::GO;
@@ -960,11 +988,34 @@ Executor::Next Executor::checkObstacles(int t)
   return Next::REPLAN;
 }
 
+void Executor::waitForPosesAfterMoves()
+{
+  // A camera's pose is a frame's age old when it comes (render, detection and tf: 1-2 s on a
+  // loaded machine); the one at hand when a move has just ended can show the robot on its way.
+  const double since = io_.now();
+  auto waiting = [this]() {
+    for (const auto& m : moved_at_)
+    {
+      PoseSample pose;
+      if (io_.robotPose(realName(m.first), pose) && io_.now() - pose.age_s < m.second)
+        return true;
+    }
+    return false;
+  };
+  while (settings_.check_deviation && have_geometry_ && waiting() && io_.now() - since <= settings_.pose_timeout_s &&
+         !io_.shuttingDown())
+    io_.sleep(0.05);
+}
+
 Executor::Next Executor::checkPoses(int t)
 {
-  (void)t;
   if (!settings_.check_deviation || !have_geometry_)
+  {
+    moved_at_.clear();
     return Next::GO;
+  }
+  const std::map<std::string, double> moved_at = std::move(moved_at_);
+  moved_at_.clear();
   const double now = io_.now();
   const double tolerance_m = settings_.deviation_tolerance_cells * geometry_.cell_size;
   for (const auto& snap : tracker_.robots())
@@ -973,6 +1024,15 @@ Executor::Next Executor::checkPoses(int t)
     PoseSample pose;
     const bool seen = io_.robotPose(realName(p), pose);
     noteSeen(p);
+    const auto moved = moved_at.find(p);
+    if (seen && moved != moved_at.end() && now - pose.age_s < moved->second && pose.age_s <= settings_.pose_timeout_s)
+    {
+      io_.log(LogLevel::WARN, settings_.team + ": step " + std::to_string(t) + ": no pose of " + realName(p) +
+                                  " taken since its move ended (the latest is " + secs(pose.age_s) +
+                                  " old, ~pose_timeout " + param(settings_.pose_timeout_s) +
+                                  "); its position is checked at the next boundary");
+      continue;
+    }
     if (!seen || pose.age_s > settings_.pose_timeout_s)
     {
       const auto since_it = last_seen_.find(p);
@@ -1269,7 +1329,10 @@ void Executor::stepFailed(int t, const std::vector<PlanAction>& planned, const s
   tracker_.apply(f.succeeded);
   for (const auto& a : f.succeeded)
     if (a.action == "move")
+    {
       reference_.erase(a.robot);
+      moved_at_[a.robot] = io_.now();
+    }
   for (const auto& c : f.blocked)
     if (std::find(blocked_.begin(), blocked_.end(), c) == blocked_.end())
       blocked_.push_back(c);
@@ -1530,7 +1593,10 @@ Executor::Next Executor::runStep(int t)
   tracker_.apply(planned);
   for (const auto& a : planned)
     if (a.action == "move")
+    {
       reference_.erase(a.robot);
+      moved_at_[a.robot] = io_.now();
+    }
   return Next::GO;
 }
 

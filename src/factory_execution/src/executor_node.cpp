@@ -21,6 +21,7 @@
 #include <factory_msgs/CoordinationStatus.h>
 #include <factory_msgs/ExecutionStatus.h>
 #include <factory_msgs/ObstacleGrid.h>
+#include <factory_msgs/OperatorState.h>
 #include <factory_msgs/Plan.h>
 #include <factory_msgs/Replan.h>
 #include <factory_msgs/ReportBroken.h>
@@ -154,6 +155,7 @@ public:
     plan_sub_ = nh_.subscribe("plan", 1, &RosExecutorIo::onPlan, this);
     transfer_sub_ = nh_.subscribe("transfer_events", 20, &RosExecutorIo::onTransfer, this);
     mediator_sub_ = nh_.subscribe("mediator_status", 1, &RosExecutorIo::onMediator, this);
+    operator_sub_ = nh_.subscribe("operator", 1, &RosExecutorIo::onOperator, this);
     obstacles_sub_ = nh_.subscribe("obstacles", 1, &RosExecutorIo::onObstacles, this);
     if (poses_from_topic_)
       poses_sub_ = nh_.subscribe("robot_poses", 5, &RosExecutorIo::onPoses, this);
@@ -225,6 +227,12 @@ public:
   {
     std::lock_guard<std::mutex> lock(mutex_);
     return mediator_status_;
+  }
+  bool operatorPaused(std::string& reason) override
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    reason = operator_reason_;
+    return operator_paused_;
   }
   std::vector<Arrival> takeArrivals() override
   {
@@ -567,6 +575,12 @@ private:
     std::lock_guard<std::mutex> lock(mutex_);
     mediator_status_ = m;
   }
+  void onOperator(const factory_msgs::OperatorState::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    operator_paused_ = msg->state == factory_msgs::OperatorState::PAUSED;
+    operator_reason_ = msg->reason;
+  }
   void onTransfer(const factory_msgs::TransferEvent::ConstPtr& msg)
   {
     using E = factory_msgs::TransferEvent;
@@ -654,12 +668,14 @@ private:
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher status_pub_, transfer_pub_, step_pub_;
   int last_step_ = -1;
-  ros::Subscriber plan_sub_, transfer_sub_, mediator_sub_, obstacles_sub_, poses_sub_;
+  ros::Subscriber plan_sub_, transfer_sub_, mediator_sub_, operator_sub_, obstacles_sub_, poses_sub_;
   std::vector<ros::Subscriber> status_subs_;
   std::mutex mutex_;  // everything the callbacks write
   PlanData plan_;
   bool new_plan_ = false;
   MediatorStatus mediator_status_;
+  bool operator_paused_ = false;  // /factory/operator (latched) says PAUSED
+  std::string operator_reason_;
   std::vector<Arrival> arrivals_, departures_;
   ObstacleSnapshot obstacles_;
   bool new_obstacles_ = false;

@@ -59,6 +59,8 @@ struct FakeRobot
   bool visible = true;  // false: the pose stops being updated (robot lost)
   PoseSample pose;
   double pose_stamp = 0.0;
+  double pose_latency_s = 0.0;  // > 0: the pose source hands out where the robot was this long ago
+  std::deque<std::pair<double, PoseSample>> pose_history;  // (stamp, pose), oldest first
 };
 
 class FakeExecutorIo : public ExecutorIo
@@ -69,6 +71,8 @@ public:
   // --- scripting ---
   double limit_s = 20000.0;  // fake time after which shuttingDown() (a run that never ends)
   MediatorStatus mediator;   // the mediator's latched status; set it with say()
+  bool paused = false;       // the operator paused the factory (/factory/operator)
+  std::string pause_reason;
   std::function<ReplanReply(const ReplanRequest&)> on_replan;  // unset: no service
   std::function<ReportReply(const BrokenReport&)> on_report;   // unset: no mediator to report to
 
@@ -177,7 +181,12 @@ public:
     {
       advance(kv.second);
       if (kv.second.visible && kv.second.has_pose)
+      {
         kv.second.pose_stamp = clock_;
+        kv.second.pose_history.emplace_back(clock_, kv.second.pose);
+        while (kv.second.pose_history.size() > 1 && kv.second.pose_history.front().first < clock_ - 10.0)
+          kv.second.pose_history.pop_front();
+      }
     }
   }
   bool shuttingDown() override { return clock_ > limit_s; }
@@ -191,6 +200,11 @@ public:
     return true;
   }
   MediatorStatus mediatorStatus() override { return mediator; }
+  bool operatorPaused(std::string& reason) override
+  {
+    reason = pause_reason;
+    return paused;
+  }
   std::vector<Arrival> takeArrivals() override
   {
     std::vector<Arrival> out;
@@ -237,6 +251,18 @@ public:
     auto it = robots_.find(robot);
     if (it == robots_.end() || !it->second.has_pose)
       return false;
+    if (it->second.pose_latency_s > 0.0)
+    {
+      const auto& history = it->second.pose_history;
+      for (auto h = history.rbegin(); h != history.rend(); ++h)
+        if (h->first <= clock_ - it->second.pose_latency_s)
+        {
+          pose = h->second;
+          pose.age_s = clock_ - h->first;
+          return true;
+        }
+      return false;
+    }
     pose = it->second.pose;
     pose.age_s = clock_ - it->second.pose_stamp;
     return true;

@@ -730,6 +730,42 @@ TEST_F(ExecutorTest, ARobotOnItsParkingSpotInThePitStopIsNoDeviation)
   EXPECT_TRUE(io->replans.empty());
 }
 
+TEST_F(ExecutorTest, ALatePoseAfterAMoveIsWaitedForNotCalledADeviation)
+{
+  // The camera's pose comes 1.2 s late (a loaded machine: soak seed 13 had 1-1.9 s): at the
+  // boundary the pose at hand still shows the robot on its way, a cell short.
+  io->addRobot("w1", 1, 1);
+  io->robot("w1").pose_latency_s = 1.2;
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 3, 2) }));
+  io->on_replan = [](const ReplanRequest& r) { return answer(plan(3, { mv(r.from_step, "w1", 3, 2) })); };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_TRUE(io->replans.empty()) << io->last().detail;
+  const Cell end = io->robot("w1").sent.back().to;
+  EXPECT_EQ(end, makeCell(3, 2));
+}
+
+TEST_F(ExecutorTest, AnOperatorsPauseHoldsEveryRobotAtTheNextBoundaryUntilResumed)
+{
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(3, { mv(0, "w1", 2, 1), mv(1, "w1", 3, 1), mv(2, "w1", 3, 2) }));
+  size_t sent_at_pause = 0;
+  io->at(0.5, [&] {
+    io->paused = true;  // during step 0: the move in flight ends, step 1 waits
+    io->pause_reason = "inspect the pit stop";
+  });
+  io->at(10.0, [&] { sent_at_pause = io->robot("w1").sent.size(); });
+  io->at(20.0, [&] { io->paused = false; });
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(sent_at_pause, 1u);  // only step 0's move went out before the resume
+  EXPECT_EQ(io->robot("w1").sent.size(), 3u);
+  EXPECT_TRUE(io->sawCause(state::WAITING, cause::PAUSED, {}));
+  EXPECT_GT(io->firstDetail("step 1: paused by the operator (inspect the pit stop)"), 0.0);
+  EXPECT_TRUE(io->logged(LogLevel::INFO, "step 1: resumed by the operator after"));
+  EXPECT_TRUE(io->replans.empty());
+}
+
 TEST_F(ExecutorTest, AnIdleRobotPushedOffItsCellIsADeviation)
 {
   io->addRobot("w1", 1, 1);

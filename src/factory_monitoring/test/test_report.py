@@ -10,7 +10,8 @@ import pytest
 import rosbag
 from std_msgs.msg import String
 
-from factory_msgs.msg import Cell, ExecutionStatus, ObstacleGrid, Plan, RunVerdict, TimedAction
+from factory_msgs.msg import (Cell, ExecutionStatus, ObstacleGrid, OperatorState, Plan, RunVerdict,
+                              TimedAction)
 from factory_monitoring.report import (ReportError, ThrottledProgress, read_bag, require_plan,
                                        summary, write_report)
 from factory_monitoring.watchdog import COMPLETED
@@ -590,3 +591,30 @@ def test_an_old_bag_with_string_statuses_still_reports():
     statuses = [s for records in report.statuses.values() for s in records]
     assert statuses and all((s.cause, s.robots) == ("", []) for s in statuses)
     assert summary(report, require_plan(report)).splitlines()[2].startswith("run: completed: ")
+
+
+def operator_state(dt, state, reason, commands):
+    msg = OperatorState(state=state, reason=reason, commands=commands)
+    msg.header.stamp = genpy.Time.from_sec(T0 + dt)
+    return msg
+
+
+def test_the_operators_pause_resume_and_abort_are_in_the_report(tmp_path):
+    report = read_bag(factory_bag(str(tmp_path / "f.bag"), extra=[
+        (4.0, "/factory/operator", operator_state(4.0, OperatorState.RUNNING, "", 0)),
+        (10.0, "/factory/operator", operator_state(10.0, OperatorState.PAUSED, "lunch", 1)),
+        (32.5, "/factory/operator", operator_state(32.5, OperatorState.RUNNING, "", 2)),
+        (40.0, "/factory/operator", operator_state(40.0, OperatorState.ABORTED,
+                                                   "a toy fell", 3)),
+        (40.2, "/factory/run", verdict(RunVerdict.ABORTED, "a toy fell (40.2 s into the run)",
+                                       RunVerdict.OPERATOR))]))
+    assert [(t, s) for t, s, _ in report.operator] == [(10.0, "paused"), (32.5, "running"),
+                                                        (40.0, "aborted")]
+    lines = summary(report, require_plan(report)).splitlines()
+    assert lines[2] == ("run: aborted by the operator: a toy fell (40.2 s into the run) "
+                        "(at 40.2 s of the bag)")
+    at = lines.index("operator:")
+    assert lines[at + 1:at + 4] == ["     10.0  paused (lunch)",
+                                    "     32.5  resumed (no reason given) after 22.5 s paused",
+                                    "     40.0  aborted (a toy fell)"]
+    assert ("operator", "paused (lunch)") in [(e.source, e.text) for e in report.events]

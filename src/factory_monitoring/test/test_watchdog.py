@@ -153,3 +153,46 @@ def test_run_status_text_round_trips():
     assert parse_run_status("stopped by watchdog: no progress") == (STOPPED, "no progress")
     assert parse_run_status("completed: every team done") == (COMPLETED, "every team done")
     assert parse_run_status("something else") == ("something else", "")
+
+
+# -- the operator's commands -------------------------------------------------------------------
+
+def test_a_pause_is_not_a_stall_and_a_resume_restarts_the_stall_clock():
+    w = coordinated()
+    assert w.command(watchdog.PAUSE, "  inspect\nthe pit stop ", 140.0) == ""
+    assert (w.operator_state, w.operator_reason, w.commands) == (
+        watchdog.OPERATOR_PAUSED, "inspect the pit stop", 1)
+    assert w.check(140.0 + 10 * SETTINGS.stall_timeout_s, TEAMS) is None    # long pause
+    assert w.command(watchdog.RESUME, "", 800.0) == ""
+    assert w.operator_state == watchdog.OPERATOR_RUNNING
+    assert w.check(859.9, TEAMS) is None           # the stall counts from the resume
+    end = w.check(860.0, TEAMS)
+    assert end.kind == STOPPED and "resumed by the operator after 660 s" in end.what
+
+
+def test_commands_that_cannot_be_done_now_are_refused_with_why():
+    w = RunWatchdog(SETTINGS, started_at=100.0)
+    assert "still coordinating" in w.command(watchdog.PAUSE, "", 101.0)
+    w = coordinated()
+    assert "not paused" in w.command(watchdog.RESUME, "", 140.0)
+    w.on_mediator_status("recoordinating", "recoordinating from step 4: …", 141.0)
+    assert "re-coordinating" in w.command(watchdog.PAUSE, "", 142.0)
+    w.on_mediator_status("recoordinated", "recoordinated from step 4: …", 150.0)
+    assert w.command(watchdog.PAUSE, "lunch", 151.0) == ""
+    assert "already paused 4 s ago (lunch); RESUME first" in w.command(watchdog.PAUSE, "",
+                                                                        155.0)
+    assert "unknown command 7" in w.command(7, "", 156.0)
+    assert w.commands == 1                         # refusals change nothing
+
+
+def test_an_abort_ends_the_run_with_the_operators_reason():
+    w = coordinated()
+    assert w.command(watchdog.ABORT, "a toy fell off the belt", 145.0) == ""
+    end = w.check(146.0, TEAMS)
+    assert end.kind == ABORTED and end.cause == watchdog.OPERATOR
+    assert end.text().startswith("aborted by the operator: a toy fell off the belt (45.0 s "
+                                 "into the run); team1 running at step 0/12")
+    assert w.operator_state == watchdog.OPERATOR_ABORTED
+    assert "the run has ended (aborted)" in w.command(watchdog.RESUME, "", 147.0)
+    # a later SIGINT (the launch stopping) keeps the operator's verdict
+    assert w.abort(150.0, "the launch was stopped").cause == watchdog.OPERATOR

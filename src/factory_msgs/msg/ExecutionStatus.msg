@@ -53,6 +53,8 @@ string RECOORDINATION_FAILED = recoordination_failed
 string NOT_STARTED = not_started
 # the run store cannot be read or holds no executable plan
 string RUN_STORE = run_store
+# paused by the operator (/factory/operator): holding the robots at the step boundary (waiting)
+string PAUSED = paused
 
 Header header
 string team           # team name

@@ -11,7 +11,7 @@ string COMPLETED = completed
 string STOPPED = stopped
 # the mediator reported an error, or a team failed and stayed failed
 string FATAL = fatal
-# the operator stopped the launch (SIGINT)
+# the operator stopped the launch (SIGINT), or sent ABORT (/factory/command)
 string ABORTED = aborted
 
 # Why, for an end that is not completed
@@ -28,6 +28,8 @@ string MEDIATOR_ERROR = mediator_error
 string TEAM_FAILED = team_failed
 # SIGINT
 string SIGINT = sigint
+# the operator's ABORT command (its reason in detail)
+string OPERATOR = operator
 
 Header header
 string state              # one of the states above

@@ -197,6 +197,7 @@ extern const char* const HOLD;
 extern const char* const RECOORDINATION_FAILED;
 extern const char* const NOT_STARTED;
 extern const char* const RUN_STORE;
+extern const char* const PAUSED;
 }  // namespace cause
 
 // A cause with the robots it concerns (real names).
@@ -269,6 +270,13 @@ public:
   virtual bool takeObstacles(ObstacleSnapshot& obstacles) = 0;
   // The latest pose of a robot (real name); false if it was never seen.
   virtual bool robotPose(const std::string& robot, PoseSample& pose) = 0;
+  // The operator paused the factory (/factory/operator PAUSED): true, and `reason` its reason.
+  // The default: no operator.
+  virtual bool operatorPaused(std::string& reason)
+  {
+    (void)reason;
+    return false;
+  }
 
   // --- robots' action servers (real names) ---
   virtual ServerLink server(const std::string& robot) = 0;
@@ -386,6 +394,9 @@ private:
   Next takeOfferedPlan(int t);
   Next checkObstacles(int t);
   Next checkPoses(int t);
+  // Until every robot that moved in the last step has a pose taken after its move ended (at
+  // most ~pose_timeout): the pose at hand may be older than the move's end.
+  void waitForPosesAfterMoves();
   // At a boundary: when no robot seen so far has a fresh pose, the pose source is silent (a
   // restarted ar_localization): waits up to ~reconnect_timeout for it. False: shutting down.
   bool waitForPoseSource(int t);
@@ -399,6 +410,9 @@ private:
   // The hold reported by this team ended (`held`: re-coordinated): clears it from the progress.
   // Shutting down during the hold leaves it there for a restart.
   bool endHold(int t, bool held);
+  // While the operator has paused the factory: holds at the boundary of step t (robots idle,
+  // status waiting / paused). false if the executor is shutting down.
+  bool holdForOperator(int t);
   // Holds at step t for the mediator's re-coordination (RECOORDINATING from s) until
   // RECOORDINATED and, for a team it assigned, the plan carrying its assignment stamp.
   // `queued`: the report waits behind another re-coordination; the hold ends only after one
@@ -474,6 +488,7 @@ private:
   // Where a robot should be when not on its cell centre: its measured pose after a deviation,
   // until its next move succeeds (so one deviation is not reported again at every boundary).
   std::map<std::string, factory_geometry::Point2D> reference_;
+  std::map<std::string, double> moved_at_;            // plan name -> [s] when its move of the last step ended
   std::set<std::pair<std::string, int>> lends_done_;  // (robot, step) whose transfer_out was published
   std::map<std::string, OnTheWay> on_the_way_;        // borrowed name -> the relayed transfer_out naming it
   std::string ended_;                                 // done | failed once the run ended (kept)

@@ -38,6 +38,7 @@ PROGRESS_TYPE = "factory_msgs/CoordinationProgress"
 COORDINATION_STATUS_TYPE = "factory_msgs/CoordinationStatus"
 STRING_TYPE = "std_msgs/String"
 RUN_VERDICT_TYPE = "factory_msgs/RunVerdict"
+OPERATOR_TYPE = "factory_msgs/OperatorState"
 TF_TYPE = "tf2_msgs/TFMessage"
 LOG_TYPE = "rosgraph_msgs/Log"
 COMPRESSED_IMAGE_TYPE = "sensor_msgs/CompressedImage"
@@ -195,6 +196,8 @@ class BagReport:
     # each team's last recorded AR view (its overhead camera): (time [s], format, JPEG bytes)
     ar_frames: Dict[str, Tuple[float, str, bytes]] = field(default_factory=dict)
 
+    # /factory/operator: (time [s] since the bag start, state, reason) of every command
+    operator: List[Tuple[float, str, str]] = field(default_factory=list)
     # /mediator/status: (time [s] since the bag start, its fields; an old bag's String too)
     mediator_statuses: List[Tuple[float, Status]] = field(default_factory=list)
 
@@ -215,6 +218,12 @@ class BagReport:
         for source in (self.plans, self.statuses, self.obstacles, self.workspaces):
             names += [t for t in source if t not in names]
         return names
+
+
+def operator_text(state: str, reason: str) -> str:
+    """One operator command for people: `paused (inspect the pit stop)`."""
+    words = {"paused": "paused", "running": "resumed", "aborted": "aborted"}
+    return f"{words.get(state, state)} ({reason or 'no reason given'})"
 
 
 def _open(path: str) -> rosbag.Bag:
@@ -254,6 +263,8 @@ def _wanted(topic: str, msg_type: str) -> bool:
     if topic == topics.MEDIATOR_STATUS and msg_type == COORDINATION_STATUS_TYPE:
         return True
     if topic == topics.FACTORY_RUN and msg_type == RUN_VERDICT_TYPE:
+        return True
+    if topic == topics.FACTORY_OPERATOR and msg_type == OPERATOR_TYPE:
         return True
     if topic == topics.MEDIATOR_PROGRESS and msg_type == PROGRESS_TYPE:
         return True
@@ -304,7 +315,8 @@ def read_bag(path: str, progress: Optional[Progress] = None,
 # a network cut reaches the recorder with the others when the link is back, and the receive
 # time would put them all at that second.
 STAMPED_TYPES = frozenset((EXECUTION_TYPE, TRANSFER_TYPE, OBSTACLES_TYPE, PROGRESS_TYPE,
-                           COORDINATION_STATUS_TYPE, RUN_VERDICT_TYPE, LOG_TYPE))
+                           COORDINATION_STATUS_TYPE, RUN_VERDICT_TYPE, OPERATOR_TYPE,
+                           LOG_TYPE))
 
 
 def _message_time(msg: Any, received_s: float, start: float) -> float:
@@ -337,6 +349,11 @@ class _Reader:
             self.report.events.append(Event(time_s, "mediator", status.detail))
         elif topic == topics.FACTORY_RUN and msg_type in (RUN_VERDICT_TYPE, STRING_TYPE):
             self.report.run_states.append((time_s, verdict_fields(msg)))
+        elif msg_type == OPERATOR_TYPE:
+            if msg.commands > 0:      # the watchdog's first, latched "running" is no command
+                self.report.operator.append((time_s, msg.state, msg.reason))
+                self.report.events.append(Event(time_s, "operator", operator_text(
+                    msg.state, msg.reason)))
         elif msg_type == PROGRESS_TYPE:
             self.progress(msg, time_s)
         elif msg_type == PLAN_TYPE:

@@ -15,7 +15,7 @@ from collections import Counter
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
 from factory_monitoring.bag import (LOG_ERROR, BagReport, ReportError, ThrottledProgress,
-                                    change_text, read_bag, require_plan)
+                                    change_text, operator_text, read_bag, require_plan)
 from factory_monitoring.execution import (Fault, TeamExecution, TransferOutcome, team_executions,
                                           transfer_outcomes)
 from factory_planning.coordination_progress import progress_text
@@ -226,6 +226,14 @@ def summary(report: BagReport, plan: Dict[str, Any],
     if outcomes and (report.transfers or executed):
         lines.append("transfers (planned; actual):")
         lines.extend(_transfer_line(t) for t in outcomes)
+    if report.operator:
+        lines.append("operator:")
+        paused_at = None
+        for time_s, state, reason in report.operator:
+            held = (f" after {time_s - paused_at:.1f} s paused"
+                    if state != "paused" and paused_at is not None else "")
+            lines.append(f"  {time_s:7.1f}  {operator_text(state, reason)}{held}")
+            paused_at = time_s if state == "paused" else None
     lines.append("status timeline [s since the bag start]:")
     lines.extend(f"  {e.time_s:7.1f}  {e.source}: {e.text}" for e in report.events)
     return "\n".join(lines)

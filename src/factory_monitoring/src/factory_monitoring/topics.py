@@ -13,6 +13,7 @@ MEDIATOR_PLAN = "/mediator/plan"              # global plan (latched)
 MEDIATOR_STATUS = "/mediator/status"          # coordinating | done: ... | error: ... (latched)
 MEDIATOR_PROGRESS = "/mediator/progress"      # factory_msgs/CoordinationProgress (latched, 2 Hz)
 FACTORY_RUN = "/factory/run"                  # the watchdog: running | how the run ended (latched)
+FACTORY_OPERATOR = "/factory/operator"        # the operator's pause / resume / abort (latched)
 TRANSFER_EVENTS = "/transfer_events"          # factory_msgs/TransferEvent
 FACTORY_MARKERS = "/factory/markers"          # every team's markers, one namespace per team
 TF = "/tf"
@@ -60,6 +61,8 @@ RECORD: Tuple[Recorded, ...] = (
     Recorded(MEDIATOR_PROGRESS, "what the mediator did while it coordinated: bounds tried, "
                                 "questions, teams planning (report: coordination, timeline)"),
     Recorded(FACTORY_RUN, "how the run ended, naming what failed, where and when (report)"),
+    Recorded(FACTORY_OPERATOR, "the operator's pauses, resumes and abort (report: operator, "
+                               "timeline)"),
     Recorded(TRANSFER_EVENTS, "transfers as they happen (report: actual transfer steps; "
                               "replay: transfers in flight)"),
     Recorded(f"/{TEAM_NAME}/({'|'.join(re.escape(t) for t in TEAM_RECORDED)})",

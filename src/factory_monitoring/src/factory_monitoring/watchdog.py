@@ -3,7 +3,9 @@ execution status, the transfer events and the nodes on the master, and decides h
 ends. A run ends exactly one way (RunEnd): `completed` (every team done), `stopped` by the
 watchdog (no progress of any team for `stall_timeout_s`, or coordination not done within
 `coordination_timeout_s`), `fatal` (the mediator reported an error, or a team failed and
-stayed failed for `failed_grace_s`) or `aborted` (the operator stopped the launch, SIGINT).
+stayed failed for `failed_grace_s`) or `aborted` (the operator stopped the launch, SIGINT, or
+sent ABORT). It also takes the operator's commands (`command`: pause, resume, abort); a pause
+is not a stall.
 Each verdict carries its cause, the team, step and robots concerned as fields
 (factory_msgs/RunVerdict) and one line for people naming what failed, where and when.
 
@@ -31,9 +33,17 @@ COORDINATION_TIMEOUT = "coordination_timeout"
 MEDIATOR_ERROR = "mediator_error"
 TEAM_FAILED = "team_failed"
 SIGINT = "sigint"
+OPERATOR = "operator"
+# the operator's commands (factory_msgs/OperatorCommand) and states (OperatorState)
+PAUSE, RESUME, ABORT = 1, 2, 3
+COMMAND_NAMES = {PAUSE: "pause", RESUME: "resume", ABORT: "abort"}
+OPERATOR_RUNNING = "running"
+OPERATOR_PAUSED = "paused"
+OPERATOR_ABORTED = "aborted"
 # how a verdict's line starts, for people (and how an old bag's String verdict started)
 WORDS = {RUNNING: "running", COMPLETED: "completed", STOPPED: "stopped by watchdog",
          FATAL: "fatal fault", ABORTED: "aborted by SIGINT"}
+OPERATOR_WORDS = "aborted by the operator"   # an ABORT command's verdict (cause OPERATOR)
 
 
 @dataclass(frozen=True)
@@ -64,7 +74,8 @@ class RunEnd:
 
     def text(self) -> str:
         """The line for people (logs, the report): `<state words>: <what>`."""
-        return f"{WORDS.get(self.kind, self.kind)}: {self.what}"
+        words = OPERATOR_WORDS if self.cause == OPERATOR else WORDS.get(self.kind, self.kind)
+        return f"{words}: {self.what}"
 
     @property
     def ended(self) -> bool:
@@ -117,6 +128,10 @@ class RunWatchdog:
     nodes_now: Set[str] = field(default_factory=set)
     gone_since: Dict[str, float] = field(default_factory=dict)
     ended: Optional[RunEnd] = None
+    operator_state: str = OPERATOR_RUNNING     # OperatorState.state
+    operator_reason: str = ""                  # the reason of the last command accepted
+    paused_since: Optional[float] = None
+    commands: int = 0                          # commands accepted
 
     def __post_init__(self) -> None:
         self.settings.validate()
@@ -174,6 +189,41 @@ class RunWatchdog:
         return [f"{name} (gone for {now - since:.0f} s)"
                 for name, since in sorted(self.gone_since.items())]
 
+    def command(self, command: int, reason: str, now: float) -> str:
+        """An operator's command (OperatorCommand): "" if accepted, else why not (one line).
+        PAUSE: the executors hold at their next step boundary (they read OperatorState) and
+        the pause does not count as a stall; RESUME ends it; ABORT ends the run."""
+        reason = " ".join(str(reason).split())[:200]
+        if command not in COMMAND_NAMES:
+            return f"unknown command {command!r}; use PAUSE (1), RESUME (2) or ABORT (3)"
+        if self.ended is not None:
+            return f"the run has ended ({self.ended.kind}); nothing to {COMMAND_NAMES[command]}"
+        if command == PAUSE:
+            if self.paused_since is not None:
+                return (f"already paused {now - self.paused_since:.0f} s ago "
+                        f"({self.operator_reason or 'no reason given'}); RESUME first")
+            if self.coordinated_at is None:
+                return ("the mediator is still coordinating: no team runs yet; pause once "
+                        "/mediator/status is done")
+            if self.mediator_state == RECOORDINATING:
+                return ("the mediator is re-coordinating (every team holds for it already); "
+                        "pause once it has re-coordinated")
+            self.paused_since = now
+            self.operator_state = OPERATOR_PAUSED
+        elif command == RESUME:
+            if self.paused_since is None:
+                return "the factory is not paused; nothing to resume"
+            self.progress(now, f"resumed by the operator after {now - self.paused_since:.0f} s")
+            self.paused_since = None
+            self.operator_state = OPERATOR_RUNNING
+        else:
+            self.operator_state = OPERATOR_ABORTED
+            self.ended = RunEnd(ABORTED, f"{reason or 'no reason given'} ({self.when(now)}); "
+                                         f"{self.team_summary()}", OPERATOR)
+        self.operator_reason = reason
+        self.commands += 1
+        return ""
+
     # -- verdict -----------------------------------------------------------------------------
 
     def check(self, now: float, expected_teams: Sequence[str]) -> Optional[RunEnd]:
@@ -220,6 +270,8 @@ class RunWatchdog:
                                        f"'{self.mediator_status or 'none'}'){self.gone_text(now)}",
                               COORDINATION_TIMEOUT, gone_nodes=tuple(sorted(self.gone_since)))
             return None
+        if self.paused_since is not None:
+            return None                 # the operator's pause: nothing is expected to move
         if now - self.last_progress >= s.stall_timeout_s:
             return RunEnd(STOPPED, f"no progress of any team for {now - self.last_progress:.0f} s "
                                    f"(stall_timeout {s.stall_timeout_s:g} s), {self.when(now)}; "
