@@ -114,7 +114,7 @@ endif()
 # ROS-free core: image checks, libapriltag detection, tag/robot poses, extrinsic calibration,
 # the team's scenario share and tag list, the AR view drawing.
 add_library(${PROJECT_NAME}_tags
-  src/ar_view.cpp src/camera_image.cpp src/image_file.cpp src/tag_config.cpp src/tag_detector.cpp src/tag_localizer.cpp)
+  src/ar_view.cpp src/camera_image.cpp src/image_file.cpp src/tag_config.cpp src/tag_detector.cpp src/tag_judge.cpp src/tag_localizer.cpp)
 target_link_libraries(${PROJECT_NAME}_tags ${PROJECT_NAME}_workspace ${factory_geometry_LIBRARIES} apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS} yaml-cpp)
 target_compile_options(${PROJECT_NAME}_tags PRIVATE -Wall -Wextra)
 # The synthetic overhead camera: mock_overhead_camera, the gtests and bench_tags render with it.

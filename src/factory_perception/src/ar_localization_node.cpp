@@ -44,11 +44,11 @@
 #include "factory_perception/ar_view.h"
 #include "factory_perception/printable.h"
 #include "factory_perception/camera_image.h"
-#include "factory_perception/printable.h"
 #include "factory_perception/camera_info_msg.h"
 #include "factory_perception/node_util.h"
 #include "factory_perception/tag_config.h"
 #include "factory_perception/tag_detector.h"
+#include "factory_perception/tag_judge.h"
 #include "factory_perception/tag_localizer.h"
 #include "factory_perception/team_workspace.h"
 
@@ -493,15 +493,14 @@ private:
     detections.header = msg->header;
     detections.header.stamp = stamp;
     detections.family = detector_->family().name();
-    std::map<int, int> count;
-    for (const auto& d : found)
-      ++count[d.id];
     std::vector<std::string> unknown, rejected;
     std::set<std::string> seen;
     std::vector<std::array<cv::Point2d, 4>> other_tags;
     std::map<std::string, const TagDetection*> robot_detection;
-    for (const auto& d : found)
+    const auto inside = [this](const fg::Pose2D& p) { return insideWorkspace(p); };
+    for (const JudgedTag& judged : judgeTags(found, tag_to_robot_, tags_, *localizer_, team_, inside))
     {
+      const TagDetection& d = *judged.detection;
       factory_msgs::TagDetection out;
       out.id = d.id;
       out.hamming = d.hamming;
@@ -513,45 +512,27 @@ private:
       }
       out.centre[0] = d.centre.x;
       out.centre[1] = d.centre.y;
-      const auto who = tag_to_robot_.find(d.id);
-      const TagMount* mount = tags_.find(d.id);
-      if (who == tag_to_robot_.end())
+      out.robot = judged.robot;
+      out.rejected = judged.reason;
+      switch (judged.verdict)
       {
-        unknown.push_back(std::to_string(d.id));
-        other_tags.push_back(d.corners);
-      }
-      else if (count[d.id] > 1)
-      {
-        out.robot = who->second;
-        out.rejected = "tag " + std::to_string(d.id) + " seen " + std::to_string(count[d.id]) +
-                       " times in one image; which is " + who->second + "?";
-      }
-      else if (!mount)
-      {
-        out.robot = who->second;
-        out.rejected = "tag " + std::to_string(d.id) + " of " + who->second + " has no entry in the tag list";
-      }
-      else
-      {
-        out.robot = who->second;
-        const RobotPoseEstimate est = localizer_->robotPose(d, *mount);
-        if (!est.ok)
-          out.rejected = est.rejected;
-        else if (!insideWorkspace(est.pose))
-        {
-          out.rejected = who->second + " is outside " + team_ + "'s workspace (localised by that camera)";
+        case TagVerdict::NOT_OURS:
+          unknown.push_back(std::to_string(d.id));
           other_tags.push_back(d.corners);
-        }
-        else
-        {
+          break;
+        case TagVerdict::OUTSIDE_WORKSPACE: other_tags.push_back(d.corners); break;
+        case TagVerdict::LOCALISED:
           out.localised = true;
-          seen.insert(who->second);
-          robot_detection[who->second] = &d;
-          publishPose(who->second, d, est, stamp, poses);
-        }
+          seen.insert(judged.robot);
+          robot_detection[judged.robot] = &d;
+          publishPose(judged.robot, d, judged.estimate, stamp, poses);
+          break;
+        case TagVerdict::DUPLICATE:
+        case TagVerdict::NO_MOUNT:
+        case TagVerdict::UNUSABLE: break;
       }
-      if (!out.rejected.empty() && out.rejected.find("outside") == std::string::npos)
-        rejected.push_back(out.rejected);
+      if (warnsOfMissingPose(judged.verdict))
+        rejected.push_back(judged.reason);
       detections.detections.push_back(out);
     }
     poses_pub_.publish(poses);

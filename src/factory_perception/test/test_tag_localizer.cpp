@@ -7,6 +7,7 @@
 
 #include "factory_perception/synthetic_camera.h"
 #include "factory_perception/tag_detector.h"
+#include "factory_perception/tag_judge.h"
 #include "factory_perception/tag_localizer.h"
 #include "tag_test_scene.h"
 
@@ -117,6 +118,60 @@ TEST_P(EveryFamily, RobotsWithinOneCentimetreAndOneDegree)
 }
 
 INSTANTIATE_TEST_CASE_P(Families, EveryFamily, ::testing::ValuesIn(supportedFamilies()));
+
+TEST(TagJudge, EveryDetectionIsLocalisedOrRefusedForOneNamedReason)
+{
+  // Five robots in view: w1 localised; w2 outside the team's workspace (x > 1.5 m here); w3's
+  // tag missing from the tag list; tag 9 on no robot of this camera; tag 4 twice (two robots
+  // carry the same id); tag 6 with the wrong size in the list (the pose is not believable).
+  SyntheticCamera cam(mockCamera(), mockOptical());
+  const TagDetector det(TagDetectorSettings{});
+  const TagLocalizer loc(mockCamera(), mockOptical());
+  Scene s;
+  addRobot(s, Robot{ 1, 0.5, 0.5, 0.3 }, centredMount(1));
+  addRobot(s, Robot{ 2, 2.0, 0.5, 0.0 }, centredMount(2));
+  addRobot(s, Robot{ 3, 0.5, 1.0, 0.0 }, centredMount(3));
+  addRobot(s, Robot{ 9, 1.0, 1.2, 0.0 }, centredMount(9));
+  addRobot(s, Robot{ 4, 0.9, 0.3, 0.0 }, centredMount(4));
+  addRobot(s, Robot{ 4, 1.3, 0.9, 0.0 }, centredMount(4));
+  addRobot(s, Robot{ 6, 0.2, 1.3, 0.0 }, centredMount(6));
+  TagList list;
+  for (int id : { 1, 2, 4, 9 })
+    list.tags.push_back(centredMount(id));
+  list.tags.push_back(centredMount(6, 2.0 * kTagSize));
+  const std::map<int, std::string> ours{ { 1, "w1" }, { 2, "w2" }, { 3, "w3" }, { 4, "w4" }, { 6, "w6" } };
+  const auto found = det.detect(gray(cam.render(s.boxes, s.tags, 0.0)));
+  ASSERT_EQ(found.size(), 7u);
+  const auto inside = [](const fg::Pose2D& p) { return p.x < 1.5; };
+  std::map<int, std::vector<JudgedTag>> by_id;
+  for (const JudgedTag& j : judgeTags(found, ours, list, loc, "team1", inside))
+    by_id[j.detection->id].push_back(j);
+  ASSERT_EQ(by_id[1].size(), 1u);
+  EXPECT_EQ(by_id[1][0].verdict, TagVerdict::LOCALISED);
+  EXPECT_NEAR(by_id[1][0].estimate.pose.x, 0.5, kMaxPositionError);
+  EXPECT_TRUE(by_id[1][0].reason.empty());
+  EXPECT_EQ(by_id[2][0].verdict, TagVerdict::OUTSIDE_WORKSPACE);
+  EXPECT_EQ(by_id[2][0].reason, "w2 is outside team1's workspace (localised by that camera)");
+  EXPECT_EQ(by_id[3][0].verdict, TagVerdict::NO_MOUNT);
+  EXPECT_EQ(by_id[3][0].reason, "tag 3 of w3 has no entry in the tag list");
+  EXPECT_EQ(by_id[9][0].verdict, TagVerdict::NOT_OURS);
+  EXPECT_TRUE(by_id[9][0].robot.empty());
+  ASSERT_EQ(by_id[4].size(), 2u);
+  for (const auto& j : by_id[4])
+  {
+    EXPECT_EQ(j.verdict, TagVerdict::DUPLICATE);
+    EXPECT_EQ(j.reason, "tag 4 seen 2 times in one image; which is w4?");
+  }
+  EXPECT_EQ(by_id[6][0].verdict, TagVerdict::UNUSABLE);
+  EXPECT_FALSE(by_id[6][0].reason.empty());
+  // the operator hears of the team's robots without a pose, not of the others
+  EXPECT_TRUE(warnsOfMissingPose(TagVerdict::DUPLICATE));
+  EXPECT_TRUE(warnsOfMissingPose(TagVerdict::NO_MOUNT));
+  EXPECT_TRUE(warnsOfMissingPose(TagVerdict::UNUSABLE));
+  EXPECT_FALSE(warnsOfMissingPose(TagVerdict::OUTSIDE_WORKSPACE));
+  EXPECT_FALSE(warnsOfMissingPose(TagVerdict::NOT_OURS));
+  EXPECT_FALSE(warnsOfMissingPose(TagVerdict::LOCALISED));
+}
 
 TEST(TagLocalizer, MountingOffsetIsUndone)
 {
