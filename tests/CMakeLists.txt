@@ -40,6 +40,7 @@ if(CATKIN_ENABLE_TESTING)
     test/recoordination_check
     test/recoordination_fails_check
     test/recoordination_limit_check
+    test/recoordination_two_check
     test/soak_check
     test/team_planner_check
     test/transport_loss_check
@@ -71,6 +72,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/recoordination.test)
   add_rostest(test/recoordination_fails.test)
   add_rostest(test/recoordination_limit.test)
+  add_rostest(test/recoordination_two.test)
   add_rostest(test/soak.test)
   add_rostest(test/team_planner.test)
   add_rostest(test/transport_loss.test)

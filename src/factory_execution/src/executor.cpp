@@ -1,6 +1,7 @@
 #include "factory_execution/executor.h"
 
 #include <algorithm>
+#include <deque>
 #include <cmath>
 #include <cstdio>
 
@@ -1833,9 +1834,31 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
     offered.push_back(pending_);  // taken before this boundary, for the step this team holds at
     pending_from_ = -1;
   }
+  // Every status since the hold began, in order (a RECOORDINATED that assigns this team may be
+  // replaced as the latest by the next re-coordination's RECOORDINATING within milliseconds).
+  // Older ones (stamps up to the hold's) are history.
+  const long long hold_start = before;
+  std::deque<MediatorStatus> statuses;
+  MediatorStatus latest = io_.mediatorStatus();
+  if (latest.stamp_ns > hold_start)
+    statuses.push_back(latest);
   while (!io_.shuttingDown())
   {
-    const MediatorStatus ms = io_.mediatorStatus();
+    for (const MediatorStatus& m : io_.takeMediatorStatuses())
+      if (m.stamp_ns > hold_start && (statuses.empty() || m.stamp_ns > statuses.back().stamp_ns))
+      {
+        statuses.push_back(m);
+        latest = m;
+      }
+    PlanData p;
+    if (io_.takePlan(p))
+      offered.push_back(p);
+    // The oldest status not yet dealt with; one that waits for its plan stays first.
+    MediatorStatus ms = statuses.empty() ? latest : statuses.front();
+    const bool waiting_plan = ms.is(mediator::RECOORDINATED) && ms.stamp_ns != before &&
+                              (my_turn || ms.serves(settings_.team) || ms.assigns(settings_.team));
+    if (!statuses.empty() && !waiting_plan)
+      statuses.pop_front();
     if (ms.is(mediator::ERROR))
     {
       fail(t, "held for the mediator's re-coordination, which failed: " + ms.detail,
@@ -1851,9 +1874,6 @@ bool Executor::holdForRecoordination(int t, bool reporter, const std::string& wh
         before = ms.stamp_ns;
       }
     }
-    PlanData p;
-    if (io_.takePlan(p))
-      offered.push_back(p);
     if (ms.is(mediator::RECOORDINATED) && ms.stamp_ns != before)
     {
       // The plan the status assigns this team carries its assignment stamp; it is latched before

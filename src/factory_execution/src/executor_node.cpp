@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -154,7 +155,8 @@ public:
     transfer_pub_ = nh_.advertise<factory_msgs::TransferEvent>("transfer_events", 10);
     plan_sub_ = nh_.subscribe("plan", 1, &RosExecutorIo::onPlan, this);
     transfer_sub_ = nh_.subscribe("transfer_events", 20, &RosExecutorIo::onTransfer, this);
-    mediator_sub_ = nh_.subscribe("mediator_status", 1, &RosExecutorIo::onMediator, this);
+    // A queue, not only the latest: statuses can follow each other within milliseconds.
+    mediator_sub_ = nh_.subscribe("mediator_status", 20, &RosExecutorIo::onMediator, this);
     operator_sub_ = nh_.subscribe("operator", 1, &RosExecutorIo::onOperator, this);
     obstacles_sub_ = nh_.subscribe("obstacles", 1, &RosExecutorIo::onObstacles, this);
     if (poses_from_topic_)
@@ -227,6 +229,13 @@ public:
   {
     std::lock_guard<std::mutex> lock(mutex_);
     return mediator_status_;
+  }
+  std::vector<MediatorStatus> takeMediatorStatuses() override
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<MediatorStatus> out(mediator_history_.begin(), mediator_history_.end());
+    mediator_history_.clear();
+    return out;
   }
   bool operatorPaused(std::string& reason) override
   {
@@ -574,6 +583,9 @@ private:
     m.detail = msg->detail;
     std::lock_guard<std::mutex> lock(mutex_);
     mediator_status_ = m;
+    mediator_history_.push_back(m);
+    if (mediator_history_.size() > 50)  // nobody holding: only the newest can matter
+      mediator_history_.pop_front();
   }
   void onOperator(const factory_msgs::OperatorState::ConstPtr& msg)
   {
@@ -674,7 +686,8 @@ private:
   PlanData plan_;
   bool new_plan_ = false;
   MediatorStatus mediator_status_;
-  bool operator_paused_ = false;  // /factory/operator (latched) says PAUSED
+  std::deque<MediatorStatus> mediator_history_;  // every status since the last take, oldest first
+  bool operator_paused_ = false;                 // /factory/operator (latched) says PAUSED
   std::string operator_reason_;
   std::vector<Arrival> arrivals_, departures_;
   ObstacleSnapshot obstacles_;

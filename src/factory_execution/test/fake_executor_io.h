@@ -100,6 +100,7 @@ public:
   {
     status.stamp_ns = ++statuses_;
     mediator = status;
+    said_.push_back(status);
   }
   void arrive(const Arrival& a) { arrivals_.push_back(a); }
   void depart(const Arrival& a) { departures_.push_back(a); }
@@ -200,6 +201,14 @@ public:
     return true;
   }
   MediatorStatus mediatorStatus() override { return mediator; }
+  std::vector<MediatorStatus> takeMediatorStatuses() override
+  {
+    std::vector<MediatorStatus> out;
+    out.swap(said_);
+    if (out.empty())
+      out.push_back(mediator);
+    return out;
+  }
   bool operatorPaused(std::string& reason) override
   {
     reason = pause_reason;
@@ -420,6 +429,7 @@ private:
   std::map<std::string, FakeRobot> robots_;
   std::vector<std::pair<double, std::function<void()>>> events_;
   long long statuses_ = 0;
+  std::vector<MediatorStatus> said_;  // statuses said since the last take
   std::vector<PlanData> plans_;
   std::vector<Arrival> arrivals_, departures_;
   std::vector<ObstacleSnapshot> grids_;

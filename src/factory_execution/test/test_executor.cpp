@@ -1719,6 +1719,40 @@ TEST_F(ExecutorTest, AReporterWaitsForThePlanOfTheRecoordinatedAssignment)
   EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
 }
 
+TEST_F(ExecutorTest, AReporterSeesItsRecoordinatedEvenWhenTheNextRecoordinatingFollowsAtOnce)
+{
+  // Two teams reported at once (rostest recoordination_two): the mediator's RECOORDINATED for
+  // this team is followed within milliseconds by RECOORDINATING for the queued team, which
+  // replaced it as the latest status; the team must still take its plan, not fail with "the
+  // mediator assigned this team no new plan" when the second one ends without it.
+  s.arrival_timeout_s = 5.0;
+  io->addRobot("w1", 1, 1);
+  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
+                     { commit("borrow", "wet_worker", 1, 2) }));
+  io->on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "team1: no plan within 12 steps under the commitments";
+    r.planner_answered = true;
+    return r;
+  };
+  io->on_report = [&](const BrokenReport&) {
+    io->say(status(mediator::RECOORDINATING, 5, { "team1" }, {}, 1));
+    io->at(io->clock() + 10.0, [&] {
+      io->offerPlan(underAssignment(plan(7, { mv(5, "w1", 3, 1), mv(6, "w1", 4, 1) }), 2));
+      io->say(status(mediator::RECOORDINATED, 5, { "team1" }, { "team1", "team3" }, 2));
+      io->say(status(mediator::RECOORDINATING, 6, { "team2" }, {}, 2));  // in the same instant
+    });
+    io->at(io->clock() + 20.0, [&] { io->say(status(mediator::RECOORDINATED, 6, { "team2" }, { "team2" }, 3)); });
+    ReportReply r;
+    r.accepted = true;
+    return r;
+  };
+  const RunOutcome out = run();
+  EXPECT_EQ(out.state, "done") << io->last().detail;
+  EXPECT_EQ(io->robot("w1").sent.back().to, makeCell(4, 1));
+  EXPECT_TRUE(contains(out.detail, "re-coordinated from step 5 at step 2")) << out.detail;
+}
+
 // A team the re-coordination does not assign keeps its plan as soon as RECOORDINATED comes.
 TEST_F(ExecutorTest, ATeamTheRecoordinationDoesNotAssignKeepsItsPlanAtOnce)
 {

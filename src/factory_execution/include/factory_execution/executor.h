@@ -261,6 +261,10 @@ public:
   virtual bool takePlan(PlanData& plan) = 0;
   // The mediator's latest status; its state is empty if none yet.
   virtual MediatorStatus mediatorStatus() = 0;
+  // Every status received since the last call, oldest first: a hold must see each one (a
+  // RECOORDINATED can be followed within milliseconds by the next RECOORDINATING, which
+  // replaces it as the latest). The default: the latest only.
+  virtual std::vector<MediatorStatus> takeMediatorStatuses() { return { mediatorStatus() }; }
   // robot_arrived events for this team since the last call.
   virtual std::vector<Arrival> takeArrivals() = 0;
   // transfer_out events relayed to this team (to_team = this team) since the last call: which
