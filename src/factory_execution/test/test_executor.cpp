@@ -1622,6 +1622,22 @@ int main(int argc, char** argv)
 // A borrowed robot that never arrives and a replan with no plan without it: the team reports to
 // the mediator what it cannot keep, holds its robots (`waiting`), and takes the re-coordinated
 // plan when the mediator says `recoordinated from step s`; the run completes.
+// w1 of team1 waits for a borrowed wet worker at step 2 that never comes (~arrival_timeout 5 s),
+// and the planner has no plan without it: the team reports to the mediator and holds.
+void aBorrowerThatMustReport(ExecutorSettings& s, FakeExecutorIo& io)
+{
+  s.arrival_timeout_s = 5.0;
+  io.addRobot("w1", 1, 1);
+  io.offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
+                    { commit("borrow", "wet_worker", 1, 2) }));
+  io.on_replan = [](const ReplanRequest&) {
+    ReplanReply r;
+    r.error = "team1: no plan within 12 steps under the commitments";
+    r.planner_answered = true;
+    return r;
+  };
+}
+
 TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinatedPlan)
 {
   s.arrival_timeout_s = 20.0;
@@ -1685,16 +1701,7 @@ TEST_F(ExecutorTest, ANoPlanReplanIsReportedAndTheTeamHoldsUntilTheRecoordinated
 // carries the status's assignment stamp, however late (no timed guess), and takes no other one.
 TEST_F(ExecutorTest, AReporterWaitsForThePlanOfTheRecoordinatedAssignment)
 {
-  s.arrival_timeout_s = 5.0;
-  io->addRobot("w1", 1, 1);
-  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
-                     { commit("borrow", "wet_worker", 1, 2) }));
-  io->on_replan = [](const ReplanRequest&) {
-    ReplanReply r;
-    r.error = "team1: no plan within 12 steps under the commitments";
-    r.planner_answered = true;
-    return r;
-  };
+  aBorrowerThatMustReport(s, *io);
   double reported_at = -1.0;
   io->on_report = [&](const BrokenReport&) {
     reported_at = io->clock();
@@ -1725,16 +1732,7 @@ TEST_F(ExecutorTest, AReporterSeesItsRecoordinatedEvenWhenTheNextRecoordinatingF
   // this team is followed within milliseconds by RECOORDINATING for the queued team, which
   // replaced it as the latest status; the team must still take its plan, not fail with "the
   // mediator assigned this team no new plan" when the second one ends without it.
-  s.arrival_timeout_s = 5.0;
-  io->addRobot("w1", 1, 1);
-  io->offerPlan(plan(4, { mv(0, "w1", 2, 1), mv(2, "borrowed:wet_worker:1", 1, 2), mv(3, "w1", 3, 1) },
-                     { commit("borrow", "wet_worker", 1, 2) }));
-  io->on_replan = [](const ReplanRequest&) {
-    ReplanReply r;
-    r.error = "team1: no plan within 12 steps under the commitments";
-    r.planner_answered = true;
-    return r;
-  };
+  aBorrowerThatMustReport(s, *io);
   io->on_report = [&](const BrokenReport&) {
     io->say(status(mediator::RECOORDINATING, 5, { "team1" }, {}, 1));
     io->at(io->clock() + 10.0, [&] {

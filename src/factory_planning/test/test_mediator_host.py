@@ -1,7 +1,7 @@
 """The mediator's run-time half without ROS (factory_planning.mediator_host): re-coordinations
 started, queued, limited and failed; releases addressed; a restart in the middle of a
 re-coordination runs it again from its run store with its queue. Workload-model teams
-(test_recoordination.ModelFromStep) answer; the background work runs when the test says so."""
+(test_recoordination.two_borrowers) answer; the background work runs when the test says so."""
 from __future__ import annotations
 
 from typing import Any, Callable, List, Tuple
@@ -10,12 +10,10 @@ import pytest
 
 from factory_planning import coordination_status
 from factory_planning.coordination_status import DONE, ERROR, RECOORDINATED, RECOORDINATING
-from factory_planning.mediator import PublicFactory
 from factory_planning.mediator_host import MediatorHost
 from factory_planning.protocol import BORROW, Commitment
 from factory_planning.run_store import RunStore
-from factory_planning.scenario import TransferSpec
-from test_recoordination import ModelFromStep
+from test_recoordination import two_borrowers
 
 
 class Outputs:
@@ -61,30 +59,13 @@ class Work:
         self.jobs.pop(0)()
 
 
-def model_factory():
-    teams = [ModelFromStep("lender", {"x": 3}, 6), ModelFromStep("needy1", {"x": 1}, 14),
-             ModelFromStep("needy2", {"x": 1}, 14)]
-    public = PublicFactory(name="model", max_makespan=20,
-                           transfer=TransferSpec(max_robots={"x": 2}, delay=1),
-                           teams=[t.name for t in teams])
-    summary = {"scenario": "model", "makespan": 12, "makespan_optimal": True,
-               "transfers": [{"from": "lender", "to": "needy1", "type": "x", "count": 1,
-                              "lend_step": 2, "arrive_step": 3},
-                             {"from": "lender", "to": "needy2", "type": "x", "count": 1,
-                              "lend_step": 3, "arrive_step": 7}],
-               "teams": {"lender": {"makespan": 12, "own_makespan": 2, "optimal": True},
-                         "needy1": {"makespan": 12, "own_makespan": 14, "optimal": True},
-                         "needy2": {"makespan": 12, "own_makespan": 14, "optimal": True}}}
-    return public, teams, summary
-
-
 LOST1 = (Commitment(BORROW, "x", 1, 3),)
 LOST2 = (Commitment(BORROW, "x", 1, 7),)
 
 
 @pytest.fixture
 def setup(tmp_path):
-    public, teams, summary = model_factory()
+    public, teams, summary = two_borrowers()
     outputs, work, clock = Outputs(), Work(), Clock()
     store = RunStore(str(tmp_path), "run1", "/mediator")
 

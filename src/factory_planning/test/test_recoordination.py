@@ -363,11 +363,9 @@ def test_s_of_several_reports_leaves_every_reporter_out_of_the_lead():
     assert pick_step(4, {"a", "b", "c"}, {"a": 3, "b": 8, "c": 5}, makespans) == 4
 
 
-def test_a_queued_report_is_served_with_its_own_broken_commitment_dropped():
-    # Two borrowers each lose the robot lent to them before s; the second report was queued
-    # behind the first. The first re-coordination (from 4, needy1 alone) keeps needy2's lost
-    # transfer as a fact; the next one (from 6) serves needy2: its broken borrow is dropped,
-    # it is asked from 6 and assigned with from_step 6.
+def two_borrowers():
+    """A lender and two borrowers, each borrower's robot lent before s (lend steps 2 and 3):
+    (public factory, model teams, summary)."""
     teams = [ModelFromStep("lender", {"x": 3}, 6), ModelFromStep("needy1", {"x": 1}, 14),
              ModelFromStep("needy2", {"x": 1}, 14)]
     public = PublicFactory(name="model", max_makespan=20,
@@ -381,6 +379,15 @@ def test_a_queued_report_is_served_with_its_own_broken_commitment_dropped():
                "teams": {"lender": {"makespan": 12, "own_makespan": 2, "optimal": True},
                          "needy1": {"makespan": 12, "own_makespan": 14, "optimal": True},
                          "needy2": {"makespan": 12, "own_makespan": 14, "optimal": True}}}
+    return public, teams, summary
+
+
+def test_a_queued_report_is_served_with_its_own_broken_commitment_dropped():
+    # Two borrowers each lose the robot lent to them before s; the second report was queued
+    # behind the first. The first re-coordination (from 4, needy1 alone) keeps needy2's lost
+    # transfer as a fact; the next one (from 6) serves needy2: its broken borrow is dropped,
+    # it is asked from 6 and assigned with from_step 6.
+    public, teams, summary = two_borrowers()
     clients = {t.name: t for t in teams}
     queue = ReportQueue(limit=2)
     first, second = (BrokenReport("needy1", 4, (Commitment(BORROW, "x", 1, 3),), "lost"),
