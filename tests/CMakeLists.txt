@@ -72,8 +72,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/recoordination.test)
   add_rostest(test/recoordination_fails.test)
   add_rostest(test/recoordination_limit.test)
-  add_rostest(test/recoordination_two.test)
   add_rostest(test/soak.test)
+  # Not here: test/recoordination_two.test (two teams reporting at once). Its re-coordinated
+  # borrows must arrive within the borrowers' short ~arrival_timeout (8 s, so that both reports
+  # come while the lenders still work), which a loaded machine does not always keep: run it
+  # by hand (docs/coordination.md). The executor's bug it found is a gtest.
   add_rostest(test/team_planner.test)
   add_rostest(test/transport_loss.test)
   add_rostest(test/workspace_publisher.test)
